@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.22)
+project(handpose VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: the builder renders ~770k poses and the matcher runs at
+# hundreds of frames per second; a Debug default would mislead every figure.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_compile_options(-Wall -Wextra)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(TBB REQUIRED)
+find_package(assimp REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# The source tree's models/ folder is the default place for the mesh, rigs and
+# grids; installed or relocated binaries take --mesh/--rig/--grid instead.
+set(HANDPOSE_MODELS_DIR "${CMAKE_SOURCE_DIR}/models")
+
+add_subdirectory(shared)
+add_subdirectory(builder)
+
+option(HANDPOSE_BUILD_TESTS "Build the tests" ON)
+option(HANDPOSE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+if(HANDPOSE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

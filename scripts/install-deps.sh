@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs every Debian package the project needs to build, test and benchmark.
+# Idempotent and non-interactive: a package already installed is left as it is.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git clang-format
+  libassimp-dev          # glTF hand mesh loading
+  libosmesa6-dev         # off-screen software rendering (llvmpipe)
+  libeigen3-dev          # kinematics and skinning
+  libopencv-dev          # image processing and video decoding
+  libhdf5-dev hdf5-tools # the pose database (h5ls/h5dump to look inside)
+  libtbb-dev             # parallel database build
+  libcli11-dev           # command-line parsing
+  libfmt-dev libspdlog-dev
+  nlohmann-json3-dev libyaml-cpp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libmujoco-dev          # simulated Barrett hand
+  libfaiss-dev libhnswlib-dev # benchmark peers for the search
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"

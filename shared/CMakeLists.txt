@@ -1,0 +1,28 @@
+# handpose_shared: the core both the builder and the matcher use — the hand model,
+# the camera rig, the silhouette features and the pose database format.
+add_library(handpose_shared
+  src/core/error.cc
+  src/hand/hand_pose.cc
+  src/hand/hand_model.cc
+  src/rig/camera_rig.cc
+  src/features/hand_region.cc
+  src/features/forearm.cc
+  src/features/reference_point.cc
+  src/features/feature_extractor.cc
+  src/database/hdf5_schema.cc
+  src/database/pose_database.cc
+  src/database/pose_database_writer.cc
+)
+target_include_directories(handpose_shared PUBLIC include PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(handpose_shared
+  PUBLIC Eigen3::Eigen ${OpenCV_LIBS} fmt::fmt
+  PRIVATE assimp::assimp yaml-cpp nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
+target_compile_definitions(handpose_shared PUBLIC
+  HANDPOSE_MODELS_DIR="${HANDPOSE_MODELS_DIR}"
+  HANDPOSE_VERSION="${PROJECT_VERSION}")
+
+if(HANDPOSE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_features bench/features_bench.cc)
+  target_link_libraries(bench_features PRIVATE handpose_shared benchmark::benchmark)
+endif()

@@ -1,0 +1,50 @@
+// The pose database file format, version 1. docs/database-format.md is the
+// specification; these are its names and sizes in code.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "handpose/features/hand_features.h"
+#include "handpose/hand/hand_pose.h"
+#include "handpose/rig/camera_rig.h"
+
+namespace handpose {
+
+inline constexpr const char* kDatabaseFormatName = "handpose-pose-database";
+inline constexpr int kDatabaseFormatVersion = 1;
+
+// Root attributes: what the database was built from.
+struct DatabaseHeader {
+  std::string grid_spec;            // the grid file's text
+  std::string mesh_digest;          // HandModel::mesh_digest()
+  std::string hand_shape;           // JSON of HandShape
+  std::string handedness = "right";
+  std::string rig;                  // CameraRig::ToYaml()
+  int image_width = 320;
+  int image_height = 240;
+  std::string feature_params;       // FeatureOptions::ToJson()
+  std::string builder_version;
+  std::string created_utc;          // ISO 8601; SOURCE_DATE_EPOCH fixes it for reproducible files
+};
+
+// One camera's view of one entry, as stored.
+struct StoredView {
+  std::array<float, kNumProportions> proportions{};
+  std::array<uint8_t, kNumCells> cells{};  // round(255 * foreground fraction)
+  uint32_t hand_area = 0;                  // foreground pixels in the cutout
+  uint8_t status = 0;                      // FeatureStatus
+
+  static StoredView From(const HandFeatures& f);
+};
+
+struct DatabaseEntry {
+  std::array<float, kNumDofs> angles{};  // degrees, DofTable() order
+  std::array<StoredView, CameraRig::kNumCameras> views;
+};
+
+// The current time as ISO 8601 UTC, or SOURCE_DATE_EPOCH's when that is set.
+std::string CreationTimeUtc();
+
+}  // namespace handpose

@@ -1,0 +1,61 @@
+// A pose database opened for reading: the HDF5 file's datasets memory-mapped
+// (the file is checked first: format, version, layout, types, sizes, offsets),
+// or read into memory where mapping is impossible.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "handpose/database/database_format.h"
+
+namespace handpose {
+
+class PoseDatabase {
+ public:
+  enum class Access {
+    kMapOrRead,  // map; read into memory if the mapping fails
+    kMap,        // map or fail
+    kRead,       // read into memory
+  };
+
+  // Throws InputError naming the file and the problem: missing, not HDF5,
+  // corrupt or truncated, another format or version, a dataset of the wrong
+  // type, shape, layout or filters, or data outside the file.
+  static PoseDatabase Open(const std::string& path, Access access = Access::kMapOrRead);
+
+  PoseDatabase(PoseDatabase&&) noexcept;
+  PoseDatabase& operator=(PoseDatabase&&) noexcept;
+  ~PoseDatabase();
+
+  uint64_t size() const { return size_; }
+  const DatabaseHeader& header() const { return header_; }
+  const std::string& path() const { return path_; }
+  bool mapped() const { return mapped_; }
+
+  // Row-major arrays of size() rows.
+  const float* angles() const { return angles_; }                 // x kNumDofs
+  const float* proportions(int cam) const { return proportions_[cam]; }  // x kNumProportions
+  const uint8_t* cells(int cam) const { return cells_[cam]; }     // x kNumCells
+  const uint32_t* hand_area(int cam) const { return area_[cam]; }
+  const uint8_t* status(int cam) const { return status_[cam]; }
+
+  HandPose Pose(uint64_t i) const;
+  DatabaseEntry Entry(uint64_t i) const;
+
+ private:
+  PoseDatabase() = default;
+  struct Storage;
+  std::string path_;
+  DatabaseHeader header_;
+  uint64_t size_ = 0;
+  bool mapped_ = false;
+  std::unique_ptr<Storage> storage_;
+  const float* angles_ = nullptr;
+  const float* proportions_[2] = {nullptr, nullptr};
+  const uint8_t* cells_[2] = {nullptr, nullptr};
+  const uint32_t* area_[2] = {nullptr, nullptr};
+  const uint8_t* status_[2] = {nullptr, nullptr};
+};
+
+}  // namespace handpose

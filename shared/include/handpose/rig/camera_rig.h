@@ -1,0 +1,39 @@
+// The two-camera rig: pinhole cameras placed around the hand, as data (a YAML file,
+// models/rigs/default.yaml) that is saved into every database built with it.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <string>
+
+namespace handpose {
+
+struct PinholeCamera {
+  std::string name;
+  int width = 320;
+  int height = 240;
+  double fx = 600, fy = 600, cx = 159.5, cy = 119.5;
+  // Hand frame -> camera frame, OpenCV convention: x right, y down, z forward.
+  Eigen::Isometry3d camera_from_hand = Eigen::Isometry3d::Identity();
+
+  // Pixel coordinates of a point in the hand frame (it must be in front).
+  Eigen::Vector2d Project(const Eigen::Vector3d& p_hand) const;
+  // Camera pose from a position, a point looked at and an up direction (hand frame).
+  static Eigen::Isometry3d LookAt(const Eigen::Vector3d& position, const Eigen::Vector3d& target,
+                                  const Eigen::Vector3d& up);
+};
+
+struct CameraRig {
+  static constexpr int kNumCameras = 2;
+  std::array<PinholeCamera, kNumCameras> cameras;
+
+  // Throws InputError naming `source` on a malformed or inconsistent rig.
+  static CameraRig Parse(const std::string& yaml_text, const std::string& source);
+  static CameraRig Load(const std::string& path);
+  // Canonical YAML (the Parse() format with position/look-at expanded into
+  // explicit rotation and translation), as stored in databases.
+  std::string ToYaml() const;
+};
+
+}  // namespace handpose

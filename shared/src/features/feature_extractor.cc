@@ -1,0 +1,154 @@
+#include "handpose/features/feature_extractor.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+#include "handpose/core/error.h"
+#include "handpose/features/hand_region.h"
+#include "handpose/features/reference_point.h"
+
+namespace handpose {
+
+const char* FeatureStatusName(FeatureStatus s) {
+  switch (s) {
+    case FeatureStatus::kOk: return "ok";
+    case FeatureStatus::kNoHand: return "no_hand";
+    case FeatureStatus::kTooSmall: return "too_small";
+  }
+  return "unknown";
+}
+
+std::array<uint8_t, kNumCells> HandFeatures::QuantizedCells() const {
+  std::array<uint8_t, kNumCells> q{};
+  for (int i = 0; i < kNumCells; ++i) {
+    q[i] = static_cast<uint8_t>(std::lround(std::clamp(cells[i], 0.0f, 1.0f) * 255.0f));
+  }
+  return q;
+}
+
+void FeatureOptions::Check() const {
+  forearm.Check();
+  HANDPOSE_CHECK(min_correction_deg >= 0);
+  HANDPOSE_CHECK(min_component_area >= 1);
+  HANDPOSE_CHECK(min_cutout_size >= kCellGrid);
+}
+
+std::string FeatureOptions::ToJson() const {
+  nlohmann::ordered_json j;
+  j["slope_step"] = forearm.slope_step;
+  j["slope_window"] = forearm.slope_window;
+  j["slope_std_threshold_deg"] = forearm.slope_std_threshold_deg;
+  j["min_edge_points"] = forearm.min_edge_points;
+  j["min_correction_deg"] = min_correction_deg;
+  j["min_component_area"] = min_component_area;
+  j["min_cutout_size"] = min_cutout_size;
+  j["connectivity"] = 8;
+  j["distance"] = "L2, 5x5 mask";
+  j["cell_grid"] = kCellGrid;
+  j["cell_quantization"] = "round(255 * foreground fraction)";
+  return j.dump();
+}
+
+FeatureExtractor::FeatureExtractor(const FeatureOptions& options) : options_(options) {
+  options_.Check();
+}
+
+HandFeatures FeatureExtractor::Extract(const cv::Mat& mask) const {
+  return Extract(mask, nullptr, nullptr);
+}
+
+HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out,
+                                       cv::Rect* cutout_out) const {
+  HandFeatures f;
+  const HandRegion region = LargestComponent(mask);
+  if (region.empty()) return f;
+  f.component_area = region.area;
+  f.status = FeatureStatus::kTooSmall;
+  if (region.area < options_.min_component_area) return f;
+
+  // Forearm: inclination, then cut it off at the wrist line.
+  const ForearmInclination forearm = EstimateForearmInclination(region, options_.forearm);
+  f.forearm_found = forearm.found;
+  f.inclination_deg = forearm.angle_deg;
+  f.s = forearm.s;
+  f.s_end = forearm.s_end;
+  f.e = forearm.e;
+  f.e_end = forearm.e_end;
+  HandRegion hand{region.mask.clone(), region.offset, region.image_size, region.area};
+  RemoveForearm(forearm, &hand);
+  if (hand.area < options_.min_component_area) {
+    // A wrist line that leaves (almost) nothing is wrong: keep the whole region.
+    hand.mask = region.mask.clone();
+    hand.area = region.area;
+  }
+
+  const ReferencePoint ref = FindReferencePoint(hand.mask);
+  f.reference_point = cv::Point2d(ref.point + hand.offset);
+  f.reference_radius = ref.radius;
+
+  // The upright hand: rotate about the reference point so the forearm points down.
+  cv::Mat upright;
+  cv::Point2d r(ref.point);
+  if (forearm.found && std::abs(forearm.angle_deg) >= options_.min_correction_deg) {
+    cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(ref.point), forearm.angle_deg, 1.0);
+    const double w = hand.mask.cols, h = hand.mask.rows;
+    double min_x = 1e9, min_y = 1e9, max_x = -1e9, max_y = -1e9;
+    for (const cv::Point2d c : {cv::Point2d(0, 0), cv::Point2d(w, 0), cv::Point2d(0, h),
+                                cv::Point2d(w, h)}) {
+      const double x = m.at<double>(0, 0) * c.x + m.at<double>(0, 1) * c.y + m.at<double>(0, 2);
+      const double y = m.at<double>(1, 0) * c.x + m.at<double>(1, 1) * c.y + m.at<double>(1, 2);
+      min_x = std::min(min_x, x), max_x = std::max(max_x, x);
+      min_y = std::min(min_y, y), max_y = std::max(max_y, y);
+    }
+    m.at<double>(0, 2) -= std::floor(min_x) - 1;
+    m.at<double>(1, 2) -= std::floor(min_y) - 1;
+    const cv::Size size(static_cast<int>(std::ceil(max_x) - std::floor(min_x)) + 2,
+                        static_cast<int>(std::ceil(max_y) - std::floor(min_y)) + 2);
+    cv::warpAffine(hand.mask, upright, m, size, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+    r = {m.at<double>(0, 0) * ref.point.x + m.at<double>(0, 1) * ref.point.y + m.at<double>(0, 2),
+         m.at<double>(1, 0) * ref.point.x + m.at<double>(1, 1) * ref.point.y + m.at<double>(1, 2)};
+  } else {
+    upright = hand.mask;
+  }
+
+  // The cutout: top, left and right ends of the hand; bottom N below the reference point.
+  const cv::Rect full = cv::boundingRect(upright);
+  if (full.empty()) return f;
+  const int top = full.y;
+  const int bottom = std::min(full.y + full.height - 1, static_cast<int>(std::floor(r.y + ref.radius)));
+  if (bottom < top) return f;
+  const cv::Rect band = cv::boundingRect(upright.rowRange(top, bottom + 1));
+  const cv::Rect cutout(band.x, top, band.width, bottom - top + 1);
+  f.cutout_size = cutout.size();
+  if (cutout.width < options_.min_cutout_size || cutout.height < options_.min_cutout_size) {
+    return f;
+  }
+  const double H = cutout.height, W = cutout.width;
+  f.proportions[0] = static_cast<float>(H / (H + W));
+  f.proportions[1] = static_cast<float>(std::clamp((r.y - cutout.y) / H, 0.0, 1.0));
+  f.proportions[2] = static_cast<float>(std::clamp((cutout.x + W - 1 - r.x) / W, 0.0, 1.0));
+
+  // Cells: row i spans [top + floor(i H / 8), top + floor((i + 1) H / 8)), and alike
+  // for columns, so every pixel of the cutout is in exactly one cell.
+  f.hand_area = 0;
+  for (int i = 0; i < kCellGrid; ++i) {
+    const int y0 = cutout.y + (i * cutout.height) / kCellGrid;
+    const int y1 = cutout.y + ((i + 1) * cutout.height) / kCellGrid;
+    for (int j = 0; j < kCellGrid; ++j) {
+      const int x0 = cutout.x + (j * cutout.width) / kCellGrid;
+      const int x1 = cutout.x + ((j + 1) * cutout.width) / kCellGrid;
+      const cv::Rect cell(x0, y0, x1 - x0, y1 - y0);
+      const int count = cv::countNonZero(upright(cell));
+      f.cells[i * kCellGrid + j] = static_cast<float>(count) / static_cast<float>(cell.area());
+      f.hand_area += count;
+    }
+  }
+  f.status = FeatureStatus::kOk;
+  if (upright_out != nullptr) *upright_out = upright;
+  if (cutout_out != nullptr) *cutout_out = cutout;
+  return f;
+}
+
+}  // namespace handpose

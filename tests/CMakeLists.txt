@@ -1,0 +1,12 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tests mirror the source layout: tests/shared for the core, tests/builder for the builder.
+add_executable(shared_tests
+  shared/hand/hand_pose_test.cc
+  shared/hand/hand_model_test.cc
+  shared/features/feature_extractor_test.cc
+)
+target_include_directories(shared_tests PRIVATE . shared/features)
+target_link_libraries(shared_tests PRIVATE handpose_shared GTest::gtest_main)
+gtest_discover_tests(shared_tests DISCOVERY_TIMEOUT 60)
