@@ -85,14 +85,14 @@ DatasetLocation CheckDataset(hid_t file, const internal::DatasetSpec& spec, uint
                                        spec.columns > 0 ? fmt::format(", {}", spec.columns) : ""));
   }
   H5Handle dcpl(H5Dget_create_plist(ds.get()));
-  if (H5Pget_layout(dcpl.get()) != H5D_CONTIGUOUS) {
-    throw InputError(path, fmt::format("dataset {} is not contiguous (chunked or compact); "
-                                       "it cannot be mapped",
-                                       spec.path));
-  }
   if (H5Pget_nfilters(dcpl.get()) != 0) {
     throw InputError(path, fmt::format("dataset {} is compressed or filtered; the format stores "
                                        "raw data only",
+                                       spec.path));
+  }
+  if (H5Pget_layout(dcpl.get()) != H5D_CONTIGUOUS) {
+    throw InputError(path, fmt::format("dataset {} is not contiguous (chunked or compact); "
+                                       "it cannot be mapped",
                                        spec.path));
   }
   DatasetLocation loc;

@@ -194,6 +194,8 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
     for (int k = 0; k < 3; ++k) model.indices_.push_back(mesh->mFaces[f].mIndices[k]);
   }
 
+  model.hand_index_count_ = model.indices_.size();
+
   // The forearm: an elliptic tube tapering from the mesh's wrist opening to an
   // elbow end about 1.45 times as wide (a real forearm: ~17 cm round at the wrist,
   // ~26 cm below the elbow), skinned to the forearm bone and blended into the
@@ -414,6 +416,7 @@ void HandModel::Pose(const HandPose& pose, Handedness hand, PosedMesh* out) cons
     out->normals[v] = n;
   }
   out->indices = indices_;
+  out->hand_index_count = hand_index_count_;
   if (hand == Handedness::kLeft) {
     for (size_t t = 0; t + 2 < out->indices.size(); t += 3) {
       std::swap(out->indices[t + 1], out->indices[t + 2]);

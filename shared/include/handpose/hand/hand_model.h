@@ -43,6 +43,7 @@ struct PosedMesh {
   std::vector<Eigen::Vector3f> positions;
   std::vector<Eigen::Vector3f> normals;
   std::vector<uint32_t> indices;  // triangles, counter-clockwise seen from outside
+  size_t hand_index_count = 0;    // indices[0, hand_index_count) are the hand, the rest the forearm
 };
 
 class HandModel {
@@ -92,6 +93,7 @@ class HandModel {
   std::vector<std::array<uint8_t, 4>> influence_bones_;
   std::vector<std::array<float, 4>> influence_weights_;
   std::vector<uint32_t> indices_;
+  size_t hand_index_count_ = 0;
 };
 
 }  // namespace handpose

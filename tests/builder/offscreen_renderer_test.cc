@@ -1,0 +1,129 @@
+#include "handpose/builder/offscreen_renderer.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <random>
+
+#include "handpose/features/feature_extractor.h"
+#include "test_paths.h"
+
+namespace handpose {
+namespace {
+
+class RendererTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = new HandModel(HandModel::Load(test::MeshPath()));
+    rig_ = new CameraRig(CameraRig::Load(test::RigPath()));
+    renderer_ = new OffscreenRenderer(320, 240);
+  }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    delete rig_;
+    delete model_;
+  }
+  static cv::Mat Mask(const HandPose& pose, int cam, Handedness hand = Handedness::kRight) {
+    PosedMesh mesh;
+    model_->Pose(pose, hand, &mesh);
+    cv::Mat mask;
+    renderer_->RenderMask(mesh, rig_->cameras[cam], &mask);
+    return mask.clone();
+  }
+  static HandPose RandomPose(std::mt19937& rng) {
+    HandPose p;
+    for (int d = 0; d < kNumDofs; ++d) {
+      p.deg[d] = std::uniform_real_distribution<double>(DofTable()[d].min_deg,
+                                                        DofTable()[d].max_deg)(rng);
+    }
+    return p;
+  }
+  static HandModel* model_;
+  static CameraRig* rig_;
+  static OffscreenRenderer* renderer_;
+};
+HandModel* RendererTest::model_ = nullptr;
+CameraRig* RendererTest::rig_ = nullptr;
+OffscreenRenderer* RendererTest::renderer_ = nullptr;
+
+TEST_F(RendererTest, HandIsUprightWithTheForearmLeavingAtTheBottom) {
+  for (int cam = 0; cam < 2; ++cam) {
+    const cv::Mat mask = Mask(HandPose{}, cam);
+    EXPECT_GT(cv::countNonZero(mask), 3000) << cam;
+    EXPECT_GT(cv::countNonZero(mask.row(239)), 10) << "forearm at the bottom, camera " << cam;
+    EXPECT_EQ(cv::countNonZero(mask.row(0)), 0) << "nothing at the top, camera " << cam;
+    EXPECT_EQ(cv::countNonZero(mask.col(0)), 0);
+    EXPECT_EQ(cv::countNonZero(mask.col(319)), 0);
+  }
+}
+
+TEST_F(RendererTest, RenderMatchesThePinholeProjectionOfTheJoints) {
+  std::mt19937 rng(7);
+  int inside = 0, total = 0;
+  for (int i = 0; i < 40; ++i) {
+    const HandPose pose = RandomPose(rng);
+    const auto joints = model_->JointPositions(pose, Handedness::kRight);
+    for (int cam = 0; cam < 2; ++cam) {
+      const cv::Mat mask = Mask(pose, cam);
+      // Joints inside the fingers and palm project onto the silhouette (the skin
+      // surrounds them); check the MCPs and PIPs, which are well inside.
+      for (int j : {6, 7, 11, 12, 16, 17, 21, 22}) {
+        const Eigen::Vector2d px = rig_->cameras[cam].Project(joints[j]);
+        const cv::Point p(static_cast<int>(std::lround(px.x())), static_cast<int>(std::lround(px.y())));
+        if (p.x < 0 || p.y < 0 || p.x >= 320 || p.y >= 240) continue;
+        ++total;
+        inside += mask.at<uint8_t>(p) != 0;
+      }
+    }
+  }
+  EXPECT_GT(total, 500);
+  EXPECT_GE(inside, total * 99 / 100) << inside << " of " << total;
+}
+
+TEST_F(RendererTest, LeftHandIsTheMirrorImageSeenByTheCentredCamera) {
+  const HandPose pose = HandPose::Parse("index_pip_flexion=50,thumb_cm_flexion=20,wrist_deviation=10");
+  const cv::Mat right = Mask(pose, 0, Handedness::kRight);
+  const cv::Mat left = Mask(pose, 0, Handedness::kLeft);
+  cv::Mat flipped, diff;
+  cv::flip(right, flipped, 1);
+  cv::absdiff(flipped, left, diff);
+  // Rasterisation ties at pixel centres differ at the edge only.
+  EXPECT_LT(cv::countNonZero(diff), cv::countNonZero(right) / 50);
+  EXPECT_GT(cv::countNonZero(left), 3000);
+}
+
+// The probe's pitfall: the distance-transform maximum on the forearm, not the
+// palm, in side views (from the side the forearm is as thick as the palm).
+TEST_F(RendererTest, ReferencePointStaysOnTheHandInPalmAndSideViews) {
+  const FeatureExtractor extractor;
+  std::mt19937 rng(11);
+  std::array<int, 2> off_hand{0, 0}, count{0, 0};
+  for (int i = 0; i < 200; ++i) {
+    const HandPose pose = RandomPose(rng);
+    for (int cam = 0; cam < 2; ++cam) {
+      PosedMesh mesh;
+      model_->Pose(pose, Handedness::kRight, &mesh);
+      cv::Mat mask, hand_only;
+      renderer_->RenderMask(mesh, rig_->cameras[cam], &mask);
+      const HandFeatures f = extractor.Extract(mask);
+      if (!f.ok()) continue;
+      ++count[cam];
+      // Where the hand alone (no forearm triangles) covers the image, with a pixel
+      // of slack for the edge: the reference point must be there.
+      mesh.indices.resize(mesh.hand_index_count);
+      renderer_->RenderMask(mesh, rig_->cameras[cam], &hand_only);
+      cv::dilate(hand_only, hand_only, cv::Mat());
+      const cv::Point ref(static_cast<int>(f.reference_point.x), static_cast<int>(f.reference_point.y));
+      if (hand_only.at<uint8_t>(ref) == 0) ++off_hand[cam];
+    }
+  }
+  EXPECT_GT(count[0], 190);
+  EXPECT_GT(count[1], 190);
+  std::printf("reference point off the hand: palm camera %d of %d, side camera %d of %d\n", off_hand[0], count[0], off_hand[1], count[1]);
+  EXPECT_LE(off_hand[0], count[0] / 100) << "palm camera";
+  EXPECT_LE(off_hand[1], count[1] / 100) << "side camera";
+}
+
+}  // namespace
+}  // namespace handpose
