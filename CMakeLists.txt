@@ -34,8 +34,16 @@ set(HANDPOSE_MODELS_DIR "${CMAKE_SOURCE_DIR}/models")
 add_subdirectory(shared)
 add_subdirectory(builder)
 
-option(HANDPOSE_BUILD_TESTS "Build the tests" ON)
 option(HANDPOSE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+if(HANDPOSE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  # Benchmarks live beside the code they measure (shared/bench, ...).
+  add_executable(bench_features shared/bench/features_bench.cc)
+  # The masks it measures on are rendered with the builder (an executable may use both).
+  target_link_libraries(bench_features PRIVATE handpose_builder benchmark::benchmark)
+endif()
+
+option(HANDPOSE_BUILD_TESTS "Build the tests" ON)
 if(HANDPOSE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -20,9 +20,3 @@ target_link_libraries(handpose_shared
 target_compile_definitions(handpose_shared PUBLIC
   HANDPOSE_MODELS_DIR="${HANDPOSE_MODELS_DIR}"
   HANDPOSE_VERSION="${PROJECT_VERSION}")
-
-if(HANDPOSE_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-  add_executable(bench_features bench/features_bench.cc)
-  target_link_libraries(bench_features PRIVATE handpose_shared benchmark::benchmark)
-endif()

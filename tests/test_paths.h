@@ -5,7 +5,9 @@
 
 namespace handpose::test {
 
-inline std::string MeshPath() { return std::string(HANDPOSE_MODELS_DIR) + "/webxr-generic-hand/right.glb"; }
+inline std::string MeshPath() {
+  return std::string(HANDPOSE_MODELS_DIR) + "/webxr-generic-hand/right.glb";
+}
 inline std::string RigPath() { return std::string(HANDPOSE_MODELS_DIR) + "/rigs/default.yaml"; }
 
 }  // namespace handpose::test

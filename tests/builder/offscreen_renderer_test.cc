@@ -34,8 +34,8 @@ class RendererTest : public ::testing::Test {
   static HandPose RandomPose(std::mt19937& rng) {
     HandPose p;
     for (int d = 0; d < kNumDofs; ++d) {
-      p.deg[d] = std::uniform_real_distribution<double>(DofTable()[d].min_deg,
-                                                        DofTable()[d].max_deg)(rng);
+      p.deg[d] =
+          std::uniform_real_distribution<double>(DofTable()[d].min_deg, DofTable()[d].max_deg)(rng);
     }
     return p;
   }
@@ -70,7 +70,8 @@ TEST_F(RendererTest, RenderMatchesThePinholeProjectionOfTheJoints) {
       // surrounds them); check the MCPs and PIPs, which are well inside.
       for (int j : {6, 7, 11, 12, 16, 17, 21, 22}) {
         const Eigen::Vector2d px = rig_->cameras[cam].Project(joints[j]);
-        const cv::Point p(static_cast<int>(std::lround(px.x())), static_cast<int>(std::lround(px.y())));
+        const cv::Point p(static_cast<int>(std::lround(px.x())),
+                          static_cast<int>(std::lround(px.y())));
         if (p.x < 0 || p.y < 0 || p.x >= 320 || p.y >= 240) continue;
         ++total;
         inside += mask.at<uint8_t>(p) != 0;
@@ -82,7 +83,8 @@ TEST_F(RendererTest, RenderMatchesThePinholeProjectionOfTheJoints) {
 }
 
 TEST_F(RendererTest, LeftHandIsTheMirrorImageSeenByTheCentredCamera) {
-  const HandPose pose = HandPose::Parse("index_pip_flexion=50,thumb_cm_flexion=20,wrist_deviation=10");
+  const HandPose pose =
+      HandPose::Parse("index_pip_flexion=50,thumb_cm_flexion=20,wrist_deviation=10");
   const cv::Mat right = Mask(pose, 0, Handedness::kRight);
   const cv::Mat left = Mask(pose, 0, Handedness::kLeft);
   cv::Mat flipped, diff;
@@ -114,13 +116,15 @@ TEST_F(RendererTest, ReferencePointStaysOnTheHandInPalmAndSideViews) {
       mesh.indices.resize(mesh.hand_index_count);
       renderer_->RenderMask(mesh, rig_->cameras[cam], &hand_only);
       cv::dilate(hand_only, hand_only, cv::Mat());
-      const cv::Point ref(static_cast<int>(f.reference_point.x), static_cast<int>(f.reference_point.y));
+      const cv::Point ref(static_cast<int>(f.reference_point.x),
+                          static_cast<int>(f.reference_point.y));
       if (hand_only.at<uint8_t>(ref) == 0) ++off_hand[cam];
     }
   }
   EXPECT_GT(count[0], 190);
   EXPECT_GT(count[1], 190);
-  std::printf("reference point off the hand: palm camera %d of %d, side camera %d of %d\n", off_hand[0], count[0], off_hand[1], count[1]);
+  std::printf("reference point off the hand: palm camera %d of %d, side camera %d of %d\n",
+              off_hand[0], count[0], off_hand[1], count[1]);
   EXPECT_LE(off_hand[0], count[0] / 100) << "palm camera";
   EXPECT_LE(off_hand[1], count[1] / 100) << "side camera";
 }

@@ -27,8 +27,7 @@ const std::array<DatasetSpec, kNumDatasets>& DatasetSpecs() {
       s[base + kHandArea] = {g + "/hand_area", ElementType::kUint32, 0,
                              "foreground pixels inside the hand cutout", "pixels"};
       s[base + kStatus] = {g + "/status", ElementType::kUint8, 0,
-                           "feature status: 0 ok, 1 no hand in the view, 2 hand too small",
-                           "enum"};
+                           "feature status: 0 ok, 1 no hand in the view, 2 hand too small", "enum"};
     }
     return s;
   }();
@@ -37,9 +36,12 @@ const std::array<DatasetSpec, kNumDatasets>& DatasetSpecs() {
 
 hid_t FileType(ElementType t) {
   switch (t) {
-    case ElementType::kFloat32: return H5T_IEEE_F32LE;
-    case ElementType::kUint8: return H5T_STD_U8LE;
-    case ElementType::kUint32: return H5T_STD_U32LE;
+    case ElementType::kFloat32:
+      return H5T_IEEE_F32LE;
+    case ElementType::kUint8:
+      return H5T_STD_U8LE;
+    case ElementType::kUint32:
+      return H5T_STD_U32LE;
   }
   return -1;
 }
@@ -49,14 +51,29 @@ size_t ElementSize(ElementType t) { return t == ElementType::kUint8 ? 1 : 4; }
 void H5Handle::reset(hid_t id) {
   if (id_ >= 0) {
     switch (H5Iget_type(id_)) {
-      case H5I_FILE: H5Fclose(id_); break;
-      case H5I_GROUP: H5Gclose(id_); break;
-      case H5I_DATASET: H5Dclose(id_); break;
-      case H5I_DATASPACE: H5Sclose(id_); break;
-      case H5I_DATATYPE: H5Tclose(id_); break;
-      case H5I_ATTR: H5Aclose(id_); break;
-      case H5I_GENPROP_LST: H5Pclose(id_); break;
-      default: break;
+      case H5I_FILE:
+        H5Fclose(id_);
+        break;
+      case H5I_GROUP:
+        H5Gclose(id_);
+        break;
+      case H5I_DATASET:
+        H5Dclose(id_);
+        break;
+      case H5I_DATASPACE:
+        H5Sclose(id_);
+        break;
+      case H5I_DATATYPE:
+        H5Tclose(id_);
+        break;
+      case H5I_ATTR:
+        H5Aclose(id_);
+        break;
+      case H5I_GENPROP_LST:
+        H5Pclose(id_);
+        break;
+      default:
+        break;
     }
   }
   id_ = id;

@@ -5,9 +5,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <bit>
 #include <cstring>
-#include <fmt/format.h>
 #include <vector>
 
 #include "handpose/core/error.h"
@@ -102,8 +102,8 @@ DatasetLocation CheckDataset(hid_t file, const internal::DatasetSpec& spec, uint
     throw InputError(path, fmt::format("dataset {} has no storage allocated", spec.path));
   }
   if (n > 0 && (loc.offset > file_size || loc.bytes > file_size - loc.offset)) {
-    throw InputError(path, fmt::format("dataset {} lies beyond the end of the file (truncated?)",
-                                       spec.path));
+    throw InputError(
+        path, fmt::format("dataset {} lies beyond the end of the file (truncated?)", spec.path));
   }
   return loc;
 }
@@ -112,7 +112,7 @@ DatasetLocation CheckDataset(hid_t file, const internal::DatasetSpec& spec, uint
 
 PoseDatabase PoseDatabase::Open(const std::string& path, Access access) {
   internal::SilenceHdf5();
-  struct stat st{};
+  struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw InputError(path, "no such database file");
   if (!S_ISREG(st.st_mode)) throw InputError(path, "not a regular file");
   const uint64_t file_size = static_cast<uint64_t>(st.st_size);

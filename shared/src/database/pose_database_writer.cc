@@ -1,10 +1,10 @@
 #include "handpose/database/pose_database_writer.h"
 
+#include <fmt/format.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <fmt/format.h>
 #include <vector>
 
 #include "handpose/core/error.h"
@@ -139,10 +139,18 @@ void PoseDatabaseWriter::Append(std::span<const DatabaseEntry> entries) {
       const int cam = d >= internal::kCamera1 ? 1 : 0;
       const StoredView& v = e.views[cam];
       switch (d - (cam == 0 ? internal::kCamera0 : internal::kCamera1)) {
-        case internal::kProportions: std::memcpy(row, v.proportions.data(), cols * elem); break;
-        case internal::kCells: std::memcpy(row, v.cells.data(), cols * elem); break;
-        case internal::kHandArea: std::memcpy(row, &v.hand_area, elem); break;
-        case internal::kStatus: std::memcpy(row, &v.status, elem); break;
+        case internal::kProportions:
+          std::memcpy(row, v.proportions.data(), cols * elem);
+          break;
+        case internal::kCells:
+          std::memcpy(row, v.cells.data(), cols * elem);
+          break;
+        case internal::kHandArea:
+          std::memcpy(row, &v.hand_area, elem);
+          break;
+        case internal::kStatus:
+          std::memcpy(row, &v.status, elem);
+          break;
       }
     }
     const hsize_t start[2] = {written_, 0};

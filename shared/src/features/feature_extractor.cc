@@ -13,9 +13,12 @@ namespace handpose {
 
 const char* FeatureStatusName(FeatureStatus s) {
   switch (s) {
-    case FeatureStatus::kOk: return "ok";
-    case FeatureStatus::kNoHand: return "no_hand";
-    case FeatureStatus::kTooSmall: return "too_small";
+    case FeatureStatus::kOk:
+      return "ok";
+    case FeatureStatus::kNoHand:
+      return "no_hand";
+    case FeatureStatus::kTooSmall:
+      return "too_small";
   }
   return "unknown";
 }
@@ -82,6 +85,13 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out
     // A wrist line that leaves (almost) nothing is wrong: keep the whole region.
     hand.mask = region.mask.clone();
     hand.area = region.area;
+  } else if (forearm.found) {
+    // Crop to what is left (with the 1-pixel background border): the distance
+    // transform then works on the hand alone, half the pixels.
+    const cv::Rect kept = cv::boundingRect(hand.mask);
+    const cv::Rect padded(kept.x - 1, kept.y - 1, kept.width + 2, kept.height + 2);
+    hand.mask = hand.mask(padded & cv::Rect(0, 0, hand.mask.cols, hand.mask.rows));
+    hand.offset += padded.tl();
   }
 
   const ReferencePoint ref = FindReferencePoint(hand.mask);
@@ -95,8 +105,8 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out
     cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(ref.point), forearm.angle_deg, 1.0);
     const double w = hand.mask.cols, h = hand.mask.rows;
     double min_x = 1e9, min_y = 1e9, max_x = -1e9, max_y = -1e9;
-    for (const cv::Point2d c : {cv::Point2d(0, 0), cv::Point2d(w, 0), cv::Point2d(0, h),
-                                cv::Point2d(w, h)}) {
+    for (const cv::Point2d c :
+         {cv::Point2d(0, 0), cv::Point2d(w, 0), cv::Point2d(0, h), cv::Point2d(w, h)}) {
       const double x = m.at<double>(0, 0) * c.x + m.at<double>(0, 1) * c.y + m.at<double>(0, 2);
       const double y = m.at<double>(1, 0) * c.x + m.at<double>(1, 1) * c.y + m.at<double>(1, 2);
       min_x = std::min(min_x, x), max_x = std::max(max_x, x);
@@ -117,7 +127,8 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out
   const cv::Rect full = cv::boundingRect(upright);
   if (full.empty()) return f;
   const int top = full.y;
-  const int bottom = std::min(full.y + full.height - 1, static_cast<int>(std::floor(r.y + ref.radius)));
+  const int bottom =
+      std::min(full.y + full.height - 1, static_cast<int>(std::floor(r.y + ref.radius)));
   if (bottom < top) return f;
   const cv::Rect band = cv::boundingRect(upright.rowRange(top, bottom + 1));
   const cv::Rect cutout(band.x, top, band.width, bottom - top + 1);

@@ -66,8 +66,7 @@ ForearmInclination EstimateForearmInclination(const HandRegion& region,
   ForearmInclination out;
   if (region.empty()) return out;
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(region.mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE,
-                   region.offset);
+  cv::findContours(region.mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, region.offset);
   if (contours.empty()) return out;
   size_t longest = 0;
   for (size_t i = 1; i < contours.size(); ++i) {
@@ -146,8 +145,8 @@ ForearmInclination EstimateForearmInclination(const HandRegion& region,
   const auto follow = [&](const std::vector<cv::Point>& seq) {
     const auto fit = [&](size_t last) {
       cv::Vec4f line;
-      cv::fitLine(std::vector<cv::Point>(seq.begin(), seq.begin() + last + 1), line, cv::DIST_L2,
-                  0, 0.01, 0.01);
+      cv::fitLine(std::vector<cv::Point>(seq.begin(), seq.begin() + last + 1), line, cv::DIST_L2, 0,
+                  0.01, 0.01);
       cv::Point2d d(line[0], line[1]);
       if (d.dot(cv::Point2d(seq[last] - seq[0])) < 0) d = -d;
       return std::pair{d, cv::Point2d(line[2], line[3])};
@@ -170,8 +169,7 @@ ForearmInclination EstimateForearmInclination(const HandRegion& region,
   // 3. The wrist is where the first of the two straight edges ends, measured
   //    along the forearm; S' and E' are the last edge points before that level.
   const auto level = [&](cv::Point q) { return (cv::Point2d(q) - mid).dot(out.direction); };
-  const double wrist_level =
-      std::min(level(from_s[edge_s.end]), level(from_e[edge_e.end]));
+  const double wrist_level = std::min(level(from_s[edge_s.end]), level(from_e[edge_e.end]));
   const auto last_below = [&](const std::vector<cv::Point>& seq, size_t end) {
     size_t i = 0;
     while (i < end && level(seq[i + 1]) <= wrist_level) ++i;

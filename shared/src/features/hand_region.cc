@@ -2,6 +2,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <vector>
+
 #include "handpose/core/error.h"
 
 namespace handpose {
@@ -11,23 +13,30 @@ HandRegion LargestComponent(const cv::Mat& mask) {
   HandRegion region;
   region.image_size = mask.size();
   if (mask.empty()) return region;
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  // Label only inside the foreground's bounding box, and count areas ourselves:
+  // connectedComponentsWithStats costs ten times as much as the labelling alone.
+  const cv::Rect roi = cv::boundingRect(mask);
+  if (roi.empty()) return region;
+  cv::Mat labels;
+  const int n = cv::connectedComponents(mask(roi), labels, 8, CV_32S);
+  std::vector<int> areas(n, 0);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* row = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols; ++x) ++areas[row[x]];
+  }
+  // Labels are numbered in raster order of their first pixel, so the first of
+  // equal areas wins.
   int best = 0;
   for (int i = 1; i < n; ++i) {
-    if (best == 0 || stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) {
-      best = i;
-    }
+    if (best == 0 || areas[i] > areas[best]) best = i;
   }
   if (best == 0) return region;
-  const cv::Rect box(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
-                     stats.at<int>(best, cv::CC_STAT_WIDTH),
-                     stats.at<int>(best, cv::CC_STAT_HEIGHT));
-  region.area = stats.at<int>(best, cv::CC_STAT_AREA);
-  region.offset = box.tl() - cv::Point(1, 1);
-  region.mask = cv::Mat::zeros(box.height + 2, box.width + 2, CV_8UC1);
-  cv::Mat inner = region.mask(cv::Rect(1, 1, box.width, box.height));
-  cv::compare(labels(box), best, inner, cv::CMP_EQ);
+  cv::Mat component;
+  cv::compare(labels, best, component, cv::CMP_EQ);
+  const cv::Rect box = cv::boundingRect(component);
+  region.area = areas[best];
+  region.offset = roi.tl() + box.tl() - cv::Point(1, 1);
+  cv::copyMakeBorder(component(box), region.mask, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
   return region;
 }
 

@@ -4,9 +4,9 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -23,15 +23,30 @@ constexpr double kPi = 3.14159265358979323846;
 // because in the file all 25 joints hang directly under one Armature node.
 constexpr std::array<const char*, kNumMeshJoints> kJointNames = {
     "wrist",
-    "thumb-metacarpal", "thumb-phalanx-proximal", "thumb-phalanx-distal", "thumb-tip",
-    "index-finger-metacarpal", "index-finger-phalanx-proximal",
-    "index-finger-phalanx-intermediate", "index-finger-phalanx-distal", "index-finger-tip",
-    "middle-finger-metacarpal", "middle-finger-phalanx-proximal",
-    "middle-finger-phalanx-intermediate", "middle-finger-phalanx-distal", "middle-finger-tip",
-    "ring-finger-metacarpal", "ring-finger-phalanx-proximal",
-    "ring-finger-phalanx-intermediate", "ring-finger-phalanx-distal", "ring-finger-tip",
-    "pinky-finger-metacarpal", "pinky-finger-phalanx-proximal",
-    "pinky-finger-phalanx-intermediate", "pinky-finger-phalanx-distal", "pinky-finger-tip",
+    "thumb-metacarpal",
+    "thumb-phalanx-proximal",
+    "thumb-phalanx-distal",
+    "thumb-tip",
+    "index-finger-metacarpal",
+    "index-finger-phalanx-proximal",
+    "index-finger-phalanx-intermediate",
+    "index-finger-phalanx-distal",
+    "index-finger-tip",
+    "middle-finger-metacarpal",
+    "middle-finger-phalanx-proximal",
+    "middle-finger-phalanx-intermediate",
+    "middle-finger-phalanx-distal",
+    "middle-finger-tip",
+    "ring-finger-metacarpal",
+    "ring-finger-phalanx-proximal",
+    "ring-finger-phalanx-intermediate",
+    "ring-finger-phalanx-distal",
+    "ring-finger-tip",
+    "pinky-finger-metacarpal",
+    "pinky-finger-phalanx-proximal",
+    "pinky-finger-phalanx-intermediate",
+    "pinky-finger-phalanx-distal",
+    "pinky-finger-tip",
 };
 // Parent index per joint: the wrist hangs from the forearm bone (index 25).
 constexpr std::array<int, kNumMeshJoints> kParents = {
@@ -151,8 +166,8 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
     const aiBone* bone = mesh->mBones[b];
     const auto it = joint_index.find(bone->mName.C_Str());
     if (it == joint_index.end()) {
-      throw InputError(mesh_path,
-                       fmt::format("the skin uses bone '{}', not a hand joint", bone->mName.C_Str()));
+      throw InputError(
+          mesh_path, fmt::format("the skin uses bone '{}', not a hand joint", bone->mName.C_Str()));
     }
     const Eigen::Isometry3d skin = scene_global[it->second] * ToEigen(bone->mOffsetMatrix);
     for (unsigned k = 0; k < bone->mNumWeights; ++k) {
@@ -223,9 +238,9 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
       for (int s = 0; s < kSegments; ++s) {
         const double a = 2 * kPi * s / kSegments;
         const Eigen::Vector3d n(std::cos(a) / half.x(), 0, std::sin(a) / half.y());
-        model.bind_positions_.push_back(Eigen::Vector3f(centre.x() + grow * half.x() * std::cos(a),
-                                                        yy,
-                                                        centre.y() + grow * half.y() * std::sin(a)));
+        model.bind_positions_.push_back(
+            Eigen::Vector3f(centre.x() + grow * half.x() * std::cos(a), yy,
+                            centre.y() + grow * half.y() * std::sin(a)));
         model.bind_normals_.push_back(n.normalized().cast<float>());
         model.influence_bones_.push_back({0, static_cast<uint8_t>(kForearmBone), 0, 0});
         model.influence_weights_.push_back(
@@ -243,8 +258,7 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
     }
     // Elbow cap (a fan round the centre), so the tube is closed for back-face culling.
     const uint32_t cap = static_cast<uint32_t>(model.bind_positions_.size());
-    model.bind_positions_.push_back(
-        Eigen::Vector3f(centre.x(), y_bottom, centre.y()));
+    model.bind_positions_.push_back(Eigen::Vector3f(centre.x(), y_bottom, centre.y()));
     model.bind_normals_.push_back(Eigen::Vector3f(0, -1, 0));
     model.influence_bones_.push_back({static_cast<uint8_t>(kForearmBone), 0, 0, 0});
     model.influence_weights_.push_back({1, 0, 0, 0});
@@ -264,12 +278,12 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
       const auto& p = model.bind_positions_;
       const uint32_t* i = &model.indices_[3 * t];
       const Eigen::Vector3f n = (p[i[1]] - p[i[0]]).cross(p[i[2]] - p[i[0]]);
-      agreement += n.dot(model.bind_normals_[i[0]] + model.bind_normals_[i[1]] +
-                         model.bind_normals_[i[2]]);
+      agreement +=
+          n.dot(model.bind_normals_[i[0]] + model.bind_normals_[i[1]] + model.bind_normals_[i[2]]);
     }
     if (agreement < 0) {
-      for (size_t t = 0; t < hand_triangles; ++t) std::swap(model.indices_[3 * t + 1],
-                                                            model.indices_[3 * t + 2]);
+      for (size_t t = 0; t < hand_triangles; ++t)
+        std::swap(model.indices_[3 * t + 1], model.indices_[3 * t + 2]);
     }
   }
 
@@ -320,7 +334,7 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
                        double factor = 1.0) {
     const Eigen::Vector3d a = rest[joint].linear() * local_axis;
     const Eigen::Vector3d motion = a.cross(bone_dir[joint]);
-    const Eigen::Vector3d want = target == Target::kPalmar  ? hand_z
+    const Eigen::Vector3d want = target == Target::kPalmar   ? hand_z
                                  : target == Target::kRadial ? hand_x
                                                              : Eigen::Vector3d(-hand_x);
     const double sign = motion.dot(want) >= 0 ? 1.0 : -1.0;

@@ -1,8 +1,8 @@
 #include "handpose/hand/hand_pose.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cstdlib>
-#include <fmt/format.h>
 
 #include "handpose/core/error.h"
 

@@ -18,8 +18,8 @@ Eigen::Vector2d PinholeCamera::Project(const Eigen::Vector3d& p_hand) const {
 Eigen::Isometry3d PinholeCamera::LookAt(const Eigen::Vector3d& position,
                                         const Eigen::Vector3d& target, const Eigen::Vector3d& up) {
   const Eigen::Vector3d z = (target - position).normalized();  // forward
-  const Eigen::Vector3d x = z.cross(up).normalized();           // right (image x)
-  const Eigen::Vector3d y = z.cross(x);                         // down (image y)
+  const Eigen::Vector3d x = z.cross(up).normalized();          // right (image x)
+  const Eigen::Vector3d y = z.cross(x);                        // down (image y)
   Eigen::Isometry3d camera_from_hand = Eigen::Isometry3d::Identity();
   camera_from_hand.linear().row(0) = x;
   camera_from_hand.linear().row(1) = y;
@@ -92,9 +92,9 @@ CameraRig CameraRig::Parse(const std::string& yaml_text, const std::string& sour
         const Eigen::Vector3d up = ReadVector(c["up"], where + " up", source);
         if ((target - position).norm() < 1e-6 ||
             (target - position).normalized().cross(up.normalized()).norm() < 1e-3) {
-          throw InputError(source,
-                           fmt::format("{}: look_at must differ from position and not be along up",
-                                       where));
+          throw InputError(
+              source,
+              fmt::format("{}: look_at must differ from position and not be along up", where));
         }
         cam.camera_from_hand = PinholeCamera::LookAt(position, target, up);
       }

@@ -21,8 +21,10 @@ DatabaseEntry MakeEntry(uint64_t i) {
   for (int d = 0; d < kNumDofs; ++d) e.angles[d] = static_cast<float>(i % 97) + 0.25f * d;
   for (int cam = 0; cam < 2; ++cam) {
     StoredView& v = e.views[cam];
-    for (int k = 0; k < kNumProportions; ++k) v.proportions[k] = 0.001f * ((i * 7 + k + cam) % 1000);
-    for (int k = 0; k < kNumCells; ++k) v.cells[k] = static_cast<uint8_t>((i * 31 + k * 3 + cam) & 255);
+    for (int k = 0; k < kNumProportions; ++k)
+      v.proportions[k] = 0.001f * ((i * 7 + k + cam) % 1000);
+    for (int k = 0; k < kNumCells; ++k)
+      v.cells[k] = static_cast<uint8_t>((i * 31 + k * 3 + cam) & 255);
     v.hand_area = static_cast<uint32_t>(1000 + i + cam);
     v.status = static_cast<uint8_t>(i % 3 == 0 ? 0 : cam);
   }
@@ -184,8 +186,8 @@ void ReplaceCells(const std::string& path, hsize_t columns, bool compressed) {
       H5Pset_chunk(dcpl, 2, chunk);
       H5Pset_deflate(dcpl, 4);
     }
-    const hid_t ds = H5Dcreate2(file, "/camera0/cells", H5T_STD_U8LE, space, H5P_DEFAULT, dcpl,
-                                H5P_DEFAULT);
+    const hid_t ds =
+        H5Dcreate2(file, "/camera0/cells", H5T_STD_U8LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
     std::vector<uint8_t> zeros(10 * columns, 0);
     H5Dwrite(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data());
     H5Dclose(ds);

@@ -26,9 +26,9 @@ TEST(FeatureExtractor, FloatingRectangleHasExactAnswers) {
   EXPECT_FLOAT_EQ(f.reference_radius, 20);
   // Cutout: rows 60..139 (bottom = 119 + 20), columns 140..179.
   EXPECT_EQ(f.cutout_size, cv::Size(40, 80));
-  EXPECT_FLOAT_EQ(f.proportions[0], 80.0f / 120.0f);       // tall
-  EXPECT_FLOAT_EQ(f.proportions[1], 59.0f / 80.0f);        // top-heavy
-  EXPECT_FLOAT_EQ(f.proportions[2], 20.0f / 40.0f);        // right-biased
+  EXPECT_FLOAT_EQ(f.proportions[0], 80.0f / 120.0f);  // tall
+  EXPECT_FLOAT_EQ(f.proportions[1], 59.0f / 80.0f);   // top-heavy
+  EXPECT_FLOAT_EQ(f.proportions[2], 20.0f / 40.0f);   // right-biased
   for (float c : f.cells) EXPECT_FLOAT_EQ(c, 1.0f);
   EXPECT_EQ(f.hand_area, 3200);
 }
@@ -50,9 +50,9 @@ TEST(FeatureExtractor, LShape) {
   EXPECT_FLOAT_EQ(f.proportions[0], 150.0f / 250.0f);
   EXPECT_NEAR(f.proportions[1], (f.reference_point.y - 40) / 150.0, 1e-6);
   EXPECT_NEAR(f.proportions[2], (199 - f.reference_point.x) / 100.0, 1e-6);
-  EXPECT_FLOAT_EQ(f.cells[0], 1.0f);    // top-left: the bar
-  EXPECT_FLOAT_EQ(f.cells[7], 0.0f);    // top-right: empty
-  EXPECT_FLOAT_EQ(f.cells[63], 1.0f);   // bottom-right: the foot
+  EXPECT_FLOAT_EQ(f.cells[0], 1.0f);   // top-left: the bar
+  EXPECT_FLOAT_EQ(f.cells[7], 0.0f);   // top-right: empty
+  EXPECT_FLOAT_EQ(f.cells[63], 1.0f);  // bottom-right: the foot
 }
 
 TEST(FeatureExtractor, RectangleFromTheBorderIsAnUprightForearm) {
@@ -99,8 +99,7 @@ TEST(FeatureExtractor, InclinationCorrectionUndoesA30DegreeForearm) {
 }
 
 TEST(FeatureExtractor, NoHandAndTooSmall) {
-  EXPECT_EQ(Extractor().Extract(cv::Mat::zeros(240, 320, CV_8UC1)).status,
-            FeatureStatus::kNoHand);
+  EXPECT_EQ(Extractor().Extract(cv::Mat::zeros(240, 320, CV_8UC1)).status, FeatureStatus::kNoHand);
   cv::Mat speck = cv::Mat::zeros(240, 320, CV_8UC1);
   speck(cv::Rect(10, 10, 5, 5)).setTo(255);
   EXPECT_EQ(Extractor().Extract(speck).status, FeatureStatus::kTooSmall);

@@ -23,8 +23,8 @@ inline cv::Mat SyntheticHand(double angle_deg, cv::Size size = {320, 240},
     return out;
   };
   std::vector<std::vector<cv::Point>> polys;
-  polys.push_back(place({{-20, 0}, {20, 0}, {27, 400}, {-27, 400}}));             // forearm
-  polys.push_back(place({{-26, 2}, {26, 2}, {30, -62}, {-30, -62}}));             // palm
+  polys.push_back(place({{-20, 0}, {20, 0}, {27, 400}, {-27, 400}}));  // forearm
+  polys.push_back(place({{-26, 2}, {26, 2}, {30, -62}, {-30, -62}}));  // palm
   const double centres[4] = {-22, -7.5, 7.5, 22};
   const double lengths[4] = {34, 50, 54, 46};
   for (int f = 0; f < 4; ++f) {

@@ -10,8 +10,17 @@
 namespace handpose {
 namespace {
 
-enum J { kWrist = 0, kThumbTip = 4, kIndexMcp = 6, kIndexTip = 9, kMiddleMcp = 11,
-         kMiddleTip = 14, kRingTip = 19, kLittleMcp = 21, kLittleTip = 24 };
+enum J {
+  kWrist = 0,
+  kThumbTip = 4,
+  kIndexMcp = 6,
+  kIndexTip = 9,
+  kMiddleMcp = 11,
+  kMiddleTip = 14,
+  kRingTip = 19,
+  kLittleMcp = 21,
+  kLittleTip = 24
+};
 
 class HandModelTest : public ::testing::Test {
  protected:
@@ -78,8 +87,8 @@ TEST_F(HandModelTest, BonesAreRigidUnderAnyPose) {
   const auto posed = Joints(
       "index_mcp_flexion=70,index_pip_flexion=90,thumb_cm_abduction=30,thumb_opposition=30,"
       "wrist_flexion=-40,forearm_rotation=60,little_spread=20,palm_arch=20");
-  const int parents[] = {-1, 0, 1, 2, 3, 0, 5, 6, 7, 8, 0, 10, 11, 12, 13,
-                         0, 15, 16, 17, 18, 0, 20, 21, 22, 23};
+  const int parents[] = {-1, 0,  1, 2,  3,  0,  5,  6, 7,  8,  0,  10, 11,
+                         12, 13, 0, 15, 16, 17, 18, 0, 20, 21, 22, 23};
   for (int j = 1; j < kNumMeshJoints; ++j) {
     const double a = (rest[j] - rest[parents[j]]).norm();
     const double b = (posed[j] - posed[parents[j]]).norm();
@@ -88,7 +97,8 @@ TEST_F(HandModelTest, BonesAreRigidUnderAnyPose) {
 }
 
 TEST_F(HandModelTest, SkinFollowsTheBones) {
-  const HandPose pose = HandPose::Parse("index_mcp_flexion=80,index_pip_flexion=60,wrist_flexion=30");
+  const HandPose pose =
+      HandPose::Parse("index_mcp_flexion=80,index_pip_flexion=60,wrist_flexion=30");
   PosedMesh rest_mesh, posed_mesh;
   model_->Pose(HandPose{}, Handedness::kRight, &rest_mesh);
   model_->Pose(pose, Handedness::kRight, &posed_mesh);
@@ -108,7 +118,8 @@ TEST_F(HandModelTest, SkinFollowsTheBones) {
 }
 
 TEST_F(HandModelTest, LeftHandIsTheMirrorImage) {
-  const HandPose pose = HandPose::Parse("thumb_cm_flexion=20,ring_pip_flexion=50,wrist_deviation=10");
+  const HandPose pose =
+      HandPose::Parse("thumb_cm_flexion=20,ring_pip_flexion=50,wrist_deviation=10");
   const auto right = model_->JointPositions(pose, Handedness::kRight);
   const auto left = model_->JointPositions(pose, Handedness::kLeft);
   for (int j = 0; j < kNumMeshJoints; ++j) {

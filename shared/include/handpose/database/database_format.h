@@ -17,16 +17,16 @@ inline constexpr int kDatabaseFormatVersion = 1;
 
 // Root attributes: what the database was built from.
 struct DatabaseHeader {
-  std::string grid_spec;            // the grid file's text
-  std::string mesh_digest;          // HandModel::mesh_digest()
-  std::string hand_shape;           // JSON of HandShape
+  std::string grid_spec;    // the grid file's text
+  std::string mesh_digest;  // HandModel::mesh_digest()
+  std::string hand_shape;   // JSON of HandShape
   std::string handedness = "right";
-  std::string rig;                  // CameraRig::ToYaml()
+  std::string rig;  // CameraRig::ToYaml()
   int image_width = 320;
   int image_height = 240;
-  std::string feature_params;       // FeatureOptions::ToJson()
+  std::string feature_params;  // FeatureOptions::ToJson()
   std::string builder_version;
-  std::string created_utc;          // ISO 8601; SOURCE_DATE_EPOCH fixes it for reproducible files
+  std::string created_utc;  // ISO 8601; SOURCE_DATE_EPOCH fixes it for reproducible files
 };
 
 // One camera's view of one entry, as stored.

@@ -34,9 +34,9 @@ class PoseDatabase {
   bool mapped() const { return mapped_; }
 
   // Row-major arrays of size() rows.
-  const float* angles() const { return angles_; }                 // x kNumDofs
+  const float* angles() const { return angles_; }                        // x kNumDofs
   const float* proportions(int cam) const { return proportions_[cam]; }  // x kNumProportions
-  const uint8_t* cells(int cam) const { return cells_[cam]; }     // x kNumCells
+  const uint8_t* cells(int cam) const { return cells_[cam]; }            // x kNumCells
   const uint32_t* hand_area(int cam) const { return area_[cam]; }
   const uint8_t* status(int cam) const { return status_[cam]; }
 

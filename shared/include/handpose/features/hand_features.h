@@ -14,8 +14,8 @@ inline constexpr int kNumCells = kCellGrid * kCellGrid;  // HLAC M0 over an 8x8 
 
 enum class FeatureStatus : uint8_t {
   kOk = 0,
-  kNoHand = 1,      // no foreground at all
-  kTooSmall = 2,    // a component, but under the minimum area or cutout size
+  kNoHand = 1,    // no foreground at all
+  kTooSmall = 2,  // a component, but under the minimum area or cutout size
 };
 const char* FeatureStatusName(FeatureStatus s);
 
@@ -29,11 +29,11 @@ struct HandFeatures {
   int hand_area = 0;       // foreground pixels inside the cutout
   // Where things are, for looking and debugging (image coordinates).
   bool forearm_found = false;
-  double inclination_deg = 0;      // forearm angle from upright, clockwise positive
-  cv::Point2d reference_point;     // image coordinates
-  double reference_radius = 0;     // N
-  cv::Point s, s_end, e, e_end;    // S, S', E, E'
-  cv::Size cutout_size;            // W x H in the upright frame
+  double inclination_deg = 0;    // forearm angle from upright, clockwise positive
+  cv::Point2d reference_point;   // image coordinates
+  double reference_radius = 0;   // N
+  cv::Point s, s_end, e, e_end;  // S, S', E, E'
+  cv::Size cutout_size;          // W x H in the upright frame
 
   bool ok() const { return status == FeatureStatus::kOk; }
   // Cells as stored in the database: round(255 * fraction).

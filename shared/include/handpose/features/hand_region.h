@@ -11,7 +11,7 @@ struct HandRegion {
   cv::Mat mask;
   cv::Point offset;  // image coordinates of mask(0, 0)
   cv::Size image_size;
-  int area = 0;      // pixels in the component
+  int area = 0;  // pixels in the component
 
   bool empty() const { return area == 0; }
   // True when the image pixel (image coordinates) lies on the image border.

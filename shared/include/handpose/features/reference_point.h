@@ -15,8 +15,8 @@ namespace handpose {
 inline constexpr double kReferenceRidgeTolerance = 0.5;  // pixels
 
 struct ReferencePoint {
-  cv::Point point;     // in the coordinates of the mask given
-  double radius = 0;   // distance to the nearest background pixel: the paper's N
+  cv::Point point;    // in the coordinates of the mask given
+  double radius = 0;  // distance to the nearest background pixel: the paper's N
 };
 
 // `mask` must have a background border (HandRegion::mask has one).

@@ -37,12 +37,12 @@ inline constexpr int kNumDofs = 21;
 inline constexpr int kNumFingerDofs = 18;
 
 struct DofInfo {
-  const char* name;       // snake_case, used in files, flags and output
-  const char* joint;      // the mesh joint it rotates
-  const char* axis;       // rotation axis, in words
-  double min_deg;         // anatomical range; 0 is the mesh's rest pose
+  const char* name;   // snake_case, used in files, flags and output
+  const char* joint;  // the mesh joint it rotates
+  const char* axis;   // rotation axis, in words
+  double min_deg;     // anatomical range; 0 is the mesh's rest pose
   double max_deg;
-  const char* positive;   // what a positive angle does
+  const char* positive;  // what a positive angle does
 };
 
 const std::array<DofInfo, kNumDofs>& DofTable();
