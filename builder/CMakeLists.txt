@@ -1,0 +1,15 @@
+# handpose_builder: renders the posed hand off-screen and builds pose databases.
+add_library(handpose_builder
+  src/default_paths.cc
+  src/offscreen_renderer.cc
+)
+target_include_directories(handpose_builder PUBLIC include)
+target_link_libraries(handpose_builder PUBLIC handpose_shared PRIVATE PkgConfig::OSMESA)
+
+# handdb: the database tool (features, render, and what the builder issue adds).
+add_executable(handdb
+  tools/handdb.cc
+  tools/command_features.cc
+  tools/command_render.cc
+)
+target_link_libraries(handdb PRIVATE handpose_builder CLI11::CLI11 nlohmann_json::nlohmann_json)

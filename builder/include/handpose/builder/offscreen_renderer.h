@@ -1,0 +1,46 @@
+// Off-screen software rendering of the posed hand through OSMesa (llvmpipe):
+// silhouettes for the features, shaded colour images for looking and for test clips.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "handpose/hand/hand_model.h"
+#include "handpose/rig/camera_rig.h"
+
+namespace handpose {
+
+struct ShadingOptions {
+  cv::Vec3f skin_rgb{0.86f, 0.66f, 0.54f};
+  cv::Vec3f background_rgb{0.0f, 0.0f, 0.0f};
+  // Light direction in the camera frame (x right, y down, z forward), towards the light.
+  cv::Vec3f light_direction{-0.3f, -0.5f, -1.0f};
+  float ambient = 0.35f;
+};
+
+class OffscreenRenderer {
+ public:
+  // One OSMesa context of the given size. A renderer belongs to one thread at a time:
+  // each call makes its context current on the calling thread.
+  OffscreenRenderer(int width, int height);
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  // 255 where the mesh covers a pixel centre, 0 elsewhere (CV_8UC1).
+  void RenderMask(const PosedMesh& mesh, const PinholeCamera& camera, cv::Mat* mask);
+  // Shaded colour image (CV_8UC3, BGR as OpenCV expects).
+  void RenderShaded(const PosedMesh& mesh, const PinholeCamera& camera,
+                    const ShadingOptions& shading, cv::Mat* bgr);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  void Begin(const PinholeCamera& camera);
+  int width_, height_;
+  void* context_ = nullptr;  // OSMesaContext
+  std::vector<uint8_t> buffer_;
+};
+
+}  // namespace handpose

@@ -1,0 +1,35 @@
+// handdb: build, render and inspect hand pose databases.
+//   handdb features MASK.png [--json]
+//   handdb render --pose "index_pip_flexion=60,..." --camera 0 [--shaded] --out P.png
+#include <cstdio>
+#include <map>
+
+#include "commands.h"
+#include "handpose/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"handdb: build, render and inspect two-camera hand pose databases"};
+  app.require_subcommand(1);
+  std::map<CLI::App*, handpose::cli::Action> actions;
+  const auto add = [&](handpose::cli::Action (*add_command)(CLI::App&)) {
+    const size_t before = app.get_subcommands({}).size();
+    handpose::cli::Action action = add_command(app);
+    actions[app.get_subcommands({})[before]] = std::move(action);
+  };
+  add(handpose::cli::AddFeaturesCommand);
+  add(handpose::cli::AddRenderCommand);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (auto& [command, action] : actions) {
+      if (command->parsed()) return action();
+    }
+  } catch (const handpose::InputError& e) {
+    std::fprintf(stderr, "handdb: %s\n", e.what());
+    return 2;
+  }
+  return 2;
+}
