@@ -2,6 +2,7 @@
 # the camera rig, the silhouette features and the pose database format.
 add_library(handpose_shared
   src/core/error.cc
+  src/core/image_io.cc
   src/hand/hand_pose.cc
   src/hand/hand_model.cc
   src/rig/camera_rig.cc

@@ -7,6 +7,7 @@ add_executable(shared_tests
   shared/hand/hand_model_test.cc
   shared/features/feature_extractor_test.cc
   shared/database/pose_database_test.cc
+  shared/rig/camera_rig_test.cc
 )
 target_include_directories(shared_tests PRIVATE . shared/features)
 target_include_directories(shared_tests PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -19,3 +20,20 @@ add_executable(builder_tests
 target_include_directories(builder_tests PRIVATE .)
 target_link_libraries(builder_tests PRIVATE handpose_builder GTest::gtest_main)
 gtest_discover_tests(builder_tests DISCOVERY_TIMEOUT 60)
+
+# The command line as a user runs it: render a mask, then read its features back.
+set(HANDDB $<TARGET_FILE:handdb>)
+add_test(NAME handdb_render_then_features
+  COMMAND sh -c "${HANDDB} render --camera 1 --pose index_pip_flexion=40 --out handdb_side.png && ${HANDDB} features --json handdb_side.png"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(handdb_render_then_features PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"status\": \"ok\".*\"forearm_found\": true")
+# Bad input: one line on stderr naming the problem, exit code 2.
+add_test(NAME handdb_features_missing_file
+  COMMAND sh -c "${HANDDB} features /nonexistent/mask.png; echo rc=$?")
+set_tests_properties(handdb_features_missing_file PROPERTIES
+  PASS_REGULAR_EXPRESSION "^handdb: /nonexistent/mask.png: cannot open the image\nrc=2")
+add_test(NAME handdb_render_bad_pose
+  COMMAND sh -c "${HANDDB} render --pose index_pop=3 --out x.png; echo rc=$?")
+set_tests_properties(handdb_render_bad_pose PROPERTIES
+  PASS_REGULAR_EXPRESSION "^handdb: --pose: unknown DOF 'index_pop'\nrc=2")

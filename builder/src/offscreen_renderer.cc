@@ -36,11 +36,22 @@ void OffscreenRenderer::Begin(const PinholeCamera& c) {
   // for the OpenGL eye frame (x right, y up, z backwards).
   const double n = 0.05, f = 10.0;
   const double w = width_, h = height_;
-  const GLdouble projection[16] = {
-      2 * c.fx / w, 0, 0, 0,                                        // column 0
-      0, 2 * c.fy / h, 0, 0,                                        // column 1
-      1 - 2 * (c.cx + 0.5) / w, 2 * (c.cy + 0.5) / h - 1, -(f + n) / (f - n), -1,  // column 2
-      0, 0, -2 * f * n / (f - n), 0};                               // column 3
+  const GLdouble projection[16] = {2 * c.fx / w,
+                                   0,
+                                   0,
+                                   0,  // column 0
+                                   0,
+                                   2 * c.fy / h,
+                                   0,
+                                   0,  // column 1
+                                   1 - 2 * (c.cx + 0.5) / w,
+                                   2 * (c.cy + 0.5) / h - 1,
+                                   -(f + n) / (f - n),
+                                   -1,  // column 2
+                                   0,
+                                   0,
+                                   -2 * f * n / (f - n),
+                                   0};  // column 3
   glMatrixMode(GL_PROJECTION);
   glLoadMatrixd(projection);
   // Model-view: hand frame -> OpenCV camera frame -> OpenGL eye frame (flip y, z).

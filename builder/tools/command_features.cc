@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "handpose/core/error.h"
+#include "handpose/core/image_io.h"
 #include "handpose/features/feature_extractor.h"
 
 namespace handpose::cli {
@@ -102,12 +103,12 @@ void WritePicture(const cv::Mat& mask, const HandFeatures& f, const cv::Mat& upr
                                   static_cast<double>(right.rows) / up.rows);
     cv::Mat fitted;
     cv::resize(up, fitted, {}, std::min(scale, 3.0), std::min(scale, 3.0), cv::INTER_NEAREST);
-    fitted.copyTo(right(cv::Rect(0, 0, std::min(fitted.cols, right.cols),
-                                 std::min(fitted.rows, right.rows))));
+    fitted.copyTo(right(
+        cv::Rect(0, 0, std::min(fitted.cols, right.cols), std::min(fitted.rows, right.rows))));
   }
   cv::Mat both;
   cv::hconcat(left, right, both);
-  if (!cv::imwrite(out, both)) throw InputError(out, "cannot write the picture");
+  WriteImage(out, both);
 }
 
 }  // namespace
@@ -121,8 +122,7 @@ Action AddFeaturesCommand(CLI::App& app) {
   cmd->add_option("--picture", args->picture,
                   "write a PNG showing S, S', E, E', the reference point and the cutout grid");
   return [args]() {
-    cv::Mat image = cv::imread(args->mask_path, cv::IMREAD_GRAYSCALE);
-    if (image.empty()) throw InputError(args->mask_path, "cannot read the mask image");
+    const cv::Mat image = ReadImage(args->mask_path, cv::IMREAD_GRAYSCALE);
     // Antialiased or JPEG masks: half-way is the edge.
     cv::Mat mask;
     cv::threshold(image, mask, 127, 255, cv::THRESH_BINARY);

@@ -6,7 +6,7 @@
 #include "commands.h"
 #include "handpose/builder/default_paths.h"
 #include "handpose/builder/offscreen_renderer.h"
-#include "handpose/core/error.h"
+#include "handpose/core/image_io.h"
 
 namespace handpose::cli {
 namespace {
@@ -47,7 +47,7 @@ Action AddRenderCommand(CLI::App& app) {
     } else {
       renderer.RenderMask(mesh, camera, &image);
     }
-    if (!cv::imwrite(args->out, image)) throw InputError(args->out, "cannot write the image");
+    WriteImage(args->out, image);
     return 0;
   };
 }
