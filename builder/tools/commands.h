@@ -11,5 +11,7 @@ using Action = std::function<int()>;
 
 Action AddFeaturesCommand(CLI::App& app);
 Action AddRenderCommand(CLI::App& app);
+Action AddGridCommand(CLI::App& app);
+Action AddBuildCommand(CLI::App& app);
 
 }  // namespace handpose::cli

@@ -1,4 +1,6 @@
 // handdb: build, render and inspect hand pose databases.
+//   handdb grid GRID.yaml
+//   handdb build --grid GRID.yaml --out DB.h5 [--threads N] [--shard I/N] [--resume]
 //   handdb features MASK.png [--json]
 //   handdb render --pose "index_pip_flexion=60,..." --camera 0 [--shaded] --out P.png
 #include <cstdio>
@@ -16,6 +18,8 @@ int main(int argc, char** argv) {
     handpose::cli::Action action = add_command(app);
     actions[app.get_subcommands({})[before]] = std::move(action);
   };
+  add(handpose::cli::AddGridCommand);
+  add(handpose::cli::AddBuildCommand);
   add(handpose::cli::AddFeaturesCommand);
   add(handpose::cli::AddRenderCommand);
   try {

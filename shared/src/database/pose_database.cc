@@ -155,6 +155,18 @@ PoseDatabase PoseDatabase::Open(const std::string& path, Access access) {
   h.feature_params = RequireString(root, "feature_params", path);
   h.builder_version = RequireString(root, "builder_version", path);
   h.created_utc = RequireString(root, "created_utc", path);
+  if (H5Aexists(root, "shard_index") > 0) {
+    ShardInfo shard;
+    shard.index = static_cast<int>(RequireInt(root, "shard_index", path));
+    shard.count = static_cast<int>(RequireInt(root, "shard_count", path));
+    shard.first_entry = static_cast<uint64_t>(RequireInt(root, "shard_first_entry", path));
+    shard.grid_entries = static_cast<uint64_t>(RequireInt(root, "grid_entries", path));
+    if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count ||
+        shard.first_entry + db.size_ > shard.grid_entries) {
+      throw InputError(path, "inconsistent shard attributes");
+    }
+    h.shard = shard;
+  }
 
   const auto& specs = DatasetSpecs();
   std::array<DatasetLocation, internal::kNumDatasets> loc;

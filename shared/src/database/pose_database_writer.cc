@@ -52,7 +52,11 @@ PoseDatabaseWriter::PoseDatabaseWriter(const std::string& path, const DatabaseHe
   H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_V110);
   H5Pset_alignment(fapl.get(), 512, 4096);
   h_ = new Handles;
-  h_->file.reset(H5Fcreate(partial_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()));
+  // No modification times on the root group (nor, below, on any other object), so
+  // that the same input gives the same bytes.
+  H5Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
+  H5Pset_obj_track_times(fcpl.get(), false);
+  h_->file.reset(H5Fcreate(partial_path_.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
   if (!h_->file.valid()) {
     delete h_;
     h_ = nullptr;
@@ -78,6 +82,14 @@ PoseDatabaseWriter::PoseDatabaseWriter(const std::string& path, const DatabaseHe
   internal::WriteStringAttribute(root, "feature_params", header.feature_params);
   internal::WriteStringAttribute(root, "builder_version", header.builder_version);
   internal::WriteStringAttribute(root, "created_utc", header.created_utc);
+  if (header.shard) {
+    internal::WriteIntAttribute(root, "shard_index", header.shard->index);
+    internal::WriteIntAttribute(root, "shard_count", header.shard->count);
+    internal::WriteIntAttribute(root, "shard_first_entry",
+                                static_cast<long long>(header.shard->first_entry));
+    internal::WriteIntAttribute(root, "grid_entries",
+                                static_cast<long long>(header.shard->grid_entries));
+  }
 
   // Groups and datasets without modification times, so that the same input
   // gives the same bytes.

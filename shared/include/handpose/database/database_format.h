@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "handpose/features/hand_features.h"
@@ -14,6 +15,15 @@ namespace handpose {
 
 inline constexpr const char* kDatabaseFormatName = "handpose-pose-database";
 inline constexpr int kDatabaseFormatVersion = 1;
+
+// A shard holds entries [first_entry, first_entry + num_entries) of a grid of
+// grid_entries poses; `handdb merge` joins shards into the whole database.
+struct ShardInfo {
+  int index = 0;
+  int count = 1;
+  uint64_t first_entry = 0;
+  uint64_t grid_entries = 0;
+};
 
 // Root attributes: what the database was built from.
 struct DatabaseHeader {
@@ -26,7 +36,8 @@ struct DatabaseHeader {
   int image_height = 240;
   std::string feature_params;  // FeatureOptions::ToJson()
   std::string builder_version;
-  std::string created_utc;  // ISO 8601; SOURCE_DATE_EPOCH fixes it for reproducible files
+  std::string created_utc;         // ISO 8601; SOURCE_DATE_EPOCH fixes it for reproducible files
+  std::optional<ShardInfo> shard;  // only in a shard of a split build
 };
 
 // One camera's view of one entry, as stored.

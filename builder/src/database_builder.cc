@@ -1,0 +1,188 @@
+#include "handpose/builder/database_builder.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_pipeline.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include <fmt/format.h>
+#include <chrono>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "build_journal.h"
+#include "handpose/builder/offscreen_renderer.h"
+#include "handpose/builder/pose_grid.h"
+#include "handpose/builder/progress_bar.h"
+#include "handpose/core/error.h"
+#include "handpose/database/pose_database_writer.h"
+#include "handpose/features/feature_extractor.h"
+
+namespace handpose {
+namespace {
+
+uint64_t Fnv1a(const std::string& text, uint64_t h = 1469598103934665603ull) {
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string ShapeJson(const HandShape& s) {
+  nlohmann::ordered_json j;
+  j["scale"] = s.scale;
+  j["finger_length"] = s.finger_length;
+  j["finger_thickness"] = s.finger_thickness;
+  j["palm_breadth"] = s.palm_breadth;
+  return j.dump();
+}
+
+// What one worker thread owns: its OSMesa context and scratch buffers.
+struct Worker {
+  Worker(int width, int height) : renderer(width, height) {}
+  OffscreenRenderer renderer;
+  PosedMesh mesh;
+  cv::Mat mask;
+};
+
+struct Block {
+  uint64_t first = 0;  // global grid index of entries[0]
+  std::vector<DatabaseEntry> entries;
+  uint64_t failed_views = 0;
+};
+
+}  // namespace
+
+void BuildOptions::Check() const {
+  if (grid_path.empty()) throw InputError("--grid", "a grid file is required");
+  if (out_path.empty()) throw InputError("--out", "an output path is required");
+  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count) {
+    throw InputError("--shard", fmt::format("{}/{} is not a shard (I/N with 0 <= I < N)",
+                                            shard_index, shard_count));
+  }
+  if (threads < 0) throw InputError("--threads", "must be 0 (all cores) or more");
+  if (block_size < 1) throw InputError("--block", "must be positive");
+  shape.Check();
+}
+
+void ShardRange(uint64_t total, int index, int count, uint64_t* first, uint64_t* last) {
+  *first = total * static_cast<uint64_t>(index) / static_cast<uint64_t>(count);
+  *last = total * static_cast<uint64_t>(index + 1) / static_cast<uint64_t>(count);
+}
+
+BuildResult BuildDatabase(const BuildOptions& options, const std::atomic<bool>* stop) {
+  options.Check();
+  const PoseGrid grid = PoseGrid::Load(options.grid_path);
+  const HandModel model = HandModel::Load(options.mesh_path, options.shape);
+  const CameraRig rig = CameraRig::Load(options.rig_path);
+  const FeatureExtractor extractor;
+  uint64_t first = 0, last = 0;
+  ShardRange(grid.size(), options.shard_index, options.shard_count, &first, &last);
+  const uint64_t n = last - first;
+  if (n == 0) throw InputError(options.grid_path, "this shard of the grid has no entries");
+
+  DatabaseHeader header;
+  header.grid_spec = grid.text();
+  header.mesh_digest = model.mesh_digest();
+  header.hand_shape = ShapeJson(options.shape);
+  header.handedness = HandednessName(options.hand);
+  header.rig = rig.ToYaml();
+  header.image_width = rig.cameras[0].width;
+  header.image_height = rig.cameras[0].height;
+  header.feature_params = extractor.options().ToJson();
+  header.builder_version = HANDPOSE_VERSION;
+  if (options.shard_count > 1) {
+    header.shard = ShardInfo{options.shard_index, options.shard_count, first, grid.size()};
+  }
+  // The journal belongs to exactly this build.
+  uint64_t digest = Fnv1a(header.grid_spec);
+  for (const std::string& part :
+       {header.mesh_digest, header.hand_shape, header.handedness, header.rig, header.feature_params,
+        header.builder_version, fmt::format("{}:{}:{}", first, last, options.block_size)}) {
+    digest = Fnv1a(part, digest);
+  }
+  internal::BuildJournal journal(options.out_path + ".journal", digest, n, options.block_size,
+                                 options.resume);
+
+  BuildResult result;
+  result.entries = n;
+  result.resumed_from = journal.completed();
+
+  // One OSMesa context per TBB worker; each context rasterises on its own thread.
+  cv::setNumThreads(1);
+  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
+  tbb::enumerable_thread_specific<std::unique_ptr<Worker>> workers;
+  const int width = rig.cameras[0].width, height = rig.cameras[0].height;
+
+  std::unique_ptr<ProgressBar> progress;
+  if (options.progress) progress = std::make_unique<ProgressBar>(n, "entries", journal.completed());
+  const auto t0 = std::chrono::steady_clock::now();
+  uint64_t next = journal.completed();
+  tbb::parallel_pipeline(
+      static_cast<size_t>(2 * threads),
+      tbb::make_filter<void, std::shared_ptr<Block>>(
+          tbb::filter_mode::serial_in_order,
+          [&](tbb::flow_control& fc) -> std::shared_ptr<Block> {
+            if (next >= n || (stop != nullptr && stop->load())) {
+              fc.stop();
+              return nullptr;
+            }
+            auto block = std::make_shared<Block>();
+            block->first = first + next;
+            block->entries.resize(std::min<uint64_t>(options.block_size, n - next));
+            next += block->entries.size();
+            return block;
+          }) &
+          tbb::make_filter<std::shared_ptr<Block>, std::shared_ptr<Block>>(
+              tbb::filter_mode::parallel,
+              [&](std::shared_ptr<Block> block) {
+                std::unique_ptr<Worker>& w = workers.local();
+                if (!w) w = std::make_unique<Worker>(width, height);
+                for (size_t i = 0; i < block->entries.size(); ++i) {
+                  const HandPose pose = grid.PoseAt(block->first + i);
+                  DatabaseEntry& e = block->entries[i];
+                  for (int d = 0; d < kNumDofs; ++d) e.angles[d] = static_cast<float>(pose.deg[d]);
+                  model.Pose(pose, options.hand, &w->mesh);
+                  for (int cam = 0; cam < CameraRig::kNumCameras; ++cam) {
+                    w->renderer.RenderMask(w->mesh, rig.cameras[cam], &w->mask);
+                    const HandFeatures f = extractor.Extract(w->mask);
+                    e.views[cam] = StoredView::From(f);
+                    block->failed_views += !f.ok();
+                  }
+                }
+                return block;
+              }) &
+          tbb::make_filter<std::shared_ptr<Block>, void>(
+              tbb::filter_mode::serial_in_order, [&](std::shared_ptr<Block> block) {
+                journal.Append(block->entries.data(), block->entries.size());
+                result.failed_views += block->failed_views;
+                if (progress) progress->Update(journal.completed());
+              }));
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (progress) progress->Finish();
+  if (journal.completed() < n) {
+    result.interrupted = true;
+    return result;
+  }
+
+  // Everything is in the journal: write the database and put it in place.
+  header.created_utc = CreationTimeUtc();
+  PoseDatabaseWriter writer(options.out_path, header, n);
+  std::vector<DatabaseEntry> buffer;
+  for (uint64_t done = 0; done < n;) {
+    buffer.resize(std::min<uint64_t>(options.block_size * 16ull, n - done));
+    journal.Read(done, buffer.size(), buffer.data());
+    writer.Append(buffer);
+    done += buffer.size();
+  }
+  writer.Finish();
+  journal.Remove();
+  return result;
+}
+
+}  // namespace handpose

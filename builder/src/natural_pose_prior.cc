@@ -1,0 +1,89 @@
+#include "handpose/builder/natural_pose_prior.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace handpose {
+namespace {
+
+// SplitMix64 (Steele et al.): a counter-based stream, the same on every platform.
+class Random {
+ public:
+  Random(uint64_t seed, uint64_t index)
+      : state_(seed * 0x9E3779B97F4A7C15ull ^ (index + 1) * 0xD1B54A32D192ED03ull) {}
+  uint64_t Next() {
+    uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double Uniform() { return (Next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
+  double Normal() {  // Box-Muller, one value per call
+    const double u1 = std::max(Uniform(), 1e-300), u2 = Uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
+
+ private:
+  uint64_t state_;
+};
+
+double Clamp01(double x) { return std::clamp(x, 0.0, 1.0); }
+
+}  // namespace
+
+HandPose SampleNaturalPose(uint64_t seed, uint64_t index) {
+  Random r(seed, index);
+  HandPose p;
+  const double closure = r.Uniform();
+  // Correlated finger deviations along the hand.
+  double z[4];
+  z[0] = r.Normal();
+  z[1] = 0.6 * z[0] + 0.8 * r.Normal();
+  z[2] = 0.7 * z[1] + 0.714 * r.Normal();
+  z[3] = 0.8 * z[2] + 0.6 * r.Normal();
+  double flex[4];
+  for (int f = 0; f < 4; ++f) flex[f] = Clamp01(closure + 0.18 * z[f]);
+  if (r.Uniform() < 0.3) {  // one finger leaves the others
+    const int f = static_cast<int>(r.Uniform() * 4) % 4;
+    flex[f] = r.Uniform();
+  }
+  const Dof mcp[4] = {Dof::kIndexMcpFlexion, Dof::kMiddleMcpFlexion, Dof::kRingMcpFlexion,
+                      Dof::kLittleMcpFlexion};
+  const Dof pip[4] = {Dof::kIndexPipFlexion, Dof::kMiddlePipFlexion, Dof::kRingPipFlexion,
+                      Dof::kLittlePipFlexion};
+  const Dof spread[4] = {Dof::kIndexSpread, Dof::kMiddleSpread, Dof::kRingSpread,
+                         Dof::kLittleSpread};
+  const double spread_max[4] = {18, 8, 15, 25};
+  const double openness = 1.0 - (flex[0] + flex[1] + flex[2] + flex[3]) / 4.0;
+  const double spread_amount = r.Uniform();
+  for (int f = 0; f < 4; ++f) {
+    p[mcp[f]] = 90.0 * Clamp01(flex[f] + 0.08 * r.Normal()) - 5.0;
+    p[pip[f]] = 105.0 * Clamp01(flex[f] + 0.08 * r.Normal());
+    p[spread[f]] =
+        spread_max[f] * Clamp01(openness * spread_amount + 0.1 * r.Normal()) + 3.0 * r.Normal();
+  }
+  p[Dof::kPalmArch] = 30.0 * Clamp01(0.5 * (flex[2] + flex[3]) + 0.15 * r.Normal());
+  // Thumb along its path from extended (t = 0) to opposed and flexed (t = 1).
+  const double t = r.Uniform() < 0.4 ? Clamp01(flex[0] + 0.15 * r.Normal()) : r.Uniform();
+  p[Dof::kThumbCmFlexion] = -10.0 + 45.0 * t + 6.0 * r.Normal();
+  p[Dof::kThumbCmAbduction] = 5.0 + 30.0 * t + 6.0 * r.Normal();
+  p[Dof::kThumbOpposition] = 35.0 * t + 6.0 * r.Normal();
+  p[Dof::kThumbMcpFlexion] = 45.0 * Clamp01(t + 0.15 * r.Normal());
+  p[Dof::kThumbIpFlexion] = 65.0 * Clamp01(t + 0.2 * r.Normal()) - 5.0;
+  p[Dof::kWristFlexion] = 25.0 * r.Normal();
+  p[Dof::kWristDeviation] = 5.0 + 10.0 * r.Normal();
+  const DofInfo& rot = DofTable()[static_cast<int>(Dof::kForearmRotation)];
+  p[Dof::kForearmRotation] = r.Uniform(rot.min_deg, rot.max_deg);
+  return p.Clamped();
+}
+
+HandPose SampleUniformPose(uint64_t seed, uint64_t index) {
+  Random r(seed, index);
+  HandPose p;
+  for (int d = 0; d < kNumDofs; ++d)
+    p.deg[d] = r.Uniform(DofTable()[d].min_deg, DofTable()[d].max_deg);
+  return p;
+}
+
+}  // namespace handpose

@@ -1,0 +1,32 @@
+// handdb grid FILE: the number of poses per pattern and in all, without rendering.
+#include <cstdio>
+
+#include "commands.h"
+#include "handpose/builder/pose_grid.h"
+
+namespace handpose::cli {
+
+Action AddGridCommand(CLI::App& app) {
+  auto path = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("grid", "count the poses of a grid file per pattern");
+  cmd->add_option("grid", *path, "grid specification (YAML)")->required();
+  return [path]() {
+    const PoseGrid grid = PoseGrid::Load(*path);
+    std::printf("%-16s %-28s %10s\n", "pattern", "kind", "poses");
+    for (const GridPattern& p : grid.patterns()) {
+      std::string kind = p.sample.empty() ? "grid" : "sample:" + p.sample;
+      if (p.sample.empty()) {
+        kind += " ";
+        for (size_t a = 0; a < p.axes.size(); ++a) {
+          kind += (a ? "x" : "") + std::to_string(p.axes[a].stages());
+        }
+      }
+      std::printf("%-16s %-28s %10llu\n", p.name.c_str(), kind.c_str(),
+                  static_cast<unsigned long long>(p.size()));
+    }
+    std::printf("%-16s %-28s %10llu\n", "total", "", static_cast<unsigned long long>(grid.size()));
+    return 0;
+  };
+}
+
+}  // namespace handpose::cli

@@ -1,0 +1,20 @@
+# 771,456 poses (as many as paper.yaml, so the two can be compared at the same
+# size) drawn from the natural-pose prior: fingers that move together as real
+# hands do. The prior (builder/include/handpose/builder/natural_pose_prior.h):
+#  - one hand closure, uniform; per-finger deviations correlated along the hand
+#    (index-middle 0.6, middle-ring 0.7, ring-little 0.8), and in 30% of poses one
+#    finger on its own (pointing, a raised little finger);
+#  - MCP and PIP follow each finger's closure, the DIP follows the PIP;
+#  - spread shrinks as the hand closes; the palm arches with ring and little;
+#  - the thumb on its usual path from extended to opposed, following the index
+#    in 40% of poses (pinching);
+#  - wrist flexion and deviation normal about neutral (sd 25 and 10 degrees),
+#    forearm rotation uniform over its range.
+# Entry i depends only on (seed, i).
+format: handpose-grid
+version: 1
+patterns:
+  - name: natural
+    sample: natural
+    count: 771456
+    seed: 20261213
