@@ -3,6 +3,7 @@ add_library(handpose_builder
   src/build_journal.cc
   src/database_builder.cc
   src/default_paths.cc
+  src/entry_renderer.cc
   src/natural_pose_prior.cc
   src/offscreen_renderer.cc
   src/pose_grid.cc
@@ -16,7 +17,11 @@ target_link_libraries(handpose_builder PUBLIC handpose_shared
 add_executable(handdb
   tools/handdb.cc
   tools/command_build.cc
+  tools/command_diff.cc
   tools/command_grid.cc
+  tools/command_inspect.cc
+  tools/command_merge.cc
+  tools/command_verify.cc
   tools/command_features.cc
   tools/command_render.cc
 )

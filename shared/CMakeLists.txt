@@ -10,6 +10,7 @@ add_library(handpose_shared
   src/features/forearm.cc
   src/features/reference_point.cc
   src/features/feature_extractor.cc
+  src/database/database_format.cc
   src/database/hdf5_schema.cc
   src/database/pose_database.cc
   src/database/pose_database_writer.cc

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "build_journal.h"
-#include "handpose/builder/offscreen_renderer.h"
+#include "handpose/builder/entry_renderer.h"
 #include "handpose/builder/pose_grid.h"
 #include "handpose/builder/progress_bar.h"
 #include "handpose/core/error.h"
@@ -40,14 +40,6 @@ std::string ShapeJson(const HandShape& s) {
   j["palm_breadth"] = s.palm_breadth;
   return j.dump();
 }
-
-// What one worker thread owns: its OSMesa context and scratch buffers.
-struct Worker {
-  Worker(int width, int height) : renderer(width, height) {}
-  OffscreenRenderer renderer;
-  PosedMesh mesh;
-  cv::Mat mask;
-};
 
 struct Block {
   uint64_t first = 0;  // global grid index of entries[0]
@@ -116,8 +108,8 @@ BuildResult BuildDatabase(const BuildOptions& options, const std::atomic<bool>* 
   cv::setNumThreads(1);
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, threads);
-  tbb::enumerable_thread_specific<std::unique_ptr<Worker>> workers;
-  const int width = rig.cameras[0].width, height = rig.cameras[0].height;
+  // What one worker thread owns: its OSMesa context and scratch buffers.
+  tbb::enumerable_thread_specific<std::unique_ptr<EntryRenderer>> workers;
 
   std::unique_ptr<ProgressBar> progress;
   if (options.progress) progress = std::make_unique<ProgressBar>(n, "entries", journal.completed());
@@ -141,19 +133,12 @@ BuildResult BuildDatabase(const BuildOptions& options, const std::atomic<bool>* 
           tbb::make_filter<std::shared_ptr<Block>, std::shared_ptr<Block>>(
               tbb::filter_mode::parallel,
               [&](std::shared_ptr<Block> block) {
-                std::unique_ptr<Worker>& w = workers.local();
-                if (!w) w = std::make_unique<Worker>(width, height);
+                std::unique_ptr<EntryRenderer>& w = workers.local();
+                if (!w) w = std::make_unique<EntryRenderer>(model, rig, extractor, options.hand);
                 for (size_t i = 0; i < block->entries.size(); ++i) {
-                  const HandPose pose = grid.PoseAt(block->first + i);
                   DatabaseEntry& e = block->entries[i];
-                  for (int d = 0; d < kNumDofs; ++d) e.angles[d] = static_cast<float>(pose.deg[d]);
-                  model.Pose(pose, options.hand, &w->mesh);
-                  for (int cam = 0; cam < CameraRig::kNumCameras; ++cam) {
-                    w->renderer.RenderMask(w->mesh, rig.cameras[cam], &w->mask);
-                    const HandFeatures f = extractor.Extract(w->mask);
-                    e.views[cam] = StoredView::From(f);
-                    block->failed_views += !f.ok();
-                  }
+                  e = w->Render(grid.PoseAt(block->first + i));
+                  for (const StoredView& v : e.views) block->failed_views += v.status != 0;
                 }
                 return block;
               }) &

@@ -13,5 +13,9 @@ Action AddFeaturesCommand(CLI::App& app);
 Action AddRenderCommand(CLI::App& app);
 Action AddGridCommand(CLI::App& app);
 Action AddBuildCommand(CLI::App& app);
+Action AddMergeCommand(CLI::App& app);
+Action AddInspectCommand(CLI::App& app);
+Action AddDiffCommand(CLI::App& app);
+Action AddVerifyCommand(CLI::App& app);
 
 }  // namespace handpose::cli

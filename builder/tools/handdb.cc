@@ -1,6 +1,10 @@
 // handdb: build, render and inspect hand pose databases.
 //   handdb grid GRID.yaml
 //   handdb build --grid GRID.yaml --out DB.h5 [--threads N] [--shard I/N] [--resume]
+//   handdb merge --out DB.h5 SHARD.h5...
+//   handdb inspect DB.h5 [--entry K]
+//   handdb diff A.h5 B.h5
+//   handdb verify DB.h5 [--sample K]
 //   handdb features MASK.png [--json]
 //   handdb render --pose "index_pip_flexion=60,..." --camera 0 [--shaded] --out P.png
 #include <cstdio>
@@ -20,6 +24,10 @@ int main(int argc, char** argv) {
   };
   add(handpose::cli::AddGridCommand);
   add(handpose::cli::AddBuildCommand);
+  add(handpose::cli::AddMergeCommand);
+  add(handpose::cli::AddInspectCommand);
+  add(handpose::cli::AddDiffCommand);
+  add(handpose::cli::AddVerifyCommand);
   add(handpose::cli::AddFeaturesCommand);
   add(handpose::cli::AddRenderCommand);
   try {

@@ -15,27 +15,6 @@ namespace handpose {
 using internal::DatasetSpecs;
 using internal::H5Handle;
 
-StoredView StoredView::From(const HandFeatures& f) {
-  StoredView v;
-  v.status = static_cast<uint8_t>(f.status);
-  if (f.ok()) {
-    v.proportions = f.proportions;
-    v.cells = f.QuantizedCells();
-    v.hand_area = static_cast<uint32_t>(f.hand_area);
-  }
-  return v;
-}
-
-std::string CreationTimeUtc() {
-  std::time_t t = std::time(nullptr);
-  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH")) t = std::strtoll(epoch, nullptr, 10);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
-
 struct PoseDatabaseWriter::Handles {
   H5Handle file;
   std::array<H5Handle, internal::kNumDatasets> datasets;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "handpose/features/hand_features.h"
 #include "handpose/hand/hand_pose.h"
@@ -57,5 +58,11 @@ struct DatabaseEntry {
 
 // The current time as ISO 8601 UTC, or SOURCE_DATE_EPOCH's when that is set.
 std::string CreationTimeUtc();
+
+// The root attributes that differ, as "name: a | b" lines; created_utc is left out
+// (two builds of the same input differ only there), and so is the shard when
+// `ignore_shard`.
+std::vector<std::string> HeaderDifferences(const DatabaseHeader& a, const DatabaseHeader& b,
+                                           bool ignore_shard = false);
 
 }  // namespace handpose

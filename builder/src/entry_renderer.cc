@@ -1,0 +1,59 @@
+#include "handpose/builder/entry_renderer.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fmt/format.h>
+
+#include "handpose/core/error.h"
+
+namespace handpose {
+
+EntryRenderer::EntryRenderer(const HandModel& model, const CameraRig& rig,
+                             const FeatureExtractor& extractor, Handedness hand)
+    : model_(model),
+      rig_(rig),
+      extractor_(extractor),
+      hand_(hand),
+      renderer_(rig.cameras[0].width, rig.cameras[0].height) {}
+
+DatabaseEntry EntryRenderer::Render(const HandPose& pose,
+                                    std::array<cv::Mat, CameraRig::kNumCameras>* masks) {
+  DatabaseEntry e;
+  for (int d = 0; d < kNumDofs; ++d) e.angles[d] = static_cast<float>(pose.deg[d]);
+  model_.Pose(pose, hand_, &mesh_);
+  for (int cam = 0; cam < CameraRig::kNumCameras; ++cam) {
+    renderer_.RenderMask(mesh_, rig_.cameras[cam], &mask_);
+    e.views[cam] = StoredView::From(extractor_.Extract(mask_));
+    if (masks != nullptr) (*masks)[cam] = mask_.clone();
+  }
+  return e;
+}
+
+BuildContext ContextFromHeader(const DatabaseHeader& header, const std::string& mesh_path,
+                               const std::string& db_path) {
+  BuildContext c;
+  HandShape shape;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(header.hand_shape);
+    shape.scale = j.at("scale");
+    shape.finger_length = j.at("finger_length");
+    shape.finger_thickness = j.at("finger_thickness");
+    shape.palm_breadth = j.at("palm_breadth");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(db_path, fmt::format("unreadable hand_shape attribute: {}", e.what()));
+  }
+  c.model = std::make_unique<HandModel>(HandModel::Load(mesh_path, shape));
+  if (c.model->mesh_digest() != header.mesh_digest) {
+    throw InputError(db_path, fmt::format("built from mesh {}, but {} is {}; pass --mesh",
+                                          header.mesh_digest, mesh_path,
+                                          c.model->mesh_digest()));
+  }
+  c.rig = CameraRig::Parse(header.rig, db_path + " (rig attribute)");
+  c.hand = header.handedness == "left" ? Handedness::kLeft : Handedness::kRight;
+  if (c.extractor.options().ToJson() != header.feature_params) {
+    throw InputError(db_path, "built with other feature parameters than this program's");
+  }
+  return c;
+}
+
+}  // namespace handpose
