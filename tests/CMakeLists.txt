@@ -15,7 +15,9 @@ target_link_libraries(shared_tests PRIVATE handpose_shared ${HDF5_C_LIBRARIES} G
 gtest_discover_tests(shared_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(builder_tests
+  builder/database_builder_test.cc
   builder/offscreen_renderer_test.cc
+  builder/pose_grid_test.cc
 )
 target_include_directories(builder_tests PRIVATE .)
 target_link_libraries(builder_tests PRIVATE handpose_builder GTest::gtest_main)
@@ -37,3 +39,12 @@ add_test(NAME handdb_render_bad_pose
   COMMAND sh -c "${HANDDB} render --pose index_pop=3 --out x.png; echo rc=$?")
 set_tests_properties(handdb_render_bad_pose PROPERTIES
   PASS_REGULAR_EXPRESSION "^handdb: --pose: unknown DOF 'index_pop'\nrc=2")
+
+# Kill and resume, shards in parallel processes and merge, diff exit codes.
+add_test(NAME handdb_build_kill_resume_shards
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/builder/build_cli_test.sh $<TARGET_FILE:handdb>
+          ${HANDPOSE_MODELS_DIR}/grids/small.yaml)
+set_tests_properties(handdb_build_kill_resume_shards PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+add_test(NAME handdb_grid_counts COMMAND handdb grid ${HANDPOSE_MODELS_DIR}/grids/paper.yaml)
+set_tests_properties(handdb_grid_counts PROPERTIES
+  PASS_REGULAR_EXPRESSION "basic.*376320.*additional.*395136.*total +771456")

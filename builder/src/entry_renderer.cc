@@ -45,8 +45,7 @@ BuildContext ContextFromHeader(const DatabaseHeader& header, const std::string& 
   c.model = std::make_unique<HandModel>(HandModel::Load(mesh_path, shape));
   if (c.model->mesh_digest() != header.mesh_digest) {
     throw InputError(db_path, fmt::format("built from mesh {}, but {} is {}; pass --mesh",
-                                          header.mesh_digest, mesh_path,
-                                          c.model->mesh_digest()));
+                                          header.mesh_digest, mesh_path, c.model->mesh_digest()));
   }
   c.rig = CameraRig::Parse(header.rig, db_path + " (rig attribute)");
   c.hand = header.handedness == "left" ? Handedness::kLeft : Handedness::kRight;

@@ -82,6 +82,7 @@ void OffscreenRenderer::RenderMask(const PosedMesh& mesh, const PinholeCamera& c
   const cv::Mat rgba(height_, width_, CV_8UC4, buffer_.data());
   mask->create(height_, width_, CV_8UC1);
   cv::extractChannel(rgba, *mask, 0);
+  End();
 }
 
 void OffscreenRenderer::RenderShaded(const PosedMesh& mesh, const PinholeCamera& camera,
@@ -119,6 +120,14 @@ void OffscreenRenderer::RenderShaded(const PosedMesh& mesh, const PinholeCamera&
   glFinish();
   const cv::Mat rgba(height_, width_, CV_8UC4, buffer_.data());
   cv::cvtColor(rgba, *bgr, cv::COLOR_RGBA2BGR);
+  End();
+}
+
+void OffscreenRenderer::End() {
+  // Unbind, so that the context is current nowhere between calls: a renderer may
+  // then be destroyed on any thread (Mesa keeps the current context per thread,
+  // and would otherwise touch a destroyed one at the thread's next MakeCurrent).
+  OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
 }
 
 }  // namespace handpose

@@ -19,14 +19,16 @@ struct DiffArgs {
 // (cells in their stored units, 1/255), or -1 when a status differs.
 double EntryDifference(const DatabaseEntry& x, const DatabaseEntry& y) {
   double worst = 0;
-  for (int d = 0; d < kNumDofs; ++d) worst = std::max(worst, std::abs(double(x.angles[d]) - y.angles[d]));
+  for (int d = 0; d < kNumDofs; ++d)
+    worst = std::max(worst, std::abs(double(x.angles[d]) - y.angles[d]));
   for (int cam = 0; cam < 2; ++cam) {
     const StoredView &u = x.views[cam], &v = y.views[cam];
     if (u.status != v.status) return -1;
     for (int k = 0; k < kNumProportions; ++k) {
       worst = std::max(worst, std::abs(double(u.proportions[k]) - v.proportions[k]));
     }
-    for (int k = 0; k < kNumCells; ++k) worst = std::max(worst, std::abs(double(u.cells[k]) - v.cells[k]));
+    for (int k = 0; k < kNumCells; ++k)
+      worst = std::max(worst, std::abs(double(u.cells[k]) - v.cells[k]));
     worst = std::max(worst, std::abs(double(u.hand_area) - v.hand_area));
   }
   return worst;

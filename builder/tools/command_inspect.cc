@@ -1,9 +1,9 @@
 // handdb inspect DB.h5 [--entry K [--picture P.png]]: what a database holds.
 #include <opencv2/imgproc.hpp>
 
+#include <fmt/format.h>
 #include <cmath>
 #include <cstdio>
-#include <fmt/format.h>
 
 #include "commands.h"
 #include "handpose/builder/default_paths.h"
@@ -97,8 +97,8 @@ void PrintSummary(const PoseDatabase& db) {
                 static_cast<unsigned long long>(status[0]),
                 static_cast<unsigned long long>(status[1]),
                 static_cast<unsigned long long>(status[2]));
-    std::printf("  R_tall        %s\n  R_topheavy    %s\n  R_rightbiased %s\n", props[0].Text().c_str(),
-                props[1].Text().c_str(), props[2].Text().c_str());
+    std::printf("  R_tall        %s\n  R_topheavy    %s\n  R_rightbiased %s\n",
+                props[0].Text().c_str(), props[1].Text().c_str(), props[2].Text().c_str());
     std::printf("  hand area     %s px\n  cell fill     %s\n", area.Text("{:.0f}").c_str(),
                 cells.Text().c_str());
   }
@@ -141,11 +141,13 @@ void WriteEntryPicture(const PoseDatabase& db, uint64_t k, const std::string& me
 void PrintEntry(const PoseDatabase& db, uint64_t k) {
   const DatabaseEntry e = db.Entry(k);
   std::printf("entry %llu\n", static_cast<unsigned long long>(k));
-  for (int d = 0; d < kNumDofs; ++d) std::printf("  %-20s %8.2f deg\n", DofTable()[d].name, e.angles[d]);
+  for (int d = 0; d < kNumDofs; ++d)
+    std::printf("  %-20s %8.2f deg\n", DofTable()[d].name, e.angles[d]);
   for (int cam = 0; cam < 2; ++cam) {
     const StoredView& v = e.views[cam];
-    std::printf("  camera %d: status %d, R_tall %.4f, R_topheavy %.4f, R_rightbiased %.4f, hand area %u\n",
-                cam, v.status, v.proportions[0], v.proportions[1], v.proportions[2], v.hand_area);
+    std::printf(
+        "  camera %d: status %d, R_tall %.4f, R_topheavy %.4f, R_rightbiased %.4f, hand area %u\n",
+        cam, v.status, v.proportions[0], v.proportions[1], v.proportions[2], v.hand_area);
     for (int i = 0; i < kCellGrid; ++i) {
       std::printf("   ");
       for (int j = 0; j < kCellGrid; ++j) std::printf(" %3d", v.cells[i * kCellGrid + j]);
@@ -162,7 +164,8 @@ Action AddInspectCommand(CLI::App& app) {
   cmd->add_option("db", args->db, "database")->required();
   cmd->add_option("--entry", args->entry, "print entry K and write a PNG of its views and cells");
   cmd->add_option("--picture", args->picture, "PNG for --entry (default entry_K.png)");
-  cmd->add_option("--mesh", args->mesh, "the mesh the database was built from")->capture_default_str();
+  cmd->add_option("--mesh", args->mesh, "the mesh the database was built from")
+      ->capture_default_str();
   return [args]() {
     const PoseDatabase db = PoseDatabase::Open(args->db);
     if (args->entry < 0) {
@@ -170,12 +173,13 @@ Action AddInspectCommand(CLI::App& app) {
       return 0;
     }
     if (static_cast<uint64_t>(args->entry) >= db.size()) {
-      throw InputError("--entry", fmt::format("{} is past the last entry ({})", args->entry,
-                                              db.size() - 1));
+      throw InputError("--entry",
+                       fmt::format("{} is past the last entry ({})", args->entry, db.size() - 1));
     }
     PrintEntry(db, args->entry);
-    WriteEntryPicture(db, args->entry, args->mesh,
-                      args->picture.empty() ? fmt::format("entry_{}.png", args->entry) : args->picture);
+    WriteEntryPicture(
+        db, args->entry, args->mesh,
+        args->picture.empty() ? fmt::format("entry_{}.png", args->entry) : args->picture);
     return 0;
   };
 }

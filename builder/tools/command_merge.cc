@@ -1,6 +1,6 @@
 // handdb merge --out DB.h5 SHARD.h5...: join the shards of a split build.
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 
 #include "commands.h"
 #include "handpose/core/error.h"
@@ -27,7 +27,8 @@ Action AddMergeCommand(CLI::App& app) {
     std::vector<PoseDatabase> shards;
     for (const std::string& path : args->shards) {
       shards.push_back(PoseDatabase::Open(path));
-      if (!shards.back().header().shard) throw InputError(path, "not a shard (no shard attributes)");
+      if (!shards.back().header().shard)
+        throw InputError(path, "not a shard (no shard attributes)");
     }
     std::sort(shards.begin(), shards.end(), [](const PoseDatabase& a, const PoseDatabase& b) {
       return a.header().shard->index < b.header().shard->index;
@@ -44,8 +45,8 @@ Action AddMergeCommand(CLI::App& app) {
       const std::vector<std::string> diff =
           HeaderDifferences(s.header(), shards[0].header(), /*ignore_shard=*/true);
       if (!diff.empty()) {
-        throw InputError(s.path(), "is from another build than " + shards[0].path() + " (" +
-                                       diff[0] + ")");
+        throw InputError(s.path(),
+                         "is from another build than " + shards[0].path() + " (" + diff[0] + ")");
       }
       if (info.index != static_cast<int>(i) || info.count != first.count ||
           info.first_entry != expected || info.grid_entries != first.grid_entries) {

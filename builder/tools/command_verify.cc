@@ -27,7 +27,8 @@ Action AddVerifyCommand(CLI::App& app) {
   cmd->add_option("db", args->db, "database")->required();
   cmd->add_option("--sample", args->sample, "entries to check")->capture_default_str();
   cmd->add_option("--seed", args->seed, "which entries")->capture_default_str();
-  cmd->add_option("--mesh", args->mesh, "the mesh the database was built from")->capture_default_str();
+  cmd->add_option("--mesh", args->mesh, "the mesh the database was built from")
+      ->capture_default_str();
   return [args]() {
     const PoseDatabase db = PoseDatabase::Open(args->db);
     BuildContext context = ContextFromHeader(db.header(), args->mesh, db.path());
@@ -48,11 +49,12 @@ Action AddVerifyCommand(CLI::App& app) {
         if (!same) {
           ++mismatched;
           if (mismatched <= 5) {
-            std::printf("entry %llu camera %d: stored status %d area %u R %.4f %.4f %.4f, "
-                        "rendered status %d area %u R %.4f %.4f %.4f\n",
-                        static_cast<unsigned long long>(i), cam, a.status, a.hand_area,
-                        a.proportions[0], a.proportions[1], a.proportions[2], b.status,
-                        b.hand_area, b.proportions[0], b.proportions[1], b.proportions[2]);
+            std::printf(
+                "entry %llu camera %d: stored status %d area %u R %.4f %.4f %.4f, "
+                "rendered status %d area %u R %.4f %.4f %.4f\n",
+                static_cast<unsigned long long>(i), cam, a.status, a.hand_area, a.proportions[0],
+                a.proportions[1], a.proportions[2], b.status, b.hand_area, b.proportions[0],
+                b.proportions[1], b.proportions[2]);
           }
         }
       }

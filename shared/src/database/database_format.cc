@@ -1,8 +1,8 @@
 #include "handpose/database/database_format.h"
 
+#include <fmt/format.h>
 #include <cstdlib>
 #include <ctime>
-#include <fmt/format.h>
 
 namespace handpose {
 

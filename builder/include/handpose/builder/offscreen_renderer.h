@@ -21,7 +21,7 @@ struct ShadingOptions {
 class OffscreenRenderer {
  public:
   // One OSMesa context of the given size. A renderer belongs to one thread at a time:
-  // each call makes its context current on the calling thread.
+  // each call makes its context current on the calling thread, and releases it.
   OffscreenRenderer(int width, int height);
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
@@ -38,6 +38,7 @@ class OffscreenRenderer {
 
  private:
   void Begin(const PinholeCamera& camera);
+  void End();
   int width_, height_;
   void* context_ = nullptr;  // OSMesaContext
   std::vector<uint8_t> buffer_;

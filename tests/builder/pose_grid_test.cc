@@ -1,0 +1,110 @@
+#include "handpose/builder/pose_grid.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "handpose/builder/natural_pose_prior.h"
+#include "handpose/core/error.h"
+#include "test_paths.h"
+
+namespace handpose {
+namespace {
+
+std::string GridPath(const char* name) {
+  return std::string(HANDPOSE_MODELS_DIR) + "/grids/" + name;
+}
+
+TEST(PoseGrid, BundledGridsHaveTheDocumentedSizes) {
+  const PoseGrid paper = PoseGrid::Load(GridPath("paper.yaml"));
+  EXPECT_EQ(paper.size(), 771456u);  // the paper: 772,576; the issue: 770,000 +/- 5,000
+  ASSERT_EQ(paper.patterns().size(), 2u);
+  EXPECT_EQ(paper.patterns()[0].size(), 376320u);  // basic
+  EXPECT_EQ(paper.patterns()[1].size(), 395136u);  // additional
+  EXPECT_EQ(PoseGrid::Load(GridPath("natural.yaml")).size(), 771456u);
+  const PoseGrid small = PoseGrid::Load(GridPath("small.yaml"));
+  EXPECT_GE(small.size(), 2000u);
+  EXPECT_LE(small.size(), 10000u);
+}
+
+TEST(PoseGrid, LastAxisVariesFastestAndLinkedDofsMoveTogether) {
+  const PoseGrid g = PoseGrid::Parse(R"(
+patterns:
+  - name: a
+    fixed: {thumb_cm_flexion: 10}
+    axes:
+      - {wrist_flexion: [-20, 20]}
+      - {index_mcp_flexion: {from: 0, to: 90, stages: 4}, index_pip_flexion: [0, 10, 20, 30]}
+  - name: b
+    sample: natural
+    count: 5
+    seed: 3
+)",
+                                     "test");
+  ASSERT_EQ(g.size(), 8u + 5u);
+  const HandPose p5 = g.PoseAt(5);  // wrist stage 1, index stage 1
+  EXPECT_DOUBLE_EQ(p5[Dof::kWristFlexion], 20);
+  EXPECT_DOUBLE_EQ(p5[Dof::kIndexMcpFlexion], 30);
+  EXPECT_DOUBLE_EQ(p5[Dof::kIndexPipFlexion], 10);
+  EXPECT_DOUBLE_EQ(p5[Dof::kThumbCmFlexion], 10);
+  EXPECT_EQ(g.PoseAt(8).deg, SampleNaturalPose(3, 0).deg);
+  EXPECT_EQ(g.PoseAt(12).deg, SampleNaturalPose(3, 4).deg);
+}
+
+TEST(PoseGrid, BadGridsNameTheLine) {
+  const auto error = [](const std::string& text) {
+    try {
+      PoseGrid::Parse(text, "g.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string head = "patterns:\n  - name: p\n    axes:\n";
+  EXPECT_EQ(error(head + "      - {index_pop: [1, 2]}\n"),
+            "g.yaml: line 4: unknown DOF 'index_pop'");
+  EXPECT_NE(error(head + "      - {wrist_flexion: {from: 20, to: -20, stages: 3}}\n")
+                .find("line 4: inverted range"),
+            std::string::npos);
+  EXPECT_NE(error(head + "      - {wrist_flexion: []}\n").find("line 4: empty list"),
+            std::string::npos);
+  EXPECT_NE(error(head + "      - {wrist_flexion: [0, 500]}\n").find("outside its range"),
+            std::string::npos);
+  EXPECT_NE(error(head + "      - {wrist_flexion: [0, 5], index_spread: [1]}\n")
+                .find("same number of stages"),
+            std::string::npos);
+  EXPECT_NE(error("patterns:\n  - name: s\n    sample: natural\n    count: 0\n")
+                .find("line 4: pattern 's' yields 0 poses"),
+            std::string::npos);
+  EXPECT_NE(
+      error("patterns:\n  - name: s\n    smaple: natural\n").find("line 3: unknown key 'smaple'"),
+      std::string::npos);
+  EXPECT_NE(error("patterns: [\n").find("g.yaml: line"), std::string::npos);
+  EXPECT_THROW(PoseGrid::Load("/nonexistent/grid.yaml"), InputError);
+}
+
+double Correlation(bool natural, Dof a, Dof b) {
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  const int n = 5000;
+  for (int i = 0; i < n; ++i) {
+    const HandPose p = natural ? SampleNaturalPose(9, i) : SampleUniformPose(9, i);
+    sa += p[a], sb += p[b], saa += p[a] * p[a], sbb += p[b] * p[b], sab += p[a] * p[b];
+  }
+  const double ca = saa / n - (sa / n) * (sa / n), cb = sbb / n - (sb / n) * (sb / n);
+  return (sab / n - (sa / n) * (sb / n)) / std::sqrt(ca * cb);
+}
+
+TEST(NaturalPosePrior, NeighbouringFingersMoveTogetherAndStayInRange) {
+  EXPECT_GT(Correlation(true, Dof::kRingMcpFlexion, Dof::kLittleMcpFlexion), 0.6);
+  EXPECT_GT(Correlation(true, Dof::kIndexPipFlexion, Dof::kMiddlePipFlexion), 0.4);
+  EXPECT_LT(std::abs(Correlation(false, Dof::kRingMcpFlexion, Dof::kLittleMcpFlexion)), 0.05);
+  for (int i = 0; i < 2000; ++i) {
+    const HandPose p = SampleNaturalPose(1, i);
+    EXPECT_EQ(p.Clamped().deg, p.deg);
+    EXPECT_EQ(SampleNaturalPose(1, i).deg, p.deg);  // a function of (seed, index)
+  }
+  EXPECT_NE(SampleNaturalPose(1, 0).deg, SampleNaturalPose(2, 0).deg);
+}
+
+}  // namespace
+}  // namespace handpose
