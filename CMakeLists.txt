@@ -17,7 +17,7 @@ add_compile_options(-Wall -Wextra)
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(TBB REQUIRED)
 find_package(assimp REQUIRED)
@@ -33,6 +33,7 @@ set(HANDPOSE_MODELS_DIR "${CMAKE_SOURCE_DIR}/models")
 
 add_subdirectory(shared)
 add_subdirectory(builder)
+add_subdirectory(matcher)
 
 option(HANDPOSE_BUILD_BENCHMARKS "Build the benchmarks" ON)
 if(HANDPOSE_BUILD_BENCHMARKS)

@@ -2,12 +2,12 @@
 add_library(handpose_builder
   src/build_journal.cc
   src/database_builder.cc
-  src/default_paths.cc
   src/entry_renderer.cc
   src/natural_pose_prior.cc
   src/offscreen_renderer.cc
   src/pose_grid.cc
   src/progress_bar.cc
+  src/test_clip.cc
 )
 target_include_directories(handpose_builder PUBLIC include)
 target_link_libraries(handpose_builder PUBLIC handpose_shared
@@ -17,6 +17,7 @@ target_link_libraries(handpose_builder PUBLIC handpose_shared
 add_executable(handdb
   tools/handdb.cc
   tools/command_build.cc
+  tools/command_clip.cc
   tools/command_diff.cc
   tools/command_grid.cc
   tools/command_inspect.cc

@@ -1,19 +1,21 @@
 #!/usr/bin/env bash
-# The main job on the bundled default: renders the hand in three poses from both
-# cameras of the default rig and prints their silhouette features.
+# The main job on the bundled default: builds the small pose database
+# (models/grids/small.yaml, 3,440 poses, both cameras of the default rig),
+# summarises it, draws one entry and re-renders a sample to verify it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 out=build/demo
 mkdir -p "$out"
-poses=("" "index_mcp_flexion=30,index_pip_flexion=60,middle_mcp_flexion=30,middle_pip_flexion=60"
-       "thumb_cm_flexion=30,wrist_flexion=30,forearm_rotation=45")
-for i in "${!poses[@]}"; do
-  for cam in 0 1; do
-    build/bin/handdb render --pose "${poses[$i]}" --camera "$cam" --out "$out/pose${i}_cam${cam}.png"
-    build/bin/handdb render --pose "${poses[$i]}" --camera "$cam" --shaded --out "$out/pose${i}_cam${cam}_shaded.png"
-    echo "== pose $i (${poses[$i]:-rest}), camera $cam"
-    build/bin/handdb features "$out/pose${i}_cam${cam}.png" --picture "$out/pose${i}_cam${cam}_features.png" | sed -n '4,8p'
-  done
-done
-echo "demo: images in $out/"
+handdb=build/bin/handdb
+"$handdb" grid models/grids/small.yaml
+# --resume: a demo interrupted earlier continues where it stopped.
+"$handdb" build --grid models/grids/small.yaml --out "$out/small.h5" --resume
+"$handdb" inspect "$out/small.h5"
+"$handdb" inspect "$out/small.h5" --entry 2500 --picture "$out/entry_2500.png" | tail -n 1
+"$handdb" render --pose "index_mcp_flexion=40,index_pip_flexion=70,thumb_cm_flexion=25" \
+  --camera 0 --shaded --out "$out/shaded_camera0.png"
+"$handdb" render --pose "index_mcp_flexion=40,index_pip_flexion=70,thumb_cm_flexion=25" \
+  --camera 1 --shaded --out "$out/shaded_camera1.png"
+"$handdb" verify "$out/small.h5" --sample 20
+echo "demo: database and pictures in $out/"

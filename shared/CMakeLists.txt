@@ -1,6 +1,7 @@
 # handpose_shared: the core both the builder and the matcher use — the hand model,
 # the camera rig, the silhouette features and the pose database format.
 add_library(handpose_shared
+  src/core/default_paths.cc
   src/core/error.cc
   src/core/image_io.cc
   src/hand/hand_pose.cc

@@ -4,7 +4,6 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_pipeline.h>
-#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include <fmt/format.h>
@@ -30,15 +29,6 @@ uint64_t Fnv1a(const std::string& text, uint64_t h = 1469598103934665603ull) {
     h *= 1099511628211ull;
   }
   return h;
-}
-
-std::string ShapeJson(const HandShape& s) {
-  nlohmann::ordered_json j;
-  j["scale"] = s.scale;
-  j["finger_length"] = s.finger_length;
-  j["finger_thickness"] = s.finger_thickness;
-  j["palm_breadth"] = s.palm_breadth;
-  return j.dump();
 }
 
 struct Block {
@@ -80,7 +70,7 @@ BuildResult BuildDatabase(const BuildOptions& options, const std::atomic<bool>* 
   DatabaseHeader header;
   header.grid_spec = grid.text();
   header.mesh_digest = model.mesh_digest();
-  header.hand_shape = ShapeJson(options.shape);
+  header.hand_shape = options.shape.ToJson();
   header.handedness = HandednessName(options.hand);
   header.rig = rig.ToYaml();
   header.image_width = rig.cameras[0].width;

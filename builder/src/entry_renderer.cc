@@ -1,7 +1,5 @@
 #include "handpose/builder/entry_renderer.h"
 
-#include <nlohmann/json.hpp>
-
 #include <fmt/format.h>
 
 #include "handpose/core/error.h"
@@ -32,16 +30,7 @@ DatabaseEntry EntryRenderer::Render(const HandPose& pose,
 BuildContext ContextFromHeader(const DatabaseHeader& header, const std::string& mesh_path,
                                const std::string& db_path) {
   BuildContext c;
-  HandShape shape;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(header.hand_shape);
-    shape.scale = j.at("scale");
-    shape.finger_length = j.at("finger_length");
-    shape.finger_thickness = j.at("finger_thickness");
-    shape.palm_breadth = j.at("palm_breadth");
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(db_path, fmt::format("unreadable hand_shape attribute: {}", e.what()));
-  }
+  const HandShape shape = HandShape::FromJson(header.hand_shape, db_path + " (hand_shape)");
   c.model = std::make_unique<HandModel>(HandModel::Load(mesh_path, shape));
   if (c.model->mesh_digest() != header.mesh_digest) {
     throw InputError(db_path, fmt::format("built from mesh {}, but {} is {}; pass --mesh",

@@ -4,7 +4,7 @@
 
 #include "commands.h"
 #include "handpose/builder/database_builder.h"
-#include "handpose/builder/default_paths.h"
+#include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 
 namespace handpose::cli {

@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "handpose/builder/default_paths.h"
+#include "handpose/core/default_paths.h"
 #include "handpose/builder/entry_renderer.h"
 #include "handpose/builder/pose_grid.h"
 #include "handpose/core/error.h"

@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "handpose/builder/default_paths.h"
+#include "handpose/core/default_paths.h"
 #include "handpose/builder/offscreen_renderer.h"
 #include "handpose/core/image_io.h"
 

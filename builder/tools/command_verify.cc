@@ -4,7 +4,7 @@
 #include <random>
 
 #include "commands.h"
-#include "handpose/builder/default_paths.h"
+#include "handpose/core/default_paths.h"
 #include "handpose/builder/entry_renderer.h"
 #include "handpose/database/pose_database.h"
 

@@ -17,5 +17,6 @@ Action AddMergeCommand(CLI::App& app);
 Action AddInspectCommand(CLI::App& app);
 Action AddDiffCommand(CLI::App& app);
 Action AddVerifyCommand(CLI::App& app);
+Action AddClipCommand(CLI::App& app);
 
 }  // namespace handpose::cli

@@ -5,6 +5,7 @@
 //   handdb inspect DB.h5 [--entry K]
 //   handdb diff A.h5 B.h5
 //   handdb verify DB.h5 [--sample K]
+//   handdb clip --out DIR [--frames N] [--seed S]
 //   handdb features MASK.png [--json]
 //   handdb render --pose "index_pip_flexion=60,..." --camera 0 [--shaded] --out P.png
 #include <cstdio>
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   add(handpose::cli::AddInspectCommand);
   add(handpose::cli::AddDiffCommand);
   add(handpose::cli::AddVerifyCommand);
+  add(handpose::cli::AddClipCommand);
   add(handpose::cli::AddFeaturesCommand);
   add(handpose::cli::AddRenderCommand);
   try {

@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "handpose/builder/default_paths.h"
+#include "handpose/core/default_paths.h"
 #include "handpose/builder/offscreen_renderer.h"
 #include "handpose/features/feature_extractor.h"
 #include "handpose/features/hand_region.h"

@@ -1,6 +1,8 @@
 #include "handpose/database/database_format.h"
 
 #include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <ctime>
 
@@ -25,6 +27,15 @@ std::string CreationTimeUtc() {
   char buffer[32];
   std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buffer;
+}
+
+int IndexBin(float proportion) {
+  const int bin = static_cast<int>(std::floor(proportion * kIndexBins));
+  return std::clamp(bin, 0, kIndexBins - 1);
+}
+
+int IndexBucket(const std::array<float, kNumProportions>& p) {
+  return (IndexBin(p[0]) * kIndexBins + IndexBin(p[1])) * kIndexBins + IndexBin(p[2]);
 }
 
 std::vector<std::string> HeaderDifferences(const DatabaseHeader& a, const DatabaseHeader& b,

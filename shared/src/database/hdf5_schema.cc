@@ -28,6 +28,20 @@ const std::array<DatasetSpec, kNumDatasets>& DatasetSpecs() {
                              "foreground pixels inside the hand cutout", "pixels"};
       s[base + kStatus] = {g + "/status", ElementType::kUint8, 0,
                            "feature status: 0 ok, 1 no hand in the view, 2 hand too small", "enum"};
+      const std::string ig = "/index/camera" + std::to_string(cam);
+      const int ibase = cam == 0 ? kIndex0 : kIndex1;
+      s[ibase + kOrder] = {ig + "/order", ElementType::kUint32, 0,
+                           "entry numbers sorted by the bucket of this camera's proportions "
+                           "(ascending within a bucket); views without a hand last",
+                           "entry"};
+      s[ibase + kSortedProportions] = {ig + "/sorted_proportions", ElementType::kFloat32, 3,
+                                       "this camera's proportions of entry order[i]", "ratio"};
+      s[ibase + kBucketStart] = {ig + "/bucket_start", ElementType::kUint32, 0,
+                                 "order[bucket_start[b] .. bucket_start[b+1]) are the entries "
+                                 "of bucket b = (i * bins + j) * bins + k, where i, j, k = "
+                                 "floor(bins * R) of R_tall, R_topheavy, R_rightbiased; bucket "
+                                 "bins^3 holds the views without a hand",
+                                 "position in order", true};
     }
     return s;
   }();

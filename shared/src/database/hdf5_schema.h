@@ -14,14 +14,17 @@ enum class ElementType { kFloat32, kUint8, kUint32 };
 struct DatasetSpec {
   std::string path;
   ElementType type;
-  int columns;  // 0: a 1-D dataset of num_entries values
+  int columns;  // 0: a 1-D dataset
   std::string description;
   std::string units;
+  bool per_bucket = false;  // rows: one per index bucket (plus 2), else one per entry
 };
 
-inline constexpr int kNumDatasets = 9;
-enum DatasetId { kAngles = 0, kCamera0 = 1, kCamera1 = 5 };  // a camera's 4 follow its first
+inline constexpr int kNumDatasets = 15;
+// A camera's 4 feature datasets follow its first; its 3 index datasets likewise.
+enum DatasetId { kAngles = 0, kCamera0 = 1, kCamera1 = 5, kIndex0 = 9, kIndex1 = 12 };
 enum CameraDataset { kProportions = 0, kCells = 1, kHandArea = 2, kStatus = 3 };
+enum IndexDataset { kOrder = 0, kSortedProportions = 1, kBucketStart = 2 };
 
 const std::array<DatasetSpec, kNumDatasets>& DatasetSpecs();
 

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <vector>
@@ -58,8 +59,9 @@ long long RequireInt(hid_t root, const char* name, const std::string& path) {
 }
 
 // Checks one dataset against the schema and returns where its bytes are.
-DatasetLocation CheckDataset(hid_t file, const internal::DatasetSpec& spec, uint64_t n,
+DatasetLocation CheckDataset(hid_t file, const internal::DatasetSpec& spec, uint64_t entries,
                              uint64_t file_size, const std::string& path) {
+  const uint64_t n = spec.per_bucket ? kIndexBuckets + 2 : entries;
   // H5Lexists needs every parent group to exist, so test the path prefix by prefix.
   for (size_t slash = spec.path.find('/', 1);; slash = spec.path.find('/', slash + 1)) {
     const std::string prefix = spec.path.substr(0, slash);
@@ -168,6 +170,10 @@ PoseDatabase PoseDatabase::Open(const std::string& path, Access access) {
     h.shard = shard;
   }
 
+  if (RequireInt(root, "index_bins", path) != kIndexBins) {
+    throw InputError(path, fmt::format("proportion index of {} bins, this program reads {}",
+                                       RequireInt(root, "index_bins", path), kIndexBins));
+  }
   const auto& specs = DatasetSpecs();
   std::array<DatasetLocation, internal::kNumDatasets> loc;
   for (int d = 0; d < internal::kNumDatasets; ++d) {
@@ -211,6 +217,28 @@ PoseDatabase PoseDatabase::Open(const std::string& path, Access access) {
     db.cells_[cam] = data[base + internal::kCells];
     db.area_[cam] = reinterpret_cast<const uint32_t*>(data[base + internal::kHandArea]);
     db.status_[cam] = data[base + internal::kStatus];
+    const int ibase = cam == 0 ? internal::kIndex0 : internal::kIndex1;
+    ProportionIndex& index = db.index_[cam];
+    index.order = reinterpret_cast<const uint32_t*>(data[ibase + internal::kOrder]);
+    index.sorted_proportions =
+        reinterpret_cast<const float*>(data[ibase + internal::kSortedProportions]);
+    index.bucket_start = reinterpret_cast<const uint32_t*>(data[ibase + internal::kBucketStart]);
+    // The search trusts these as array positions: check them (a few ms for 770k).
+    uint32_t previous = 0;
+    for (int b = 0; b < kIndexBuckets + 2; ++b) {
+      if (index.bucket_start[b] < previous || index.bucket_start[b] > db.size_) {
+        throw InputError(path, fmt::format("camera {} index: bucket_start is corrupt", cam));
+      }
+      previous = index.bucket_start[b];
+    }
+    if (previous != db.size_ || index.bucket_start[0] != 0) {
+      throw InputError(path, fmt::format("camera {} index does not cover the entries", cam));
+    }
+    uint32_t worst = 0;
+    for (uint64_t i = 0; i < db.size_; ++i) worst = std::max(worst, index.order[i]);
+    if (db.size_ > 0 && worst >= db.size_) {
+      throw InputError(path, fmt::format("camera {} index: order is corrupt", cam));
+    }
   }
   return db;
 }

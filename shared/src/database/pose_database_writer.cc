@@ -18,12 +18,36 @@ using internal::H5Handle;
 struct PoseDatabaseWriter::Handles {
   H5Handle file;
   std::array<H5Handle, internal::kNumDatasets> datasets;
+  // What the proportion index is built from in Finish().
+  std::array<std::vector<std::array<float, kNumProportions>>, 2> proportions;
+  std::array<std::vector<uint8_t>, 2> status;
+
+  // Writes rows [first, first + count) of dataset d from `data` (file layout).
+  void WriteRows(int d, uint64_t first, uint64_t count, const void* data,
+                 const std::string& path) {
+    if (count == 0) return;
+    const internal::DatasetSpec& spec = DatasetSpecs()[d];
+    const hsize_t start[2] = {first, 0};
+    const hsize_t size[2] = {count, static_cast<hsize_t>(spec.columns)};
+    H5Handle file_space(H5Dget_space(datasets[d].get()));
+    H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr);
+    H5Handle mem_space(H5Screate_simple(spec.columns > 0 ? 2 : 1, size, nullptr));
+    // The host is little-endian (checked at build time), so the file type is the memory type.
+    if (H5Dwrite(datasets[d].get(), internal::FileType(spec.type), mem_space.get(),
+                 file_space.get(), H5P_DEFAULT, data) < 0) {
+      throw InputError(path, "write failed (disk full?)");
+    }
+  }
 };
 
 PoseDatabaseWriter::PoseDatabaseWriter(const std::string& path, const DatabaseHeader& header,
                                        uint64_t num_entries)
     : path_(path), partial_path_(path + ".partial"), num_entries_(num_entries) {
   internal::SilenceHdf5();
+  if (num_entries >= (1ull << 32)) {
+    throw InputError(path, fmt::format("{} entries: the format holds at most 2^32 - 1",
+                                       num_entries));
+  }
   // Metadata with checksums (the 1.10 format) so that a flipped byte in the
   // file's structure is caught on open; objects of 512 bytes and more start on a
   // 4 KiB page so each dataset can be mapped on its own.
@@ -74,11 +98,16 @@ PoseDatabaseWriter::PoseDatabaseWriter(const std::string& path, const DatabaseHe
   // gives the same bytes.
   H5Handle gcpl(H5Pcreate(H5P_GROUP_CREATE));
   H5Pset_obj_track_times(gcpl.get(), false);
-  for (const char* g : {"/camera0", "/camera1"}) {
+  internal::WriteIntAttribute(root, "index_bins", kIndexBins);
+  for (const char* g : {"/camera0", "/camera1", "/index", "/index/camera0", "/index/camera1"}) {
     H5Handle group(H5Gcreate2(root, g, H5P_DEFAULT, gcpl.get(), H5P_DEFAULT));
     HANDPOSE_CHECK(group.valid());
-    internal::WriteStringAttribute(group.get(), "camera",
-                                   g[7] == '0' ? "camera 0 of the rig" : "camera 1 of the rig");
+    const std::string name = g;
+    internal::WriteStringAttribute(
+        group.get(), "description",
+        name == "/index" ? "the proportion index of stage 1 of the search, per camera"
+        : name.back() == '0' ? "camera 0 of the rig"
+                             : "camera 1 of the rig");
   }
   H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
   H5Pset_layout(dcpl.get(), H5D_CONTIGUOUS);
@@ -87,7 +116,8 @@ PoseDatabaseWriter::PoseDatabaseWriter(const std::string& path, const DatabaseHe
   H5Pset_obj_track_times(dcpl.get(), false);
   const auto& specs = DatasetSpecs();
   for (int d = 0; d < internal::kNumDatasets; ++d) {
-    const hsize_t dims[2] = {num_entries, static_cast<hsize_t>(specs[d].columns)};
+    const hsize_t rows = specs[d].per_bucket ? kIndexBuckets + 2 : num_entries;
+    const hsize_t dims[2] = {rows, static_cast<hsize_t>(specs[d].columns)};
     H5Handle space(H5Screate_simple(specs[d].columns > 0 ? 2 : 1, dims, nullptr));
     h_->datasets[d].reset(H5Dcreate2(root, specs[d].path.c_str(), internal::FileType(specs[d].type),
                                      space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
@@ -99,6 +129,10 @@ PoseDatabaseWriter::PoseDatabaseWriter(const std::string& path, const DatabaseHe
     }
     internal::WriteStringAttribute(h_->datasets[d].get(), "description", specs[d].description);
     internal::WriteStringAttribute(h_->datasets[d].get(), "units", specs[d].units);
+  }
+  for (int cam = 0; cam < 2; ++cam) {
+    h_->proportions[cam].reserve(num_entries);
+    h_->status[cam].reserve(num_entries);
   }
 }
 
@@ -116,7 +150,7 @@ void PoseDatabaseWriter::Append(std::span<const DatabaseEntry> entries) {
   const size_t n = entries.size();
   const auto& specs = DatasetSpecs();
   std::vector<uint8_t> buffer;
-  for (int d = 0; d < internal::kNumDatasets; ++d) {
+  for (int d = 0; d < internal::kIndex0; ++d) {
     const int cols = std::max(1, specs[d].columns);
     const size_t elem = internal::ElementSize(specs[d].type);
     buffer.resize(n * cols * elem);
@@ -144,16 +178,12 @@ void PoseDatabaseWriter::Append(std::span<const DatabaseEntry> entries) {
           break;
       }
     }
-    const hsize_t start[2] = {written_, 0};
-    const hsize_t count[2] = {n, static_cast<hsize_t>(specs[d].columns)};
-    const int rank = specs[d].columns > 0 ? 2 : 1;
-    H5Handle file_space(H5Dget_space(h_->datasets[d].get()));
-    H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
-    H5Handle mem_space(H5Screate_simple(rank, count, nullptr));
-    // The host is little-endian (checked at build time), so the file type is the memory type.
-    if (H5Dwrite(h_->datasets[d].get(), internal::FileType(specs[d].type), mem_space.get(),
-                 file_space.get(), H5P_DEFAULT, buffer.data()) < 0) {
-      throw InputError(partial_path_, "write failed (disk full?)");
+    h_->WriteRows(d, written_, n, buffer.data(), partial_path_);
+  }
+  for (const DatabaseEntry& e : entries) {
+    for (int cam = 0; cam < 2; ++cam) {
+      h_->proportions[cam].push_back(e.views[cam].proportions);
+      h_->status[cam].push_back(e.views[cam].status);
     }
   }
   written_ += n;
@@ -162,6 +192,30 @@ void PoseDatabaseWriter::Append(std::span<const DatabaseEntry> entries) {
 void PoseDatabaseWriter::Finish() {
   HANDPOSE_CHECK(h_ != nullptr);
   HANDPOSE_CHECK(written_ == num_entries_);
+  // The proportion index: a stable counting sort of the entries by bucket, views
+  // without a hand in the extra last bucket.
+  for (int cam = 0; cam < 2; ++cam) {
+    const int base = cam == 0 ? internal::kIndex0 : internal::kIndex1;
+    std::vector<uint32_t> bucket(num_entries_);
+    std::vector<uint32_t> start(kIndexBuckets + 2, 0);
+    for (uint64_t i = 0; i < num_entries_; ++i) {
+      bucket[i] = h_->status[cam][i] == 0 ? IndexBucket(h_->proportions[cam][i]) : kIndexBuckets;
+      ++start[bucket[i] + 1];
+    }
+    for (int b = 0; b <= kIndexBuckets; ++b) start[b + 1] += start[b];
+    std::vector<uint32_t> order(num_entries_);
+    std::vector<std::array<float, kNumProportions>> sorted(num_entries_);
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (uint64_t i = 0; i < num_entries_; ++i) {
+      const uint32_t at = fill[bucket[i]]++;
+      order[at] = static_cast<uint32_t>(i);
+      sorted[at] = h_->proportions[cam][i];
+    }
+    h_->WriteRows(base + internal::kOrder, 0, num_entries_, order.data(), partial_path_);
+    h_->WriteRows(base + internal::kSortedProportions, 0, num_entries_, sorted.data(),
+                  partial_path_);
+    h_->WriteRows(base + internal::kBucketStart, 0, start.size(), start.data(), partial_path_);
+  }
   for (auto& d : h_->datasets) d.reset();
   const herr_t flushed = H5Fflush(h_->file.get(), H5F_SCOPE_GLOBAL);
   const herr_t closed = H5Fclose(h_->file.release());

@@ -3,6 +3,7 @@
 #include <assimp/cimport.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <nlohmann/json.hpp>
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -105,6 +106,30 @@ void HandShape::Check() const {
   check(finger_length, "finger_length");
   check(finger_thickness, "finger_thickness");
   check(palm_breadth, "palm_breadth");
+}
+
+std::string HandShape::ToJson() const {
+  nlohmann::ordered_json j;
+  j["scale"] = scale;
+  j["finger_length"] = finger_length;
+  j["finger_thickness"] = finger_thickness;
+  j["palm_breadth"] = palm_breadth;
+  return j.dump();
+}
+
+HandShape HandShape::FromJson(const std::string& json, const std::string& source) {
+  HandShape s;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(json);
+    s.scale = j.at("scale");
+    s.finger_length = j.at("finger_length");
+    s.finger_thickness = j.at("finger_thickness");
+    s.palm_breadth = j.at("palm_breadth");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source, fmt::format("unreadable hand shape: {}", e.what()));
+  }
+  s.Check();
+  return s;
 }
 
 HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) {

@@ -17,6 +17,15 @@ namespace handpose {
 inline constexpr const char* kDatabaseFormatName = "handpose-pose-database";
 inline constexpr int kDatabaseFormatVersion = 1;
 
+// The proportion index: each camera's entries bucketed on a grid of
+// kIndexBins^3 cells over its three proportions, so that stage 1 of the search
+// visits a few buckets instead of every entry.
+inline constexpr int kIndexBins = 32;
+inline constexpr int kIndexBuckets = kIndexBins * kIndexBins * kIndexBins;
+// The bucket of a view's proportions.
+int IndexBucket(const std::array<float, kNumProportions>& proportions);
+int IndexBin(float proportion);
+
 // A shard holds entries [first_entry, first_entry + num_entries) of a grid of
 // grid_entries poses; `handdb merge` joins shards into the whole database.
 struct ShardInfo {

@@ -11,6 +11,14 @@
 
 namespace handpose {
 
+// One camera's proportion index (docs/database-format.md): the entries sorted by
+// the bucket of their proportions.
+struct ProportionIndex {
+  const uint32_t* order = nullptr;             // size() entry numbers
+  const float* sorted_proportions = nullptr;   // size() x 3, proportions of order[i]
+  const uint32_t* bucket_start = nullptr;      // kIndexBuckets + 2 positions in order
+};
+
 class PoseDatabase {
  public:
   enum class Access {
@@ -39,6 +47,7 @@ class PoseDatabase {
   const uint8_t* cells(int cam) const { return cells_[cam]; }            // x kNumCells
   const uint32_t* hand_area(int cam) const { return area_[cam]; }
   const uint8_t* status(int cam) const { return status_[cam]; }
+  const ProportionIndex& index(int cam) const { return index_[cam]; }
 
   HandPose Pose(uint64_t i) const;
   DatabaseEntry Entry(uint64_t i) const;
@@ -56,6 +65,7 @@ class PoseDatabase {
   const uint8_t* cells_[2] = {nullptr, nullptr};
   const uint32_t* area_[2] = {nullptr, nullptr};
   const uint8_t* status_[2] = {nullptr, nullptr};
+  ProportionIndex index_[2];
 };
 
 }  // namespace handpose

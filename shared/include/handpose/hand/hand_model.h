@@ -36,6 +36,8 @@ struct HandShape {
   double finger_thickness = 1.0;  // phalanges and thumb metacarpal, across each bone
   double palm_breadth = 1.0;      // wrist and finger metacarpals, along the radial axis
   void Check() const;             // throws InputError on a non-positive or absurd factor
+  std::string ToJson() const;     // as stored in databases
+  static HandShape FromJson(const std::string& json, const std::string& source);
 };
 
 // A posed skin, ready to draw: vertices and normals in the hand frame.

@@ -1,4 +1,4 @@
-#include "handpose/builder/default_paths.h"
+#include "handpose/core/default_paths.h"
 
 #include <cstdlib>
 

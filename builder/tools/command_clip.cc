@@ -1,0 +1,42 @@
+// handdb clip --out DIR [--frames N] [--seed S]: a rendered two-camera test clip.
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.h"
+#include "handpose/builder/test_clip.h"
+#include "handpose/core/default_paths.h"
+
+namespace handpose::cli {
+
+Action AddClipCommand(CLI::App& app) {
+  auto o = std::make_shared<ClipOptions>();
+  o->mesh_path = DefaultMeshPath();
+  o->rig_path = DefaultRigPath();
+  auto hand = std::make_shared<std::string>("right");
+  CLI::App* cmd = app.add_subcommand(
+      "clip", "render a two-camera clip of natural hand motion with its ground truth");
+  cmd->add_option("--out", o->out_dir, "output folder (created)")->required();
+  cmd->add_option("--frames", o->frames, "frame pairs with the hand")->capture_default_str();
+  cmd->add_option("--background-frames", o->background_frames, "hand-free frame pairs first")
+      ->capture_default_str();
+  cmd->add_option("--frames-per-pose", o->frames_per_pose, "frames between natural poses")
+      ->capture_default_str();
+  cmd->add_option("--fps", o->fps, "frame rate")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "which poses")->capture_default_str();
+  cmd->add_option("--mesh", o->mesh_path, "rigged hand mesh")->capture_default_str();
+  cmd->add_option("--rig", o->rig_path, "camera rig")->capture_default_str();
+  cmd->add_option("--hand", *hand, "right or left")->check(CLI::IsMember({"right", "left"}));
+  cmd->add_option("--scale", o->shape.scale, "hand size factor")->capture_default_str();
+  return [o, hand]() {
+    ClipOptions options = *o;
+    options.hand = *hand == "left" ? Handedness::kLeft : Handedness::kRight;
+    std::error_code ec;
+    std::filesystem::create_directories(options.out_dir, ec);
+    WriteTestClip(options);
+    std::printf("wrote %s: cam0.avi, cam1.avi (%d + %d frames), ground_truth.jsonl\n",
+                options.out_dir.c_str(), options.background_frames, options.frames);
+    return 0;
+  };
+}
+
+}  // namespace handpose::cli

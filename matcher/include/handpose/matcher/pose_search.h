@@ -1,0 +1,86 @@
+// The search of section 3.3 behind one interface (as FAISS's Index): given the
+// features of both camera views, the k database entries that match best.
+//
+// The rule: the camera whose hand region is bigger gives the proportions; stage 1
+// keeps the entries whose three proportions (of that camera) are each within
+// their threshold of the query's; stage 2 ranks those by Euclidean distance on
+// the cells of the other camera (the paper) or of both cameras. When stage 1
+// finds nothing the thresholds are doubled, up to `max_widenings` times; then
+// every entry is ranked (an exhaustive stage 2). Ties go to the lower entry.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "handpose/database/database_format.h"
+#include "handpose/database/pose_database.h"
+
+namespace handpose {
+
+enum class Stage2Cells { kOtherCamera, kBothCameras };
+
+struct SearchOptions {
+  std::array<float, kNumProportions> thresholds{0.03f, 0.03f, 0.03f};  // Th_tall, Th_topheavy, Th_rightbiased
+  Stage2Cells cells = Stage2Cells::kBothCameras;
+  int k = 10;              // neighbours returned
+  int max_widenings = 4;   // threshold doublings before the exhaustive stage 2
+  void Check() const;      // throws InputError
+};
+
+struct Neighbor {
+  uint32_t entry;
+  float distance;  // Euclidean, in cell units (0..255 per cell)
+};
+
+struct SearchResult {
+  bool hand = false;       // false: neither view has a hand; nothing was searched
+  int stage1_camera = -1;  // the camera whose proportions screened
+  uint64_t candidates = 0; // entries that passed stage 1
+  int widenings = 0;       // threshold doublings needed
+  bool exhaustive = false; // stage 1 found nothing even widened
+  std::vector<Neighbor> neighbors;  // best first
+};
+
+using QueryViews = std::array<StoredView, 2>;
+
+class PoseSearch {
+ public:
+  virtual ~PoseSearch() = default;
+  virtual void Search(const QueryViews& query, SearchResult* result) const = 0;
+};
+
+// Stage 1 through the database's proportion index (a few buckets, not every entry).
+class TwoStageSearch : public PoseSearch {
+ public:
+  TwoStageSearch(const PoseDatabase& db, const SearchOptions& options);
+  void Search(const QueryViews& query, SearchResult* result) const override;
+
+ private:
+  const PoseDatabase& db_;
+  SearchOptions options_;
+};
+
+// The same rule by scanning every entry: the reference the index must agree with.
+class LinearTwoStageSearch : public PoseSearch {
+ public:
+  LinearTwoStageSearch(const PoseDatabase& db, const SearchOptions& options);
+  void Search(const QueryViews& query, SearchResult* result) const override;
+
+ private:
+  const PoseDatabase& db_;
+  SearchOptions options_;
+};
+
+// No stage 1: the nearest entries on the stage-2 cells over the whole database.
+class ExhaustiveSearch : public PoseSearch {
+ public:
+  ExhaustiveSearch(const PoseDatabase& db, const SearchOptions& options);
+  void Search(const QueryViews& query, SearchResult* result) const override;
+
+ private:
+  const PoseDatabase& db_;
+  SearchOptions options_;
+};
+
+}  // namespace handpose

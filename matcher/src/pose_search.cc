@@ -1,0 +1,207 @@
+#include "handpose/matcher/pose_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "handpose/core/error.h"
+
+namespace handpose {
+namespace {
+
+// Squared Euclidean distance of two 64-cell vectors (the compiler vectorises it).
+inline uint32_t SquaredDistance(const uint8_t* a, const uint8_t* b) {
+  uint32_t sum = 0;
+  for (int i = 0; i < kNumCells; ++i) {
+    const int d = static_cast<int>(a[i]) - static_cast<int>(b[i]);
+    sum += static_cast<uint32_t>(d * d);
+  }
+  return sum;
+}
+
+// The k smallest (distance, entry) pairs seen, kept sorted.
+class TopK {
+ public:
+  explicit TopK(int k) : k_(k) { items_.reserve(k + 1); }
+  uint32_t worst() const { return items_.size() < static_cast<size_t>(k_) ? UINT32_MAX : items_.back().first; }
+  void Add(uint32_t d2, uint32_t entry) {
+    if (items_.size() == static_cast<size_t>(k_) &&
+        std::pair(d2, entry) >= items_.back()) {
+      return;
+    }
+    const auto at = std::lower_bound(items_.begin(), items_.end(), std::pair(d2, entry));
+    items_.insert(at, {d2, entry});
+    if (items_.size() > static_cast<size_t>(k_)) items_.pop_back();
+  }
+  void Into(std::vector<Neighbor>* out) const {
+    out->clear();
+    for (const auto& [d2, e] : items_) out->push_back({e, std::sqrt(static_cast<float>(d2))});
+  }
+
+ private:
+  int k_;
+  std::vector<std::pair<uint32_t, uint32_t>> items_;
+};
+
+// What the rule asks of one query: the screening camera and the stage-2 vectors.
+struct Plan {
+  int screen = -1;              // camera for stage 1
+  bool use[2] = {false, false};  // cameras whose cells stage 2 compares
+};
+
+Plan MakePlan(const QueryViews& q, const SearchOptions& o) {
+  Plan p;
+  const bool ok0 = q[0].status == 0, ok1 = q[1].status == 0;
+  if (!ok0 && !ok1) return p;
+  p.screen = ok0 && ok1 ? (q[1].hand_area > q[0].hand_area ? 1 : 0) : (ok0 ? 0 : 1);
+  const int other = 1 - p.screen;
+  if (q[other].status != 0) {
+    p.use[p.screen] = true;  // one view only: its own cells
+  } else if (o.cells == Stage2Cells::kOtherCamera) {
+    p.use[other] = true;
+  } else {
+    p.use[0] = p.use[1] = true;
+  }
+  return p;
+}
+
+// Stage 2 of one entry; false when the entry lacks a view the plan compares.
+inline bool Stage2(const PoseDatabase& db, const QueryViews& q, const Plan& p, uint32_t e,
+                   uint32_t* d2) {
+  uint32_t sum = 0;
+  for (int cam = 0; cam < 2; ++cam) {
+    if (!p.use[cam]) continue;
+    if (db.status(cam)[e] != 0) return false;
+    sum += SquaredDistance(db.cells(cam) + static_cast<size_t>(e) * kNumCells, q[cam].cells.data());
+  }
+  *d2 = sum;
+  return true;
+}
+
+inline bool Within(const float* p, const std::array<float, 3>& q, const std::array<float, 3>& t) {
+  return std::abs(p[0] - q[0]) < t[0] && std::abs(p[1] - q[1]) < t[1] && std::abs(p[2] - q[2]) < t[2];
+}
+
+void ExhaustiveStage2(const PoseDatabase& db, const QueryViews& q, const Plan& p, TopK* top) {
+  for (uint32_t e = 0; e < db.size(); ++e) {
+    uint32_t d2;
+    if (Stage2(db, q, p, e, &d2)) top->Add(d2, e);
+  }
+}
+
+}  // namespace
+
+void SearchOptions::Check() const {
+  for (float t : thresholds) {
+    if (!(t > 0 && t <= 1)) throw InputError("search thresholds", fmt::format("{} is not in (0, 1]", t));
+  }
+  if (k < 1 || k > 1000) throw InputError("k", fmt::format("{} is not in [1, 1000]", k));
+  if (max_widenings < 0 || max_widenings > 10) {
+    throw InputError("max widenings", fmt::format("{} is not in [0, 10]", max_widenings));
+  }
+}
+
+TwoStageSearch::TwoStageSearch(const PoseDatabase& db, const SearchOptions& options)
+    : db_(db), options_(options) {
+  options_.Check();
+}
+
+void TwoStageSearch::Search(const QueryViews& q, SearchResult* r) const {
+  *r = SearchResult{};
+  const Plan plan = MakePlan(q, options_);
+  if (plan.screen < 0) return;
+  r->hand = true;
+  r->stage1_camera = plan.screen;
+  const ProportionIndex& index = db_.index(plan.screen);
+  const std::array<float, 3>& qp = q[plan.screen].proportions;
+  TopK top(options_.k);
+  std::array<float, 3> t = options_.thresholds;
+  for (int widen = 0; widen <= options_.max_widenings; ++widen) {
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = IndexBin(qp[a] - t[a]);
+      hi[a] = IndexBin(qp[a] + t[a]);
+    }
+    for (int i = lo[0]; i <= hi[0]; ++i) {
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        // Buckets k = lo..hi of one (i, j) are consecutive in the order: one run.
+        const int first = (i * kIndexBins + j) * kIndexBins + lo[2];
+        const int last = (i * kIndexBins + j) * kIndexBins + hi[2];
+        const uint32_t begin = index.bucket_start[first], end = index.bucket_start[last + 1];
+        for (uint32_t pos = begin; pos < end; ++pos) {
+          if (!Within(index.sorted_proportions + 3 * static_cast<size_t>(pos), qp, t)) continue;
+          const uint32_t e = index.order[pos];
+          uint32_t d2;
+          if (!Stage2(db_, q, plan, e, &d2)) continue;
+          ++r->candidates;
+          top.Add(d2, e);
+        }
+      }
+    }
+    if (r->candidates > 0) break;
+    r->widenings = widen + 1;
+    for (float& x : t) x *= 2;
+  }
+  if (r->candidates == 0) {
+    r->widenings = options_.max_widenings;
+    r->exhaustive = true;
+    ExhaustiveStage2(db_, q, plan, &top);
+  }
+  top.Into(&r->neighbors);
+}
+
+LinearTwoStageSearch::LinearTwoStageSearch(const PoseDatabase& db, const SearchOptions& options)
+    : db_(db), options_(options) {
+  options_.Check();
+}
+
+void LinearTwoStageSearch::Search(const QueryViews& q, SearchResult* r) const {
+  *r = SearchResult{};
+  const Plan plan = MakePlan(q, options_);
+  if (plan.screen < 0) return;
+  r->hand = true;
+  r->stage1_camera = plan.screen;
+  const float* props = db_.proportions(plan.screen);
+  const uint8_t* status = db_.status(plan.screen);
+  const std::array<float, 3>& qp = q[plan.screen].proportions;
+  TopK top(options_.k);
+  std::array<float, 3> t = options_.thresholds;
+  for (int widen = 0; widen <= options_.max_widenings; ++widen) {
+    for (uint32_t e = 0; e < db_.size(); ++e) {
+      if (status[e] != 0 || !Within(props + 3 * static_cast<size_t>(e), qp, t)) continue;
+      uint32_t d2;
+      if (!Stage2(db_, q, plan, e, &d2)) continue;
+      ++r->candidates;
+      top.Add(d2, e);
+    }
+    if (r->candidates > 0) break;
+    r->widenings = widen + 1;
+    for (float& x : t) x *= 2;
+  }
+  if (r->candidates == 0) {
+    r->widenings = options_.max_widenings;
+    r->exhaustive = true;
+    ExhaustiveStage2(db_, q, plan, &top);
+  }
+  top.Into(&r->neighbors);
+}
+
+ExhaustiveSearch::ExhaustiveSearch(const PoseDatabase& db, const SearchOptions& options)
+    : db_(db), options_(options) {
+  options_.Check();
+}
+
+void ExhaustiveSearch::Search(const QueryViews& q, SearchResult* r) const {
+  *r = SearchResult{};
+  const Plan plan = MakePlan(q, options_);
+  if (plan.screen < 0) return;
+  r->hand = true;
+  r->stage1_camera = plan.screen;
+  r->exhaustive = true;
+  TopK top(options_.k);
+  ExhaustiveStage2(db_, q, plan, &top);
+  r->candidates = db_.size();
+  top.Into(&r->neighbors);
+}
+
+}  // namespace handpose
