@@ -48,3 +48,22 @@ set_tests_properties(handdb_build_kill_resume_shards PROPERTIES TIMEOUT 300 RUN_
 add_test(NAME handdb_grid_counts COMMAND handdb grid ${HANDPOSE_MODELS_DIR}/grids/paper.yaml)
 set_tests_properties(handdb_grid_counts PROPERTIES
   PASS_REGULAR_EXPRESSION "basic.*376320.*additional.*395136.*total +771456")
+
+add_executable(matcher_tests
+  matcher/hand_extractor_test.cc
+  matcher/pose_search_test.cc
+  matcher/temporal_filter_test.cc
+)
+target_include_directories(matcher_tests PRIVATE . shared/features)
+target_link_libraries(matcher_tests PRIVATE handpose_matcher GTest::gtest_main)
+gtest_discover_tests(matcher_tests DISCOVERY_TIMEOUT 60)
+
+# Tests that need both rendering and matching (the libraries never depend on each other).
+add_executable(matcher_builder_tests matcher/placement_test.cc)
+target_include_directories(matcher_builder_tests PRIVATE .)
+target_link_libraries(matcher_builder_tests PRIVATE handpose_matcher handpose_builder GTest::gtest_main)
+gtest_discover_tests(matcher_builder_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME handmatch_run_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/handmatch_cli_test.sh $<TARGET_FILE:handdb>
+          $<TARGET_FILE:handmatch> ${HANDPOSE_MODELS_DIR}/grids/small.yaml)
+set_tests_properties(handmatch_run_cli PROPERTIES TIMEOUT 300)

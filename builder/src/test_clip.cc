@@ -4,9 +4,9 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <fmt/format.h>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 
 #include "handpose/builder/natural_pose_prior.h"
@@ -26,11 +26,12 @@ cv::Mat MakeBackground(cv::Size size, uint64_t seed, int cam) {
   const cv::Vec3f b(rng.uniform(80, 200), rng.uniform(60, 160), rng.uniform(40, 120));
   for (int y = 0; y < size.height; ++y) {
     for (int x = 0; x < size.width; ++x) {
-      const float t = 0.5f * (static_cast<float>(x) / size.width + static_cast<float>(y) / size.height);
+      const float t =
+          0.5f * (static_cast<float>(x) / size.width + static_cast<float>(y) / size.height);
       const cv::Vec3f c = a * (1 - t) + b * t;
-      bg.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uint8_t>(c[0]),
-                                         cv::saturate_cast<uint8_t>(c[1]),
-                                         cv::saturate_cast<uint8_t>(c[2]));
+      bg.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]),
+                    cv::saturate_cast<uint8_t>(c[2]));
     }
   }
   for (int i = 0; i < 6; ++i) {
@@ -74,7 +75,8 @@ void WriteTestClip(const ClipOptions& o) {
     backgrounds[cam] = MakeBackground(size, o.seed, cam);
     WriteImage(fmt::format("{}/background{}.png", o.out_dir, cam), backgrounds[cam]);
     const std::string path = fmt::format("{}/cam{}.avi", o.out_dir, cam);
-    videos[cam].open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), o.fps, size);
+    videos[cam].open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), o.fps,
+                     size);
     if (!videos[cam].isOpened()) throw InputError(path, "cannot write an MJPG video");
     videos[cam].set(cv::VIDEOWRITER_PROP_QUALITY, 95);
     for (int i = 0; i < o.background_frames; ++i) videos[cam].write(backgrounds[cam]);
@@ -118,8 +120,8 @@ void WriteTestClip(const ClipOptions& o) {
   meta["frames"] = o.frames;
   meta["background_frames"] = o.background_frames;
   meta["fps"] = o.fps;
-  meta["motion"] = fmt::format("natural poses (seed {}), a new one every {} frames, eased",
-                               o.seed, o.frames_per_pose);
+  meta["motion"] = fmt::format("natural poses (seed {}), a new one every {} frames, eased", o.seed,
+                               o.frames_per_pose);
   meta["hand"] = HandednessName(o.hand);
   meta["hand_shape"] = nlohmann::json::parse(o.shape.ToJson());
   meta["rig"] = rig.ToYaml();

@@ -6,9 +6,9 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "handpose/core/default_paths.h"
 #include "handpose/builder/entry_renderer.h"
 #include "handpose/builder/pose_grid.h"
+#include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
 #include "handpose/database/pose_database.h"

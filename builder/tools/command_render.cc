@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "handpose/core/default_paths.h"
 #include "handpose/builder/offscreen_renderer.h"
+#include "handpose/core/default_paths.h"
 #include "handpose/core/image_io.h"
 
 namespace handpose::cli {

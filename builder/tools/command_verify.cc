@@ -4,8 +4,8 @@
 #include <random>
 
 #include "commands.h"
-#include "handpose/core/default_paths.h"
 #include "handpose/builder/entry_renderer.h"
+#include "handpose/core/default_paths.h"
 #include "handpose/database/pose_database.h"
 
 namespace handpose::cli {

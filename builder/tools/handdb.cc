@@ -8,6 +8,8 @@
 //   handdb clip --out DIR [--frames N] [--seed S]
 //   handdb features MASK.png [--json]
 //   handdb render --pose "index_pip_flexion=60,..." --camera 0 [--shaded] --out P.png
+#include <opencv2/core/utils/logger.hpp>
+
 #include <cstdio>
 #include <map>
 
@@ -17,6 +19,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"handdb: build, render and inspect two-camera hand pose databases"};
   app.require_subcommand(1);
+  // Errors are reported once, as one line naming the file; OpenCV's own log would repeat them.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   std::map<CLI::App*, handpose::cli::Action> actions;
   const auto add = [&](handpose::cli::Action (*add_command)(CLI::App&)) {
     const size_t before = app.get_subcommands({}).size();

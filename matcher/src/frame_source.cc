@@ -32,7 +32,7 @@ FrameSource::FrameSource(const std::string& spec) : spec_(spec) {
     capture_.open(spec, cv::CAP_IMAGES);
   } else {
     if (!std::ifstream(spec)) throw InputError(spec, "no such video file");
-    capture_.open(spec, cv::CAP_ANY);
+    capture_.open(spec, cv::CAP_FFMPEG);
   }
   if (!capture_.isOpened()) {
     throw InputError(spec, "cannot open the stream (unsupported format, codec or device?)");

@@ -2,8 +2,8 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include <cstdlib>
 #include <fmt/format.h>
+#include <cstdlib>
 
 #include "handpose/core/error.h"
 
@@ -44,8 +44,8 @@ const cv::Mat& BackgroundModel::hsv() const {
 HandExtractor::HandExtractor(const ExtractorOptions& options) : options_(options) {
   options_.Check();
   if (options_.opening_size > 1) {
-    kernel_ = cv::getStructuringElement(cv::MORPH_RECT,
-                                        {options_.opening_size, options_.opening_size});
+    kernel_ =
+        cv::getStructuringElement(cv::MORPH_RECT, {options_.opening_size, options_.opening_size});
   }
 }
 

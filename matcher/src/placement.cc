@@ -35,8 +35,9 @@ Placement DetectPlacement(PoseEstimator* estimator,
 }
 
 std::string DescribePlacement(const std::array<bool, 2>& mirror) {
-  return std::string("camera 0 ") + (mirror[0] ? "mirrored (back of the hand)" : "as the database (palm)") +
-         ", camera 1 " + (mirror[1] ? "mirrored (thumb side)" : "as the database (little-finger side)");
+  return std::string("camera 0 ") +
+         (mirror[0] ? "mirrored (back of the hand)" : "as the database (palm)") + ", camera 1 " +
+         (mirror[1] ? "mirrored (thumb side)" : "as the database (little-finger side)");
 }
 
 }  // namespace handpose

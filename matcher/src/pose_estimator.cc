@@ -1,12 +1,12 @@
 #include "handpose/matcher/pose_estimator.h"
 
-#include <opencv2/core.hpp>
 #include <tbb/parallel_invoke.h>
+#include <opencv2/core.hpp>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "handpose/core/error.h"
 
@@ -64,7 +64,8 @@ QueryViews PoseEstimator::Views(const std::array<cv::Mat, 2>& masks,
 void PoseEstimator::Masks(const std::array<cv::Mat, 2>& frames,
                           const std::array<BackgroundModel, 2>& background,
                           std::array<cv::Mat, 2>* masks) {
-  for (int cam = 0; cam < 2; ++cam) extractors_[cam].Extract(frames[cam], background[cam], &(*masks)[cam]);
+  for (int cam = 0; cam < 2; ++cam)
+    extractors_[cam].Extract(frames[cam], background[cam], &(*masks)[cam]);
 }
 
 Estimate PoseEstimator::FromMasks(const std::array<cv::Mat, 2>& masks, double time_s) {
@@ -76,8 +77,8 @@ Estimate PoseEstimator::FromMasks(const std::array<cv::Mat, 2>& masks, double ti
 }
 
 Estimate PoseEstimator::FromFrames(const std::array<cv::Mat, 2>& frames,
-                                   const std::array<BackgroundModel, 2>& background,
-                                   double time_s, bool parallel) {
+                                   const std::array<BackgroundModel, 2>& background, double time_s,
+                                   bool parallel) {
   Estimate e;
   QueryViews views;
   std::array<double, 2> extract_us{}, feature_us{};
@@ -132,13 +133,13 @@ Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, Estimate 
   best.resize(std::min<size_t>(best.size(), options_.search.k));
   e.best_entry = best.front().entry;
   e.distance = best.front().distance;
-  const int compared_cells =
-      kNumCells * ((views[0].status == 0 && views[1].status == 0 &&
-                    options_.search.cells == Stage2Cells::kBothCameras)
-                       ? 2
-                       : 1);
+  const int compared_cells = kNumCells * ((views[0].status == 0 && views[1].status == 0 &&
+                                           options_.search.cells == Stage2Cells::kBothCameras)
+                                              ? 2
+                                              : 1);
   const double rms = e.distance / std::sqrt(static_cast<double>(compared_cells)) / 255.0;
-  e.confidence = static_cast<float>(std::clamp(1.0 - rms / 0.25, 0.0, 1.0));
+  // rms 0: the view is in the database; 0.5 (or more): as far as unrelated shapes.
+  e.confidence = static_cast<float>(std::clamp(1.0 - rms / 0.5, 0.0, 1.0));
   const size_t used = options_.blend ? best.size() : 1;
   double total = 0;
   for (size_t i = 0; i < used; ++i) {

@@ -1,8 +1,8 @@
 #include "handpose/matcher/pose_search.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "handpose/core/error.h"
 
@@ -23,10 +23,11 @@ inline uint32_t SquaredDistance(const uint8_t* a, const uint8_t* b) {
 class TopK {
  public:
   explicit TopK(int k) : k_(k) { items_.reserve(k + 1); }
-  uint32_t worst() const { return items_.size() < static_cast<size_t>(k_) ? UINT32_MAX : items_.back().first; }
+  uint32_t worst() const {
+    return items_.size() < static_cast<size_t>(k_) ? UINT32_MAX : items_.back().first;
+  }
   void Add(uint32_t d2, uint32_t entry) {
-    if (items_.size() == static_cast<size_t>(k_) &&
-        std::pair(d2, entry) >= items_.back()) {
+    if (items_.size() == static_cast<size_t>(k_) && std::pair(d2, entry) >= items_.back()) {
       return;
     }
     const auto at = std::lower_bound(items_.begin(), items_.end(), std::pair(d2, entry));
@@ -45,7 +46,7 @@ class TopK {
 
 // What the rule asks of one query: the screening camera and the stage-2 vectors.
 struct Plan {
-  int screen = -1;              // camera for stage 1
+  int screen = -1;               // camera for stage 1
   bool use[2] = {false, false};  // cameras whose cells stage 2 compares
 };
 
@@ -79,7 +80,8 @@ inline bool Stage2(const PoseDatabase& db, const QueryViews& q, const Plan& p, u
 }
 
 inline bool Within(const float* p, const std::array<float, 3>& q, const std::array<float, 3>& t) {
-  return std::abs(p[0] - q[0]) < t[0] && std::abs(p[1] - q[1]) < t[1] && std::abs(p[2] - q[2]) < t[2];
+  return std::abs(p[0] - q[0]) < t[0] && std::abs(p[1] - q[1]) < t[1] &&
+         std::abs(p[2] - q[2]) < t[2];
 }
 
 void ExhaustiveStage2(const PoseDatabase& db, const QueryViews& q, const Plan& p, TopK* top) {
@@ -93,7 +95,8 @@ void ExhaustiveStage2(const PoseDatabase& db, const QueryViews& q, const Plan& p
 
 void SearchOptions::Check() const {
   for (float t : thresholds) {
-    if (!(t > 0 && t <= 1)) throw InputError("search thresholds", fmt::format("{} is not in (0, 1]", t));
+    if (!(t > 0 && t <= 1))
+      throw InputError("search thresholds", fmt::format("{} is not in (0, 1]", t));
   }
   if (k < 1 || k > 1000) throw InputError("k", fmt::format("{} is not in [1, 1000]", k));
   if (max_widenings < 0 || max_widenings > 10) {

@@ -2,9 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fmt/format.h>
 #include <cerrno>
 #include <cstring>
-#include <fmt/format.h>
 
 #include "handpose/core/error.h"
 
@@ -13,9 +13,11 @@ namespace handpose {
 ResultWriter::ResultWriter(const std::string& path) : path_(path) {
   csv_ = path.size() > 4 && path.substr(path.size() - 4) == ".csv";
   out_ = path == "-" ? stdout : std::fopen(path.c_str(), "w");
-  if (out_ == nullptr) throw InputError(path, fmt::format("cannot write: {}", std::strerror(errno)));
+  if (out_ == nullptr)
+    throw InputError(path, fmt::format("cannot write: {}", std::strerror(errno)));
   if (csv_) {
-    std::string header = "frame,time,hand,camera,candidates,widenings,distance,confidence,latency_us";
+    std::string header =
+        "frame,time,hand,camera,candidates,widenings,distance,confidence,latency_us";
     for (const DofInfo& d : DofTable()) header += fmt::format(",{}", d.name);
     for (const char* j : MeshJointNames()) header += fmt::format(",{0}_x,{0}_y,{0}_z", j);
     header += ",note";
@@ -24,16 +26,18 @@ ResultWriter::ResultWriter(const std::string& path) : path_(path) {
 }
 
 ResultWriter::~ResultWriter() {
-  if (out_ != nullptr && out_ != stdout) std::fclose(out_);
-  else if (out_ == stdout) std::fflush(stdout);
+  if (out_ != nullptr && out_ != stdout)
+    std::fclose(out_);
+  else if (out_ == stdout)
+    std::fflush(stdout);
 }
 
 void ResultWriter::Write(const FrameRecord& r) {
   const Estimate& e = *r.estimate;
   if (csv_) {
-    std::string line = fmt::format("{},{:.6f},{},{},{},{},{:.2f},{:.3f},{:.0f}", r.frame, r.time_s,
-                                   e.hand ? 1 : 0, e.camera, e.candidates, e.widenings, e.distance,
-                                   e.confidence, r.latency_us);
+    std::string line =
+        fmt::format("{},{:.6f},{},{},{},{},{:.2f},{:.3f},{:.0f}", r.frame, r.time_s, e.hand ? 1 : 0,
+                    e.camera, e.candidates, e.widenings, e.distance, e.confidence, r.latency_us);
     for (int d = 0; d < kNumDofs; ++d) line += e.hand ? fmt::format(",{:.2f}", e.pose.deg[d]) : ",";
     for (int j = 0; j < kNumMeshJoints; ++j) {
       line += e.hand ? fmt::format(",{:.5f},{:.5f},{:.5f}", r.joints[j].x(), r.joints[j].y(),
@@ -49,7 +53,8 @@ void ResultWriter::Write(const FrameRecord& r) {
     j["hand"] = e.hand;
     if (e.hand) {
       nlohmann::ordered_json angles, joints;
-      for (int d = 0; d < kNumDofs; ++d) angles[DofTable()[d].name] = std::round(e.pose.deg[d] * 100) / 100;
+      for (int d = 0; d < kNumDofs; ++d)
+        angles[DofTable()[d].name] = std::round(e.pose.deg[d] * 100) / 100;
       for (int k = 0; k < kNumMeshJoints; ++k) {
         joints[MeshJointNames()[k]] = {std::round(r.joints[k].x() * 1e5) / 1e5,
                                        std::round(r.joints[k].y() * 1e5) / 1e5,

@@ -1,7 +1,7 @@
 #include "handpose/matcher/temporal_filter.h"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 #include "handpose/core/error.h"
 

@@ -3,10 +3,10 @@
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <fmt/format.h>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fmt/format.h>
 
 #include "commands.h"
 #include "handpose/core/default_paths.h"
@@ -20,7 +20,7 @@ namespace handpose::cli {
 namespace {
 
 struct RunArgs {
-  std::string db, cam0, cam1, bg0, bg1, out = "-";
+  std::string db, cam0, cam1, bg0, bg1, out = "-", masks;
   int background = -1;
   std::string mesh = DefaultMeshPath();
   std::string hand = "right";
@@ -43,7 +43,8 @@ Action AddRunCommand(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "estimate the hand pose from two camera streams");
   cmd->add_option("--db", a->db, "pose database (HDF5)")->required();
-  cmd->add_option("--cam0", a->cam0, "camera 0: video file, image pattern (%04d), device, or GStreamer pipeline")
+  cmd->add_option("--cam0", a->cam0,
+                  "camera 0: video file, image pattern (%04d), device, or GStreamer pipeline")
       ->required();
   cmd->add_option("--cam1", a->cam1, "camera 1")->required();
   cmd->add_option("--background", a->background,
@@ -52,44 +53,62 @@ Action AddRunCommand(CLI::App& app) {
                               kDefaultBackgroundFrames));
   cmd->add_option("--bg0", a->bg0, "background image of camera 0");
   cmd->add_option("--bg1", a->bg1, "background image of camera 1");
-  cmd->add_option("--out", a->out, "results: .jsonl, .csv, or - for standard output")->capture_default_str();
-  cmd->add_option("--mesh", a->mesh, "the database's mesh, for the joint positions")->capture_default_str();
-  cmd->add_option("--hand", a->hand, "the operator's hand")->check(CLI::IsMember({"right", "left"}))
+  cmd->add_option("--out", a->out, "results: .jsonl, .csv, or - for standard output")
       ->capture_default_str();
-  cmd->add_option("--placement", a->placement,
-                  "auto: find which cameras are mirrored over the first frames; fixed: use --mirror0/1")
-      ->check(CLI::IsMember({"auto", "fixed"}))->capture_default_str();
+  cmd->add_option("--mesh", a->mesh, "the database's mesh, for the joint positions")
+      ->capture_default_str();
+  cmd->add_option("--hand", a->hand, "the operator's hand")
+      ->check(CLI::IsMember({"right", "left"}))
+      ->capture_default_str();
+  cmd->add_option(
+         "--placement", a->placement,
+         "auto: find which cameras are mirrored over the first frames; fixed: use --mirror0/1")
+      ->check(CLI::IsMember({"auto", "fixed"}))
+      ->capture_default_str();
   cmd->add_flag("--mirror0", a->mirror0, "camera 0 sees the back of the hand");
   cmd->add_flag("--mirror1", a->mirror1, "camera 1 sees the thumb side");
   cmd->add_option("--threads", a->threads, "1, or 2 to extract the cameras in parallel")
-      ->check(CLI::Range(1, 2))->capture_default_str();
+      ->check(CLI::Range(1, 2))
+      ->capture_default_str();
   cmd->add_flag("--show", a->show, "show the frames, masks and estimate in a window");
+  cmd->add_option("--masks", a->masks,
+                  "write each frame pair's hand masks as DIR/mask_FRAME.png (to check extraction)");
   cmd->add_option("--max-frames", a->max_frames, "stop after this many frame pairs");
   SearchOptions& s = a->options.search;
   cmd->add_option("--k", s.k, "entries blended")->capture_default_str();
-  cmd->add_option("--th-tall", s.thresholds[0], "stage-1 threshold on R_tall")->capture_default_str();
-  cmd->add_option("--th-topheavy", s.thresholds[1], "stage-1 threshold on R_topheavy")->capture_default_str();
+  cmd->add_option("--th-tall", s.thresholds[0], "stage-1 threshold on R_tall")
+      ->capture_default_str();
+  cmd->add_option("--th-topheavy", s.thresholds[1], "stage-1 threshold on R_topheavy")
+      ->capture_default_str();
   cmd->add_option("--th-rightbiased", s.thresholds[2], "stage-1 threshold on R_rightbiased")
       ->capture_default_str();
-  cmd->add_option("--stage2", a->stage2, "cells compared in stage 2: both cameras, or the other camera (the paper)")
-      ->check(CLI::IsMember({"both", "other"}))->capture_default_str();
+  cmd->add_option("--stage2", a->stage2,
+                  "cells compared in stage 2: both cameras, or the other camera (the paper)")
+      ->check(CLI::IsMember({"both", "other"}))
+      ->capture_default_str();
   cmd->add_flag("--nearest", a->nearest, "the best entry alone instead of a blend of the k best");
   cmd->add_option("--prior-weight", a->options.prior_weight,
-                  "re-rank candidates towards the previous pose (0: off)")->capture_default_str();
-  cmd->add_flag("--no-filter", a->no_filter, "no temporal filter");
-  cmd->add_option("--min-cutoff", a->options.filter.min_cutoff_hz, "One Euro filter cut-off at rest, Hz")
+                  "re-rank candidates towards the previous pose (0: off)")
       ->capture_default_str();
-  cmd->add_option("--beta", a->options.filter.beta, "One Euro filter speed coefficient")->capture_default_str();
+  cmd->add_flag("--no-filter", a->no_filter, "no temporal filter");
+  cmd->add_option("--min-cutoff", a->options.filter.min_cutoff_hz,
+                  "One Euro filter cut-off at rest, Hz")
+      ->capture_default_str();
+  cmd->add_option("--beta", a->options.filter.beta, "One Euro filter speed coefficient")
+      ->capture_default_str();
   ExtractorOptions& x = a->options.extractor;
   cmd->add_option("--hue-threshold", x.hue_threshold, "background subtraction: hue difference")
       ->capture_default_str();
   cmd->add_option("--saturation-threshold", x.saturation_threshold, "saturation difference")
       ->capture_default_str();
-  cmd->add_option("--value-threshold", x.value_threshold, "brightness difference")->capture_default_str();
-  cmd->add_option("--opening", x.opening_size, "opening kernel size, pixels")->capture_default_str();
+  cmd->add_option("--value-threshold", x.value_threshold, "brightness difference")
+      ->capture_default_str();
+  cmd->add_option("--opening", x.opening_size, "opening kernel size, pixels")
+      ->capture_default_str();
   return [a]() {
     EstimatorOptions options = a->options;
-    options.search.cells = a->stage2 == "both" ? Stage2Cells::kBothCameras : Stage2Cells::kOtherCamera;
+    options.search.cells =
+        a->stage2 == "both" ? Stage2Cells::kBothCameras : Stage2Cells::kOtherCamera;
     options.blend = !a->nearest;
     options.filter.enabled = !a->no_filter;
     const bool left = a->hand == "left";
@@ -104,9 +123,9 @@ Action AddRunCommand(CLI::App& app) {
     }
     FrameSource source0(a->cam0), source1(a->cam1);
     if (source0.size() != source1.size()) {
-      throw InputError(a->cam1, fmt::format("frames are {}x{}, camera 0's are {}x{}",
-                                            source1.size().width, source1.size().height,
-                                            source0.size().width, source0.size().height));
+      throw InputError(
+          a->cam1, fmt::format("frames are {}x{}, camera 0's are {}x{}", source1.size().width,
+                               source1.size().height, source0.size().width, source0.size().height));
     }
     std::array<BackgroundModel, 2> background;
     if (!a->bg0.empty() || !a->bg1.empty()) {
@@ -142,6 +161,8 @@ Action AddRunCommand(CLI::App& app) {
     const double fps = source0.fps();
     const auto now = [] { return std::chrono::steady_clock::now(); };
 
+    // Frames are numbered as in the streams, background frames included.
+    const long long first_frame = source0.frames_read();
     // Read pairs until either stream ends; buffer the first ones to find the placement.
     std::vector<std::array<cv::Mat, 2>> pending;
     bool ended = false;
@@ -151,7 +172,8 @@ Action AddRunCommand(CLI::App& app) {
       if (ok0 && ok1) return true;
       if (ok0 != ok1) {
         std::fprintf(stderr, "handmatch: %s ended after %d frames, %s goes on; stopping\n",
-                     (ok0 ? source1 : source0).spec().c_str(), (ok0 ? source1 : source0).frames_read(),
+                     (ok0 ? source1 : source0).spec().c_str(),
+                     (ok0 ? source1 : source0).frames_read(),
                      (ok0 ? source0 : source1).spec().c_str());
       }
       ended = true;
@@ -181,12 +203,12 @@ Action AddRunCommand(CLI::App& app) {
       std::fprintf(stderr, "handmatch: placement: %s\n", DescribePlacement(options.mirror).c_str());
     }
 
-    long long frame_index = 0, with_hand = 0;
+    long long frame_index = first_frame, with_hand = 0;
     double total_us = 0;
     StageTimes sum;
     size_t next_pending = 0;
     std::array<cv::Mat, 2> pair;
-    while (a->max_frames < 0 || frame_index < a->max_frames) {
+    while (a->max_frames < 0 || frame_index - first_frame < a->max_frames) {
       if (next_pending < pending.size()) {
         pair = pending[next_pending++];
       } else if (ended || !read_pair(&pair)) {
@@ -210,7 +232,8 @@ Action AddRunCommand(CLI::App& app) {
         sum.search_us += e.times.search_us;
         sum.filter_us += e.times.filter_us;
         if (e.hand) {
-          record.joints = model.JointPositions(e.pose, left ? Handedness::kLeft : Handedness::kRight);
+          record.joints =
+              model.JointPositions(e.pose, left ? Handedness::kLeft : Handedness::kRight);
           ++with_hand;
         } else {
           record.note = "no hand";
@@ -218,22 +241,33 @@ Action AddRunCommand(CLI::App& app) {
       }
       record.estimate = &e;
       writer.Write(record);
+      if (!a->masks.empty() && record.note != "empty frame" &&
+          record.note != "frame size changed") {
+        std::array<cv::Mat, 2> m;
+        estimator.Masks(pair, background, &m);
+        cv::Mat both;
+        cv::hconcat(m[0], m[1], both);
+        WriteImage(fmt::format("{}/mask_{:06d}.png", a->masks, frame_index), both);
+      }
       if (a->show) {
         cv::Mat view;
         cv::hconcat(pair[0], pair[1], view);
-        cv::putText(view, e.hand ? fmt::format("frame {} camera {} conf {:.2f}", frame_index, e.camera, e.confidence)
-                                 : fmt::format("frame {} no hand", frame_index),
+        cv::putText(view,
+                    e.hand ? fmt::format("frame {} camera {} conf {:.2f}", frame_index, e.camera,
+                                         e.confidence)
+                           : fmt::format("frame {} no hand", frame_index),
                     {5, 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 255, 255}, 1);
         cv::imshow("handmatch", view);
         cv::waitKey(1);
       }
       ++frame_index;
     }
-    const double n = std::max<long long>(frame_index, 1);
+    const long long pairs = frame_index - first_frame;
+    const double n = std::max<long long>(pairs, 1);
     std::fprintf(stderr,
                  "handmatch: %lld frame pairs, hand found in %lld (%.1f%%); %.0f frame pairs/s "
                  "(mean %.0f us: extraction %.0f, features %.0f, search %.0f, filter %.0f)\n",
-                 frame_index, with_hand, 100.0 * with_hand / n, total_us > 0 ? 1e6 * n / total_us : 0.0,
+                 pairs, with_hand, 100.0 * with_hand / n, total_us > 0 ? 1e6 * n / total_us : 0.0,
                  total_us / n, sum.extraction_us / n, sum.features_us / n, sum.search_us / n,
                  sum.filter_us / n);
     return 0;

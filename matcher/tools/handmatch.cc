@@ -1,5 +1,7 @@
 // handmatch: the runtime estimator.
 //   handmatch run --db DB.h5 --cam0 SRC --cam1 SRC [--out FILE.jsonl]
+#include <opencv2/core/utils/logger.hpp>
+
 #include <cstdio>
 #include <map>
 
@@ -9,6 +11,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"handmatch: two-camera hand pose estimation against a pose database"};
   app.require_subcommand(1);
+  // Errors are reported once, as one line naming the file; OpenCV's own log would repeat them.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   std::map<CLI::App*, handpose::cli::Action> actions;
   const auto add = [&](handpose::cli::Action (*add_command)(CLI::App&)) {
     const size_t before = app.get_subcommands({}).size();

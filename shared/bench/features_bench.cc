@@ -8,8 +8,8 @@
 #include <random>
 #include <vector>
 
-#include "handpose/core/default_paths.h"
 #include "handpose/builder/offscreen_renderer.h"
+#include "handpose/core/default_paths.h"
 #include "handpose/features/feature_extractor.h"
 #include "handpose/features/hand_region.h"
 #include "handpose/features/reference_point.h"

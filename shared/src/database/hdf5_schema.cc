@@ -36,12 +36,15 @@ const std::array<DatasetSpec, kNumDatasets>& DatasetSpecs() {
                            "entry"};
       s[ibase + kSortedProportions] = {ig + "/sorted_proportions", ElementType::kFloat32, 3,
                                        "this camera's proportions of entry order[i]", "ratio"};
-      s[ibase + kBucketStart] = {ig + "/bucket_start", ElementType::kUint32, 0,
+      s[ibase + kBucketStart] = {ig + "/bucket_start",
+                                 ElementType::kUint32,
+                                 0,
                                  "order[bucket_start[b] .. bucket_start[b+1]) are the entries "
                                  "of bucket b = (i * bins + j) * bins + k, where i, j, k = "
                                  "floor(bins * R) of R_tall, R_topheavy, R_rightbiased; bucket "
                                  "bins^3 holds the views without a hand",
-                                 "position in order", true};
+                                 "position in order",
+                                 true};
     }
     return s;
   }();

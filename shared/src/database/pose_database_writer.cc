@@ -23,8 +23,7 @@ struct PoseDatabaseWriter::Handles {
   std::array<std::vector<uint8_t>, 2> status;
 
   // Writes rows [first, first + count) of dataset d from `data` (file layout).
-  void WriteRows(int d, uint64_t first, uint64_t count, const void* data,
-                 const std::string& path) {
+  void WriteRows(int d, uint64_t first, uint64_t count, const void* data, const std::string& path) {
     if (count == 0) return;
     const internal::DatasetSpec& spec = DatasetSpecs()[d];
     const hsize_t start[2] = {first, 0};
@@ -45,8 +44,8 @@ PoseDatabaseWriter::PoseDatabaseWriter(const std::string& path, const DatabaseHe
     : path_(path), partial_path_(path + ".partial"), num_entries_(num_entries) {
   internal::SilenceHdf5();
   if (num_entries >= (1ull << 32)) {
-    throw InputError(path, fmt::format("{} entries: the format holds at most 2^32 - 1",
-                                       num_entries));
+    throw InputError(path,
+                     fmt::format("{} entries: the format holds at most 2^32 - 1", num_entries));
   }
   // Metadata with checksums (the 1.10 format) so that a flipped byte in the
   // file's structure is caught on open; objects of 512 bytes and more start on a
@@ -103,11 +102,11 @@ PoseDatabaseWriter::PoseDatabaseWriter(const std::string& path, const DatabaseHe
     H5Handle group(H5Gcreate2(root, g, H5P_DEFAULT, gcpl.get(), H5P_DEFAULT));
     HANDPOSE_CHECK(group.valid());
     const std::string name = g;
-    internal::WriteStringAttribute(
-        group.get(), "description",
-        name == "/index" ? "the proportion index of stage 1 of the search, per camera"
-        : name.back() == '0' ? "camera 0 of the rig"
-                             : "camera 1 of the rig");
+    internal::WriteStringAttribute(group.get(), "description",
+                                   name == "/index"
+                                       ? "the proportion index of stage 1 of the search, per camera"
+                                   : name.back() == '0' ? "camera 0 of the rig"
+                                                        : "camera 1 of the rig");
   }
   H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
   H5Pset_layout(dcpl.get(), H5D_CONTIGUOUS);

@@ -18,11 +18,11 @@ struct ClipOptions {
   HandShape shape;
   Handedness hand = Handedness::kRight;
   uint64_t seed = 1;
-  int frames = 120;             // frame pairs with the hand
-  int background_frames = 10;   // hand-free frame pairs before them
-  int frames_per_pose = 20;     // the motion passes a new natural pose this often
+  int frames = 120;            // frame pairs with the hand
+  int background_frames = 10;  // hand-free frame pairs before them
+  int frames_per_pose = 20;    // the motion passes a new natural pose this often
   double fps = 30;
-  void Check() const;           // throws InputError
+  void Check() const;  // throws InputError
 };
 
 // Writes cam0.avi, cam1.avi (MJPG), background0.png, background1.png,

@@ -25,9 +25,9 @@ struct EstimatorOptions {
   // difference (degrees) of their finger angles from the previous estimate (the
   // paper's earlier system searched near its previous result).
   double prior_weight = 0;
-  int prior_pool = 50;  // candidates considered when re-ranking
+  int prior_pool = 50;                       // candidates considered when re-ranking
   std::array<bool, 2> mirror{false, false};  // flip a camera's mask left-right first
-  void Check() const;  // throws InputError
+  void Check() const;                        // throws InputError
 };
 
 struct StageTimes {
@@ -35,15 +35,15 @@ struct StageTimes {
 };
 
 struct Estimate {
-  bool hand = false;           // false: no hand in either view ("no hand" state)
-  HandPose pose;               // filtered
-  HandPose raw;                // before the filter
-  int camera = -1;             // the stage-1 camera
+  bool hand = false;  // false: no hand in either view ("no hand" state)
+  HandPose pose;      // filtered
+  HandPose raw;       // before the filter
+  int camera = -1;    // the stage-1 camera
   uint64_t candidates = 0;
   int widenings = 0;
   bool exhaustive = false;
-  float distance = 0;          // of the best entry, cell units
-  float confidence = 0;        // 1 - (rms cell difference / 0.25), clamped to [0, 1]
+  float distance = 0;    // of the best entry, cell units
+  float confidence = 0;  // 1 - (rms cell difference / 0.5), clamped to [0, 1]
   std::array<FeatureStatus, 2> status{FeatureStatus::kNoHand, FeatureStatus::kNoHand};
   uint32_t best_entry = 0;
   StageTimes times;

@@ -21,11 +21,12 @@ namespace handpose {
 enum class Stage2Cells { kOtherCamera, kBothCameras };
 
 struct SearchOptions {
-  std::array<float, kNumProportions> thresholds{0.03f, 0.03f, 0.03f};  // Th_tall, Th_topheavy, Th_rightbiased
+  std::array<float, kNumProportions> thresholds{0.03f, 0.03f,
+                                                0.03f};  // Th_tall, Th_topheavy, Th_rightbiased
   Stage2Cells cells = Stage2Cells::kBothCameras;
-  int k = 10;              // neighbours returned
-  int max_widenings = 4;   // threshold doublings before the exhaustive stage 2
-  void Check() const;      // throws InputError
+  int k = 10;             // neighbours returned
+  int max_widenings = 4;  // threshold doublings before the exhaustive stage 2
+  void Check() const;     // throws InputError
 };
 
 struct Neighbor {
@@ -34,11 +35,11 @@ struct Neighbor {
 };
 
 struct SearchResult {
-  bool hand = false;       // false: neither view has a hand; nothing was searched
-  int stage1_camera = -1;  // the camera whose proportions screened
-  uint64_t candidates = 0; // entries that passed stage 1
-  int widenings = 0;       // threshold doublings needed
-  bool exhaustive = false; // stage 1 found nothing even widened
+  bool hand = false;                // false: neither view has a hand; nothing was searched
+  int stage1_camera = -1;           // the camera whose proportions screened
+  uint64_t candidates = 0;          // entries that passed stage 1
+  int widenings = 0;                // threshold doublings needed
+  bool exhaustive = false;          // stage 1 found nothing even widened
   std::vector<Neighbor> neighbors;  // best first
 };
 

@@ -2,9 +2,9 @@
 // for standard output) or a CSV row (.csv). docs/matcher-output.md lists the fields.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdio>
-#include <Eigen/Core>
 #include <string>
 
 #include "handpose/hand/hand_model.h"

@@ -13,10 +13,10 @@ namespace handpose {
 
 struct FilterOptions {
   bool enabled = true;
-  double min_cutoff_hz = 1.5;   // cut-off at rest: lower is smoother
-  double beta = 0.02;           // cut-off rise per degree/second: higher lags less
+  double min_cutoff_hz = 1.5;  // cut-off at rest: lower is smoother
+  double beta = 0.02;          // cut-off rise per degree/second: higher lags less
   double derivative_cutoff_hz = 1.0;
-  void Check() const;           // throws InputError
+  void Check() const;  // throws InputError
 };
 
 class PoseFilter {

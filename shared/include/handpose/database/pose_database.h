@@ -14,9 +14,9 @@ namespace handpose {
 // One camera's proportion index (docs/database-format.md): the entries sorted by
 // the bucket of their proportions.
 struct ProportionIndex {
-  const uint32_t* order = nullptr;             // size() entry numbers
-  const float* sorted_proportions = nullptr;   // size() x 3, proportions of order[i]
-  const uint32_t* bucket_start = nullptr;      // kIndexBuckets + 2 positions in order
+  const uint32_t* order = nullptr;            // size() entry numbers
+  const float* sorted_proportions = nullptr;  // size() x 3, proportions of order[i]
+  const uint32_t* bucket_start = nullptr;     // kIndexBuckets + 2 positions in order
 };
 
 class PoseDatabase {
