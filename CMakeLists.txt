@@ -42,6 +42,15 @@ if(HANDPOSE_BUILD_BENCHMARKS)
   add_executable(bench_features shared/bench/features_bench.cc)
   # The masks it measures on are rendered with the builder (an executable may use both).
   target_link_libraries(bench_features PRIVATE handpose_builder benchmark::benchmark)
+  # The search against FAISS and hnswlib; the pipeline end to end. They render their
+  # queries and frames with the builder.
+  find_package(faiss REQUIRED)
+  find_package(OpenMP REQUIRED)
+  add_executable(bench_search matcher/bench/search_bench.cc)
+  target_link_libraries(bench_search PRIVATE handpose_matcher handpose_builder faiss OpenMP::OpenMP_CXX
+    CLI11::CLI11)
+  add_executable(bench_pipeline matcher/bench/pipeline_bench.cc)
+  target_link_libraries(bench_pipeline PRIVATE handpose_matcher handpose_builder CLI11::CLI11)
 endif()
 
 option(HANDPOSE_BUILD_TESTS "Build the tests" ON)

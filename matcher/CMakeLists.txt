@@ -1,6 +1,7 @@
 # handpose_matcher: the runtime estimator — hand extraction from camera frames,
 # the two-stage search over a memory-mapped database, blending and filtering.
 add_library(handpose_matcher
+  src/error_report.cc
   src/frame_source.cc
   src/hand_extractor.cc
   src/placement.cc
@@ -15,6 +16,7 @@ target_link_libraries(handpose_matcher PUBLIC handpose_shared TBB::tbb
 
 add_executable(handmatch
   tools/handmatch.cc
+  tools/command_eval_file.cc
   tools/command_run.cc
 )
 target_link_libraries(handmatch PRIVATE handpose_matcher CLI11::CLI11 ${OpenCV_LIBS})

@@ -9,5 +9,6 @@ namespace handpose::cli {
 using Action = std::function<int()>;  // returns the exit code
 
 Action AddRunCommand(CLI::App& app);
+Action AddEvalFileCommand(CLI::App& app);
 
 }  // namespace handpose::cli

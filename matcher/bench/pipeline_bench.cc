@@ -1,0 +1,76 @@
+// Two camera frames to joint angles, end to end, on a rendered clip decoded into
+// memory first (decoding is the camera's work, not ours): extraction, features,
+// search and filter, single-threaded and with the two cameras on two threads.
+//   build/bin/handdb clip --out CLIP --frames 300
+//   build/bin/bench_pipeline --db DB.h5 --clip CLIP [--repeat 5]
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "handpose/core/error.h"
+#include "handpose/core/image_io.h"
+#include "handpose/matcher/frame_source.h"
+#include "handpose/matcher/pose_estimator.h"
+
+using namespace handpose;
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_pipeline: frames to angles"};
+  std::string db_path, clip;
+  int repeat = 5;
+  app.add_option("--db", db_path)->required();
+  app.add_option("--clip", clip, "folder written by handdb clip")->required();
+  app.add_option("--repeat", repeat, "passes over the clip")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const PoseDatabase db = PoseDatabase::Open(db_path);
+    std::array<BackgroundModel, 2> background;
+    std::vector<std::array<cv::Mat, 2>> frames;
+    {
+      FrameSource s0(clip + "/cam0.avi"), s1(clip + "/cam1.avi");
+      background[0].Add(ReadImage(clip + "/background0.png", cv::IMREAD_COLOR));
+      background[1].Add(ReadImage(clip + "/background1.png", cv::IMREAD_COLOR));
+      std::array<cv::Mat, 2> pair;
+      while (s0.Read(&pair[0]) && s1.Read(&pair[1]))
+        frames.push_back({pair[0].clone(), pair[1].clone()});
+    }
+    std::printf("%zu frame pairs of %dx%d, database %llu entries\n", frames.size(),
+                frames[0][0].cols, frames[0][0].rows, static_cast<unsigned long long>(db.size()));
+    cv::setNumThreads(1);
+    double single_fps = 0;
+    for (const bool parallel : {false, true}) {
+      PoseEstimator estimator(db, EstimatorOptions{});
+      StageTimes sum;
+      const auto t0 = std::chrono::steady_clock::now();
+      size_t n = 0;
+      for (int r = 0; r < repeat; ++r) {
+        estimator.Reset();
+        for (size_t i = 0; i < frames.size(); ++i, ++n) {
+          const Estimate e = estimator.FromFrames(frames[i], background, i / 30.0, parallel);
+          sum.extraction_us += e.times.extraction_us;
+          sum.features_us += e.times.features_us;
+          sum.search_us += e.times.search_us;
+          sum.filter_us += e.times.filter_us;
+        }
+      }
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double fps = n / seconds;
+      if (!parallel) single_fps = fps;
+      std::printf("%-34s %7.0f frame pairs/s (%6.0f us each)%s\n",
+                  parallel ? "two threads (cameras in parallel)" : "one thread", fps, 1e6 / fps,
+                  parallel ? fmt::format(", {:.2f}x one thread", fps / single_fps).c_str() : "");
+      std::printf(
+          "   extraction %.0f us, features %.0f us, search %.0f us, filter %.0f us "
+          "(per pair; with two threads the camera stages overlap)\n",
+          sum.extraction_us / n, sum.features_us / n, sum.search_us / n, sum.filter_us / n);
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "bench_pipeline: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
