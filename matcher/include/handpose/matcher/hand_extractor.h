@@ -5,8 +5,8 @@
 // FeatureExtractor, as for rendered silhouettes.
 #pragma once
 
+#include <array>
 #include <opencv2/core.hpp>
-#include <vector>
 
 namespace handpose {
 
@@ -28,13 +28,14 @@ class BackgroundModel {
   bool empty() const { return count_ == 0; }
   int frames() const { return count_; }
   cv::Size size() const { return sum_.size(); }
-  const cv::Mat& hsv() const;  // the mean, converted to HSV (computed when asked)
+  // The mean in HSV, as three planes (computed when asked).
+  const std::array<cv::Mat, 3>& hsv_planes() const;
 
  private:
   cv::Mat sum_;  // CV_32FC3
   int count_ = 0;
-  mutable cv::Mat hsv_;
-  mutable int hsv_count_ = -1;
+  mutable std::array<cv::Mat, 3> planes_;
+  mutable int planes_count_ = -1;
 };
 
 class HandExtractor {
@@ -47,7 +48,8 @@ class HandExtractor {
 
  private:
   ExtractorOptions options_;
-  cv::Mat hsv_, raw_, kernel_;
+  cv::Mat hsv_, raw_, kernel_, diff_, tmp_, gate_, bg_gate_;
+  std::array<cv::Mat, 3> planes_;
 };
 
 }  // namespace handpose
