@@ -70,19 +70,27 @@ int main(int argc, char** argv) {
   int num_queries = 1000;
   uint64_t seed = 99;
   bool peers = true;
+  float threshold = SearchOptions{}.thresholds[0];
+  bool load = false;
+  int min_candidates = SearchOptions{}.min_candidates;
   app.add_option("--db", db_path, "database")->required();
   app.add_option("--queries", num_queries)->capture_default_str();
   app.add_option("--seed", seed)->capture_default_str();
   app.add_option("--mesh", mesh)->capture_default_str();
   app.add_flag("!--no-peers", peers, "skip FAISS and hnswlib");
+  app.add_flag("--load", load, "read the database into (huge-page) memory instead of mapping it");
+  app.add_option("--min-candidates", min_candidates)->capture_default_str();
+  app.add_option("--threshold", threshold, "stage-1 threshold on each proportion")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     omp_set_num_threads(1);
     const auto t_open = Clock::now();
-    const PoseDatabase db = PoseDatabase::Open(db_path);
+    const PoseDatabase db =
+        PoseDatabase::Open(db_path, load ? PoseDatabase::Access::kRead : PoseDatabase::Access::kMap);
     const double open_ms = 1e3 * Seconds(t_open);
-    std::printf("database %s: %llu entries, opened (mapped, index checked) in %.1f ms\n",
-                db_path.c_str(), static_cast<unsigned long long>(db.size()), open_ms);
+    std::printf("database %s: %llu entries, %s (index checked) in %.1f ms\n", db_path.c_str(),
+                static_cast<unsigned long long>(db.size()), load ? "read into memory" : "mapped",
+                open_ms);
 
     BuildContext context = ContextFromHeader(db.header(), mesh, db_path);
     EntryRenderer renderer(*context.model, context.rig, context.extractor, context.hand);
@@ -101,19 +109,21 @@ int main(int argc, char** argv) {
                          std::vector<uint32_t>* best, double min_seconds = 1.0) {
       std::vector<uint32_t> out(queries.size());
       SearchResult r;
-      double mae = 0;
+      double mae = 0, candidates = 0;
       const auto t0 = Clock::now();
       size_t done = 0;
       do {  // at least one pass, and at least min_seconds
         for (size_t q = 0; q < queries.size(); ++q) {
           search.Search(queries[q].views, &r);
           out[q] = r.neighbors.empty() ? UINT32_MAX : r.neighbors[0].entry;
+          candidates += r.candidates;
           ++done;
         }
       } while (Seconds(t0) < min_seconds);
       const double qps = done / Seconds(t0);
       for (size_t q = 0; q < queries.size(); ++q) mae += FingerError(db, out[q], queries[q].truth);
-      rows.push_back({name, qps, -1, mae / queries.size(), ""});
+      rows.push_back({name, qps, -1, mae / queries.size(),
+                      fmt::format("{:.0f} candidates a query", candidates / done)});
       if (best) *best = out;
       return out;
     };
@@ -125,6 +135,8 @@ int main(int argc, char** argv) {
 
     SearchOptions both;
     both.k = 1;
+    both.thresholds = {threshold, threshold, threshold};
+    both.min_candidates = min_candidates;
     SearchOptions other = both;
     other.cells = Stage2Cells::kOtherCamera;
     std::vector<uint32_t> linear_best, index_best, exact_best;
@@ -133,7 +145,7 @@ int main(int argc, char** argv) {
     const double baseline = rows.back().qps;
     run("index, two-stage rule, both cameras", TwoStageSearch(db, both), &index_best);
     rows.back().agreement = agree(index_best, linear_best);
-    rows.back().note = "agreement with the linear scan";
+    rows.back().note += "; agreement with the linear scan";
     std::vector<uint32_t> other_best;
     run("index, two-stage rule, other camera (paper)", TwoStageSearch(db, other), &other_best);
     run("exact scan, 128 cells, no stage 1", ExhaustiveSearch(db, both), &exact_best, 0);

@@ -34,6 +34,7 @@ class TopK {
     items_.insert(at, {d2, entry});
     if (items_.size() > static_cast<size_t>(k_)) items_.pop_back();
   }
+  void Clear() { items_.clear(); }
   void Into(std::vector<Neighbor>* out) const {
     out->clear();
     for (const auto& [d2, e] : items_) out->push_back({e, std::sqrt(static_cast<float>(d2))});
@@ -99,8 +100,12 @@ void SearchOptions::Check() const {
       throw InputError("search thresholds", fmt::format("{} is not in (0, 1]", t));
   }
   if (k < 1 || k > 1000) throw InputError("k", fmt::format("{} is not in [1, 1000]", k));
-  if (max_widenings < 0 || max_widenings > 10) {
-    throw InputError("max widenings", fmt::format("{} is not in [0, 10]", max_widenings));
+  if (max_widenings < 0 || max_widenings > 20) {
+    throw InputError("max widenings", fmt::format("{} is not in [0, 20]", max_widenings));
+  }
+  if (min_candidates < 1) throw InputError("min candidates", "must be at least 1");
+  if (!(widen_factor > 1 && widen_factor <= 4)) {
+    throw InputError("widen factor", fmt::format("{} is not in (1, 4]", widen_factor));
   }
 }
 
@@ -119,7 +124,15 @@ void TwoStageSearch::Search(const QueryViews& q, SearchResult* r) const {
   const std::array<float, 3>& qp = q[plan.screen].proportions;
   TopK top(options_.k);
   std::array<float, 3> t = options_.thresholds;
+  // Stage 1 first collects the candidates (reading the index in sequence), then
+  // stage 2 ranks them, fetching each candidate's cells ahead of its turn: the
+  // cells are scattered over the database and memory latency, not arithmetic,
+  // is the cost.
+  std::vector<uint32_t>& candidates = scratch_;
   for (int widen = 0; widen <= options_.max_widenings; ++widen) {
+    candidates.clear();
+    top.Clear();
+    r->candidates = 0;
     int lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
       lo[a] = IndexBin(qp[a] - t[a]);
@@ -132,18 +145,30 @@ void TwoStageSearch::Search(const QueryViews& q, SearchResult* r) const {
         const int last = (i * kIndexBins + j) * kIndexBins + hi[2];
         const uint32_t begin = index.bucket_start[first], end = index.bucket_start[last + 1];
         for (uint32_t pos = begin; pos < end; ++pos) {
-          if (!Within(index.sorted_proportions + 3 * static_cast<size_t>(pos), qp, t)) continue;
-          const uint32_t e = index.order[pos];
-          uint32_t d2;
-          if (!Stage2(db_, q, plan, e, &d2)) continue;
-          ++r->candidates;
-          top.Add(d2, e);
+          if (Within(index.sorted_proportions + 3 * static_cast<size_t>(pos), qp, t)) {
+            candidates.push_back(index.order[pos]);
+          }
         }
       }
     }
-    if (r->candidates > 0) break;
+    constexpr size_t kAhead = 32;
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      if (c + kAhead < candidates.size()) {
+        const size_t ahead = static_cast<size_t>(candidates[c + kAhead]) * kNumCells;
+        for (int cam = 0; cam < 2; ++cam) {
+          if (plan.use[cam]) __builtin_prefetch(db_.cells(cam) + ahead);
+        }
+      }
+      const uint32_t e = candidates[c];
+      uint32_t d2;
+      if (!Stage2(db_, q, plan, e, &d2)) continue;
+      ++r->candidates;
+      top.Add(d2, e);
+    }
+    if (r->candidates >= static_cast<uint64_t>(options_.min_candidates)) break;
+    if (widen == options_.max_widenings) break;
     r->widenings = widen + 1;
-    for (float& x : t) x *= 2;
+    for (float& x : t) x *= options_.widen_factor;
   }
   if (r->candidates == 0) {
     r->widenings = options_.max_widenings;
@@ -170,6 +195,8 @@ void LinearTwoStageSearch::Search(const QueryViews& q, SearchResult* r) const {
   TopK top(options_.k);
   std::array<float, 3> t = options_.thresholds;
   for (int widen = 0; widen <= options_.max_widenings; ++widen) {
+    top.Clear();
+    r->candidates = 0;
     for (uint32_t e = 0; e < db_.size(); ++e) {
       if (status[e] != 0 || !Within(props + 3 * static_cast<size_t>(e), qp, t)) continue;
       uint32_t d2;
@@ -177,9 +204,10 @@ void LinearTwoStageSearch::Search(const QueryViews& q, SearchResult* r) const {
       ++r->candidates;
       top.Add(d2, e);
     }
-    if (r->candidates > 0) break;
+    if (r->candidates >= static_cast<uint64_t>(options_.min_candidates)) break;
+    if (widen == options_.max_widenings) break;
     r->widenings = widen + 1;
-    for (float& x : t) x *= 2;
+    for (float& x : t) x *= options_.widen_factor;
   }
   if (r->candidates == 0) {
     r->widenings = options_.max_widenings;

@@ -42,7 +42,7 @@ const std::array<DatasetSpec, kNumDatasets>& DatasetSpecs() {
                                  "order[bucket_start[b] .. bucket_start[b+1]) are the entries "
                                  "of bucket b = (i * bins + j) * bins + k, where i, j, k = "
                                  "floor(bins * R) of R_tall, R_topheavy, R_rightbiased; bucket "
-                                 "bins^3 holds the views without a hand",
+                                 "bins^3 holds the views without a hand (bins: root attribute index_bins)",
                                  "position in order",
                                  true};
     }

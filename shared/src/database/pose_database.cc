@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <bit>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
@@ -22,10 +23,25 @@ static_assert(std::endian::native == std::endian::little,
 using internal::DatasetSpecs;
 using internal::H5Handle;
 
+// Memory for a dataset read in (Access::kRead): 2 MiB aligned and marked for
+// transparent huge pages, since the search reads the cells at random and 4 KiB
+// pages would make nearly every access a TLB miss.
+struct HugeBuffer {
+  void* data = nullptr;
+  size_t size = 0;
+  void Allocate(size_t bytes) {
+    constexpr size_t kHuge = 2u << 20;
+    size = (bytes + kHuge - 1) / kHuge * kHuge;
+    data = size > 0 ? std::aligned_alloc(kHuge, size) : nullptr;
+    if (data != nullptr) madvise(data, size, MADV_HUGEPAGE);
+  }
+  ~HugeBuffer() { std::free(data); }
+};
+
 struct PoseDatabase::Storage {
   void* map = nullptr;
   size_t map_size = 0;
-  std::array<std::vector<uint8_t>, internal::kNumDatasets> buffers;  // kRead
+  std::array<HugeBuffer, internal::kNumDatasets> buffers;  // kRead
   ~Storage() {
     if (map != nullptr) munmap(map, map_size);
   }
@@ -199,15 +215,16 @@ PoseDatabase PoseDatabase::Open(const std::string& path, Access access) {
   }
   if (!db.mapped_) {
     for (int d = 0; d < internal::kNumDatasets; ++d) {
-      auto& buffer = db.storage_->buffers[d];
-      buffer.resize(loc[d].bytes);
+      HugeBuffer& buffer = db.storage_->buffers[d];
       if (loc[d].bytes == 0) continue;
+      buffer.Allocate(loc[d].bytes);
+      if (buffer.data == nullptr) throw InputError(path, "out of memory reading the database");
       H5Handle ds(H5Dopen2(root, specs[d].path.c_str(), H5P_DEFAULT));
       if (H5Dread(ds.get(), internal::FileType(specs[d].type), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                  buffer.data()) < 0) {
+                  buffer.data) < 0) {
         throw InputError(path, fmt::format("cannot read dataset {}", specs[d].path));
       }
-      data[d] = buffer.data();
+      data[d] = static_cast<const uint8_t*>(buffer.data);
     }
   }
   db.angles_ = reinterpret_cast<const float*>(data[internal::kAngles]);

@@ -5,8 +5,12 @@
 // keeps the entries whose three proportions (of that camera) are each within
 // their threshold of the query's; stage 2 ranks those by Euclidean distance on
 // the cells of the other camera (the paper) or of both cameras. When stage 1
-// finds nothing the thresholds are doubled, up to `max_widenings` times; then
-// every entry is ranked (an exhaustive stage 2). Ties go to the lower entry.
+// keeps fewer than `min_candidates` (the paper: none) the thresholds grow by
+// `widen_factor` and stage 1 runs again, up to `max_widenings` times; if it still
+// finds nothing, every entry is ranked (an exhaustive stage 2). Ties go to the
+// lower entry. Growing from small thresholds to a candidate count adapts the
+// screening to the database's density: a few thousand candidates where poses are
+// dense, a wide box where they are sparse.
 #pragma once
 
 #include <array>
@@ -21,12 +25,16 @@ namespace handpose {
 enum class Stage2Cells { kOtherCamera, kBothCameras };
 
 struct SearchOptions {
-  std::array<float, kNumProportions> thresholds{0.03f, 0.03f,
-                                                0.03f};  // Th_tall, Th_topheavy, Th_rightbiased
+  // Th_tall, Th_topheavy, Th_rightbiased. Wider is more accurate and slower: on
+  // the natural database 0.015 keeps ~1,500 candidates (10k queries/s), 0.03
+  // ~10,000 (2k queries/s) for about 1 degree less finger error.
+  std::array<float, kNumProportions> thresholds{0.015f, 0.015f, 0.015f};
   Stage2Cells cells = Stage2Cells::kBothCameras;
-  int k = 10;             // neighbours returned
-  int max_widenings = 4;  // threshold doublings before the exhaustive stage 2
-  void Check() const;     // throws InputError
+  int k = 10;                 // neighbours returned
+  int min_candidates = 1;     // widen until stage 1 keeps at least this many (1: the paper)
+  float widen_factor = 2.0f;  // threshold growth per widening
+  int max_widenings = 6;      // widenings before the exhaustive stage 2
+  void Check() const;         // throws InputError
 };
 
 struct Neighbor {
@@ -52,6 +60,7 @@ class PoseSearch {
 };
 
 // Stage 1 through the database's proportion index (a few buckets, not every entry).
+// Not thread-safe: one instance a thread (it keeps a scratch buffer).
 class TwoStageSearch : public PoseSearch {
  public:
   TwoStageSearch(const PoseDatabase& db, const SearchOptions& options);
@@ -60,6 +69,7 @@ class TwoStageSearch : public PoseSearch {
  private:
   const PoseDatabase& db_;
   SearchOptions options_;
+  mutable std::vector<uint32_t> scratch_;  // stage-1 candidates
 };
 
 // The same rule by scanning every entry: the reference the index must agree with.

@@ -20,7 +20,7 @@ inline constexpr int kDatabaseFormatVersion = 1;
 // The proportion index: each camera's entries bucketed on a grid of
 // kIndexBins^3 cells over its three proportions, so that stage 1 of the search
 // visits a few buckets instead of every entry.
-inline constexpr int kIndexBins = 32;
+inline constexpr int kIndexBins = 64;
 inline constexpr int kIndexBuckets = kIndexBins * kIndexBins * kIndexBins;
 // The bucket of a view's proportions.
 int IndexBucket(const std::array<float, kNumProportions>& proportions);
