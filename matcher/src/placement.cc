@@ -9,6 +9,12 @@ Placement DetectPlacement(PoseEstimator* estimator,
   Placement best;
   double best_distance = std::numeric_limits<double>::infinity();
   SearchResult result;
+  // The whole database, no stage-1 screening: a wrong flip must not be helped or
+  // hurt by where its proportions happen to fall (a one-time cost of a few
+  // seconds at most on a 770k database).
+  SearchOptions options = estimator->options().search;
+  options.k = 1;
+  const ExhaustiveSearch search(estimator->database(), options);
   for (int combo = 0; combo < 4; ++combo) {
     const std::array<bool, 2> mirror{(combo & 1) != 0, (combo & 2) != 0};
     estimator->set_mirror(mirror);
@@ -17,7 +23,7 @@ Placement DetectPlacement(PoseEstimator* estimator,
     for (const auto& pair : masks) {
       std::array<FeatureStatus, 2> status;
       const QueryViews views = estimator->Views(pair, &status);
-      estimator->search().Search(views, &result);
+      search.Search(views, &result);
       if (!result.hand || result.neighbors.empty()) continue;
       sum += result.neighbors.front().distance;
       ++frames;

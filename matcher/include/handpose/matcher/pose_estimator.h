@@ -68,6 +68,7 @@ class PoseEstimator {
   // The query views of two masks (features only), e.g. to test placements.
   QueryViews Views(const std::array<cv::Mat, 2>& masks, std::array<FeatureStatus, 2>* status);
   const PoseSearch& search() const { return *search_; }
+  const PoseDatabase& database() const { return db_; }
   const EstimatorOptions& options() const { return options_; }
   void set_mirror(const std::array<bool, 2>& mirror) { options_.mirror = mirror; }
   void Reset();  // forget the previous pose (a new clip)
