@@ -8,6 +8,7 @@ add_library(handpose_builder
   src/pose_grid.cc
   src/progress_bar.cc
   src/test_clip.cc
+  src/test_set.cc
 )
 target_include_directories(handpose_builder PUBLIC include)
 target_link_libraries(handpose_builder PUBLIC handpose_shared
@@ -25,5 +26,6 @@ add_executable(handdb
   tools/command_verify.cc
   tools/command_features.cc
   tools/command_render.cc
+  tools/command_testset.cc
 )
 target_link_libraries(handdb PRIVATE handpose_builder CLI11::CLI11 nlohmann_json::nlohmann_json)

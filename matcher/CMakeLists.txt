@@ -2,9 +2,11 @@
 # the two-stage search over a memory-mapped database, blending and filtering.
 add_library(handpose_matcher
   src/error_report.cc
+  src/evaluation.cc
   src/frame_source.cc
   src/hand_extractor.cc
   src/placement.cc
+  src/plots.cc
   src/pose_estimator.cc
   src/pose_search.cc
   src/result_writer.cc
@@ -16,6 +18,7 @@ target_link_libraries(handpose_matcher PUBLIC handpose_shared TBB::tbb
 
 add_executable(handmatch
   tools/handmatch.cc
+  tools/command_eval.cc
   tools/command_eval_file.cc
   tools/command_run.cc
 )

@@ -18,5 +18,6 @@ Action AddInspectCommand(CLI::App& app);
 Action AddDiffCommand(CLI::App& app);
 Action AddVerifyCommand(CLI::App& app);
 Action AddClipCommand(CLI::App& app);
+Action AddTestSetCommand(CLI::App& app);
 
 }  // namespace handpose::cli

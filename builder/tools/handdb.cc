@@ -6,6 +6,7 @@
 //   handdb diff A.h5 B.h5
 //   handdb verify DB.h5 [--sample K]
 //   handdb clip --out DIR [--frames N] [--seed S]
+//   handdb testset --out DIR [--seed S] [--frames N]
 //   handdb features MASK.png [--json]
 //   handdb render --pose "index_pip_flexion=60,..." --camera 0 [--shaded] --out P.png
 #include <opencv2/core/utils/logger.hpp>
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   add(handpose::cli::AddDiffCommand);
   add(handpose::cli::AddVerifyCommand);
   add(handpose::cli::AddClipCommand);
+  add(handpose::cli::AddTestSetCommand);
   add(handpose::cli::AddFeaturesCommand);
   add(handpose::cli::AddRenderCommand);
   try {

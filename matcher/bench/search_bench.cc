@@ -80,13 +80,14 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-peers", peers, "skip FAISS and hnswlib");
   app.add_flag("--load", load, "read the database into (huge-page) memory instead of mapping it");
   app.add_option("--min-candidates", min_candidates)->capture_default_str();
-  app.add_option("--threshold", threshold, "stage-1 threshold on each proportion")->capture_default_str();
+  app.add_option("--threshold", threshold, "stage-1 threshold on each proportion")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     omp_set_num_threads(1);
     const auto t_open = Clock::now();
-    const PoseDatabase db =
-        PoseDatabase::Open(db_path, load ? PoseDatabase::Access::kRead : PoseDatabase::Access::kMap);
+    const PoseDatabase db = PoseDatabase::Open(
+        db_path, load ? PoseDatabase::Access::kRead : PoseDatabase::Access::kMap);
     const double open_ms = 1e3 * Seconds(t_open);
     std::printf("database %s: %llu entries, %s (index checked) in %.1f ms\n", db_path.c_str(),
                 static_cast<unsigned long long>(db.size()), load ? "read into memory" : "mapped",

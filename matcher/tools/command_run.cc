@@ -85,7 +85,8 @@ Action AddRunCommand(CLI::App& app) {
   cmd->add_option("--min-candidates", s.min_candidates,
                   "widen the stage-1 thresholds until this many entries pass (1: the paper's rule)")
       ->capture_default_str();
-  cmd->add_option("--widen-factor", s.widen_factor, "threshold growth per widening")->capture_default_str();
+  cmd->add_option("--widen-factor", s.widen_factor, "threshold growth per widening")
+      ->capture_default_str();
   cmd->add_option("--stage2", a->stage2,
                   "cells compared in stage 2: both cameras, or the other camera (the paper)")
       ->check(CLI::IsMember({"both", "other"}))

@@ -10,5 +10,6 @@ using Action = std::function<int()>;  // returns the exit code
 
 Action AddRunCommand(CLI::App& app);
 Action AddEvalFileCommand(CLI::App& app);
+Action AddEvalCommand(CLI::App& app);
 
 }  // namespace handpose::cli

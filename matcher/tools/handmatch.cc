@@ -1,5 +1,6 @@
 // handmatch: the runtime estimator.
 //   handmatch run --db DB.h5 --cam0 SRC --cam1 SRC [--out FILE.jsonl]
+//   handmatch eval --db DB.h5 --testset DIR [--out REPORT_DIR]
 //   handmatch eval-file --estimate FILE.jsonl --truth ground_truth.jsonl
 #include <opencv2/core/utils/logger.hpp>
 
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
     actions[app.get_subcommands({})[before]] = std::move(action);
   };
   add(handpose::cli::AddRunCommand);
+  add(handpose::cli::AddEvalCommand);
   add(handpose::cli::AddEvalFileCommand);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,30 @@
+// A test set: two-camera clips (test_clip.h) over a grid of conditions — pose
+// source x subject x recording condition — with an index file, testset.json,
+// that `handmatch eval` reads. Keep a tuning set and a test set with different
+// seeds: tune on the first, report on the second.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace handpose {
+
+struct TestSetOptions {
+  std::string out_dir;
+  std::string mesh_path;
+  std::string rig_path;
+  uint64_t seed = 2;
+  int frames = 60;  // frame pairs with the hand, per clip
+  int background_frames = 10;
+  std::vector<std::string> sets{"natural", "uniform"};          // pose sources
+  std::vector<std::string> subjects{"base", "large", "small"};  // hand shapes
+  std::vector<std::string> conditions{"nominal", "placed", "noisy"};
+  void Check() const;  // throws InputError
+};
+
+// Renders every combination into out_dir/<set>-<subject>-<condition>/ and writes
+// out_dir/testset.json. Returns the number of frame pairs with a hand.
+int WriteTestSet(const TestSetOptions& options);
+
+}  // namespace handpose

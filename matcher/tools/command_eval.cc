@@ -1,0 +1,47 @@
+// handmatch eval --db DB.h5 --testset DIR [--out REPORT_DIR]
+#include <cstdio>
+
+#include "commands.h"
+#include "handpose/matcher/evaluation.h"
+
+namespace handpose::cli {
+
+Action AddEvalCommand(CLI::App& app) {
+  auto db = std::make_shared<std::string>();
+  auto testset = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>("eval_report");
+  auto max_finger_mae = std::make_shared<double>(-1);
+  CLI::App* cmd = app.add_subcommand(
+      "eval", "run the pipeline on a test set (handdb testset) and report the errors");
+  cmd->add_option("--db", *db, "pose database")->required();
+  cmd->add_option("--testset", *testset, "folder written by handdb testset")->required();
+  cmd->add_option("--out", *out, "report folder (report.md, report.json, PNG plots)")
+      ->capture_default_str();
+  cmd->add_option("--max-finger-mae", *max_finger_mae,
+                  "exit 1 when the natural set's finger MAE is above this (for CI)");
+  return [=]() {
+    const PoseDatabase database = PoseDatabase::Open(*db);
+    const Evaluation ev = Evaluate(database, *db, *testset, EstimatorOptions{});
+    WriteEvaluationReport(ev, *out);
+    std::printf("wrote %s/report.md\n", out->c_str());
+    for (const auto& [name, g] : ev.groups) {
+      std::printf(
+          "%-28s frames %5zu  hand %5.1f%%  finger MAE %6.2f  (paper setting %6.2f, mean pose "
+          "%6.2f)\n",
+          name.c_str(), g.ours.frames(),
+          100.0 * g.ours.found() / std::max<size_t>(1, g.ours.frames()), g.ours.FingerMae(),
+          g.paper.FingerMae(), g.mean_pose.FingerMae());
+    }
+    std::printf("pipeline %.0f frame pairs/s\n", ev.fps());
+    const auto natural = ev.groups.find("natural");
+    if (*max_finger_mae > 0 && natural != ev.groups.end() &&
+        natural->second.ours.FingerMae() > *max_finger_mae) {
+      std::fprintf(stderr, "handmatch: finger MAE %.2f exceeds the bound %.2f\n",
+                   natural->second.ours.FingerMae(), *max_finger_mae);
+      return 1;
+    }
+    return 0;
+  };
+}
+
+}  // namespace handpose::cli
