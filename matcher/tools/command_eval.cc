@@ -11,17 +11,25 @@ Action AddEvalCommand(CLI::App& app) {
   auto testset = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>("eval_report");
   auto max_finger_mae = std::make_shared<double>(-1);
+  auto options = std::make_shared<EstimatorOptions>();
+  auto threshold = std::make_shared<float>(options->search.thresholds[0]);
   CLI::App* cmd = app.add_subcommand(
       "eval", "run the pipeline on a test set (handdb testset) and report the errors");
   cmd->add_option("--db", *db, "pose database")->required();
   cmd->add_option("--testset", *testset, "folder written by handdb testset")->required();
   cmd->add_option("--out", *out, "report folder (report.md, report.json, PNG plots)")
       ->capture_default_str();
+  cmd->add_option("--threshold", *threshold, "stage-1 threshold on each proportion")
+      ->capture_default_str();
+  cmd->add_option("--min-candidates", options->search.min_candidates)->capture_default_str();
+  cmd->add_option("--k", options->search.k, "entries blended")->capture_default_str();
   cmd->add_option("--max-finger-mae", *max_finger_mae,
                   "exit 1 when the natural set's finger MAE is above this (for CI)");
   return [=]() {
     const PoseDatabase database = PoseDatabase::Open(*db);
-    const Evaluation ev = Evaluate(database, *db, *testset, EstimatorOptions{});
+    EstimatorOptions o = *options;
+    o.search.thresholds = {*threshold, *threshold, *threshold};
+    const Evaluation ev = Evaluate(database, *db, *testset, o);
     WriteEvaluationReport(ev, *out);
     std::printf("wrote %s/report.md\n", out->c_str());
     for (const auto& [name, g] : ev.groups) {

@@ -27,8 +27,9 @@ enum class Stage2Cells { kOtherCamera, kBothCameras };
 struct SearchOptions {
   // Th_tall, Th_topheavy, Th_rightbiased. Wider is more accurate and slower: on
   // the natural database 0.015 keeps ~1,500 candidates (10k queries/s), 0.03
-  // ~10,000 (2k queries/s) for about 1 degree less finger error.
-  std::array<float, kNumProportions> thresholds{0.015f, 0.015f, 0.015f};
+  // ~10,000 (2-3k queries/s) for about 1 degree less finger error; the whole
+  // pipeline stays above 500 frame pairs/s either way, so accuracy wins.
+  std::array<float, kNumProportions> thresholds{0.03f, 0.03f, 0.03f};
   Stage2Cells cells = Stage2Cells::kBothCameras;
   int k = 10;                 // neighbours returned
   int min_candidates = 1;     // widen until stage 1 keeps at least this many (1: the paper)
