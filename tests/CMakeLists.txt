@@ -67,3 +67,7 @@ add_test(NAME handmatch_run_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/handmatch_cli_test.sh $<TARGET_FILE:handdb>
           $<TARGET_FILE:handmatch> ${HANDPOSE_MODELS_DIR}/grids/small.yaml)
 set_tests_properties(handmatch_run_cli PROPERTIES TIMEOUT 300)
+add_test(NAME handmatch_eval_small
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/eval_ci_test.sh $<TARGET_FILE:handdb>
+          $<TARGET_FILE:handmatch> ${HANDPOSE_MODELS_DIR}/grids/small.yaml)
+set_tests_properties(handmatch_eval_small PROPERTIES TIMEOUT 300)
