@@ -73,7 +73,7 @@ double ErrorReport::FingerBaselineMae() const {
 std::string ErrorReport::Table() const {
   const auto stats = Stats();
   std::string out = fmt::format("{:<20} {:>8} {:>8} {:>8} {:>8} {:>10}\n", "dof (degrees)", "mean",
-                                "sd", "MAE", "p95", "mean-pose");
+                                "sd", "MAE", "p95", "truth-mean");
   for (int d = 0; d < kNumDofs; ++d) {
     const DofErrorStats& s = stats[d];
     out += fmt::format("{:<20} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>10.2f}\n", DofTable()[d].name,

@@ -1,6 +1,7 @@
 // Errors of estimated angles against ground truth, per DOF: mean (signed, as the
 // paper reports it), standard deviation, mean absolute error, 95th percentile;
-// and the same for a baseline that always answers the mean true pose.
+// and the same for a baseline that always answers the mean true pose (the
+// truth's own mean: `handmatch eval` also compares with the database's mean pose).
 #pragma once
 
 #include <array>
