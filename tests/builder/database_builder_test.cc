@@ -25,7 +25,7 @@ class DatabaseBuilderTest : public ::testing::Test {
  protected:
   void SetUp() override {
     setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
-    dir_ = ::testing::TempDir() + "/builder_test";
+    dir_ = test::TempPath("builder_test");
     fs::create_directories(dir_);
     grid_ = dir_ + "/grid.yaml";
     std::ofstream(grid_)

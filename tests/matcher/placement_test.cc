@@ -18,7 +18,7 @@ class PlacementTest : public ::testing::Test {
   static void SetUpTestSuite() {
     BuildOptions o;
     o.grid_path = std::string(HANDPOSE_MODELS_DIR) + "/grids/small.yaml";
-    o.out_path = ::testing::TempDir() + "/placement_small.h5";
+    o.out_path = test::TempPath("placement_small.h5");
     o.mesh_path = test::MeshPath();
     o.rig_path = test::RigPath();
     o.progress = false;

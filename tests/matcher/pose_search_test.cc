@@ -5,6 +5,7 @@
 #include <random>
 
 #include "handpose/database/pose_database_writer.h"
+#include "test_paths.h"
 
 namespace handpose {
 namespace {
@@ -23,7 +24,7 @@ StoredView RandomView(std::mt19937& rng) {
 class PoseSearchTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    path_ = new std::string(::testing::TempDir() + "/search_test.h5");
+    path_ = new std::string(test::TempPath("search_test.h5"));
     std::mt19937 rng(3);
     DatabaseHeader header;
     const int n = 20000;

@@ -10,6 +10,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/database/pose_database_writer.h"
+#include "test_paths.h"
 
 namespace handpose {
 namespace {
@@ -32,7 +33,7 @@ DatabaseEntry MakeEntry(uint64_t i) {
 }
 
 std::string WriteDatabase(const std::string& name, uint64_t n, size_t block = 128) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = test::TempPath("") + name;
   DatabaseHeader header;
   header.grid_spec = "test grid";
   header.mesh_digest = "fnv1a64:0";
@@ -99,7 +100,7 @@ TEST(PoseDatabase, DatasetsAreAlignedForMapping) {
 }
 
 TEST(PoseDatabase, UnfinishedWriterLeavesNoFile) {
-  const std::string path = ::testing::TempDir() + "/unfinished.h5";
+  const std::string path = test::TempPath("unfinished.h5");
   {
     DatabaseHeader header;
     PoseDatabaseWriter writer(path, header, 10);
@@ -121,7 +122,7 @@ TEST(PoseDatabase, MissingFileOrFolderIsAClearError) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/folder/db.h5"), std::string::npos);
   }
-  const std::string text = ::testing::TempDir() + "/not_hdf5.h5";
+  const std::string text = test::TempPath("not_hdf5.h5");
   std::ofstream(text) << "hello";
   EXPECT_NE(ErrorOf(text).find("not an HDF5 file"), std::string::npos);
 }
@@ -130,7 +131,7 @@ TEST(PoseDatabase, TruncatedFileIsAClearError) {
   const std::string path = WriteDatabase("truncated.h5", 2000);
   const auto size = fs::file_size(path);
   for (double keep : {0.9, 0.5, 0.1}) {
-    const std::string cut = ::testing::TempDir() + "/cut.h5";
+    const std::string cut = test::TempPath("cut.h5");
     fs::copy_file(path, cut, fs::copy_options::overwrite_existing);
     fs::resize_file(cut, static_cast<uintmax_t>(size * keep));
     const std::string error = ErrorOf(cut);
@@ -142,7 +143,7 @@ TEST(PoseDatabase, TruncatedFileIsAClearError) {
 TEST(PoseDatabase, FlippedHeaderByteIsAClearError) {
   const std::string path = WriteDatabase("flipped.h5", 100);
   for (int offset : {0, 3, 9, 20, 40}) {
-    const std::string bad = ::testing::TempDir() + "/flip.h5";
+    const std::string bad = test::TempPath("flip.h5");
     fs::copy_file(path, bad, fs::copy_options::overwrite_existing);
     std::fstream f(bad, std::ios::in | std::ios::out | std::ios::binary);
     f.seekg(offset);
@@ -227,7 +228,7 @@ TEST(PoseDatabase, RandomDamageNeverCrashes) {
             static_cast<char>(1 << (rng() % 8));
       }
     }
-    const std::string bad = ::testing::TempDir() + "/fuzz_case.h5";
+    const std::string bad = test::TempPath("fuzz_case.h5");
     std::ofstream(bad, std::ios::binary).write(bytes.data(), bytes.size());
     try {
       const PoseDatabase db = PoseDatabase::Open(bad);

@@ -159,10 +159,10 @@ TEST(HandModelLoad, BadFilesAreClearErrors) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/hand.glb"), std::string::npos);
   }
-  const std::string garbage = ::testing::TempDir() + "/garbage.glb";
+  const std::string garbage = test::TempPath("garbage.glb");
   std::ofstream(garbage) << "this is not a mesh";
   EXPECT_THROW(HandModel::Load(garbage), InputError);
-  const std::string obj = ::testing::TempDir() + "/triangle.obj";
+  const std::string obj = test::TempPath("triangle.obj");
   std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   try {
     HandModel::Load(obj);
