@@ -244,8 +244,12 @@ void WriteTestClip(const ClipOptions& o) {
   meta["frames"] = o.frames;
   meta["background_frames"] = o.background_frames;
   meta["fps"] = o.fps;
-  meta["motion"] = fmt::format("natural poses (seed {}), a new one every {} frames, eased", o.seed,
-                               o.frames_per_pose);
+  meta["motion"] = o.motion == Motion::kNatural ? "natural (with scripted gestures)" : "uniform";
+  meta["frames_per_pose"] = o.frames_per_pose;
+  meta["conditions"] = {
+      {"orbit_deg", o.conditions.orbit_deg},   {"distance_spread", o.conditions.distance_spread},
+      {"roll_deg", o.conditions.roll_deg},     {"noise_sigma", o.conditions.noise_sigma},
+      {"brightness", o.conditions.brightness}, {"clutter", o.conditions.clutter}};
   meta["hand"] = HandednessName(o.hand);
   meta["hand_shape"] = nlohmann::json::parse(o.shape.ToJson());
   meta["rig"] = rig.ToYaml();  // as recorded, perturbations included

@@ -103,6 +103,14 @@ int WriteTestSet(const TestSetOptions& o) {
                                   {"set", set},
                                   {"subject", subject},
                                   {"condition", condition},
+                                  {"seed", clip.seed},
+                                  {"frames_per_pose", clip.frames_per_pose},
+                                  {"orbit_deg", clip.conditions.orbit_deg},
+                                  {"distance_spread", clip.conditions.distance_spread},
+                                  {"roll_deg", clip.conditions.roll_deg},
+                                  {"noise_sigma", clip.conditions.noise_sigma},
+                                  {"brightness", clip.conditions.brightness},
+                                  {"clutter", clip.conditions.clutter},
                                   {"frames", o.frames},
                                   {"background_frames", o.background_frames}});
         std::fprintf(stderr, "testset: %s (%d frame pairs)\n", clip.out_dir.c_str(), o.frames);

@@ -27,8 +27,25 @@ Action AddClipCommand(CLI::App& app) {
   cmd->add_option("--rig", o->rig_path, "camera rig")->capture_default_str();
   cmd->add_option("--hand", *hand, "right or left")->check(CLI::IsMember({"right", "left"}));
   cmd->add_option("--scale", o->shape.scale, "hand size factor")->capture_default_str();
-  return [o, hand]() {
+  cmd->add_option("--finger-thickness", o->shape.finger_thickness)->capture_default_str();
+  cmd->add_option("--palm-breadth", o->shape.palm_breadth)->capture_default_str();
+  auto uniform = std::make_shared<bool>(false);
+  cmd->add_flag("--uniform", *uniform, "independent uniform joints instead of natural motion");
+  ClipConditions& c = o->conditions;
+  cmd->add_option("--orbit", c.orbit_deg, "move each camera up to this many degrees round the hand")
+      ->capture_default_str();
+  cmd->add_option("--distance-spread", c.distance_spread, "camera distance within 1 +/- this")
+      ->capture_default_str();
+  cmd->add_option("--roll", c.roll_deg, "image roll up to this many degrees")
+      ->capture_default_str();
+  cmd->add_option("--noise", c.noise_sigma, "sensor noise, grey levels (sd)")
+      ->capture_default_str();
+  cmd->add_option("--brightness", c.brightness, "hand frames' brightness against the background's")
+      ->capture_default_str();
+  cmd->add_flag("--clutter", c.clutter, "objects on the background");
+  return [o, hand, uniform]() {
     ClipOptions options = *o;
+    options.motion = *uniform ? Motion::kUniform : Motion::kNatural;
     options.hand = *hand == "left" ? Handedness::kLeft : Handedness::kRight;
     std::error_code ec;
     std::filesystem::create_directories(options.out_dir, ec);
