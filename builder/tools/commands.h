@@ -1,14 +1,9 @@
 // The handdb subcommands: each registers its options on the app and runs when chosen.
 #pragma once
 
-#include <CLI/CLI.hpp>
-#include <functional>
+#include "handpose/core/cli_main.h"
 
 namespace handpose::cli {
-
-// A registered subcommand's action; it returns the process exit code.
-using Action = std::function<int()>;
-
 Action AddFeaturesCommand(CLI::App& app);
 Action AddRenderCommand(CLI::App& app);
 Action AddGridCommand(CLI::App& app);

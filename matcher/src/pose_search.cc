@@ -92,6 +92,45 @@ void ExhaustiveStage2(const PoseDatabase& db, const QueryViews& q, const Plan& p
   }
 }
 
+// The rule around one way of screening: `screen(t, rank)` calls rank(e) for every
+// entry whose proportions are within the thresholds t. Widens as the options say
+// and falls back to the exhaustive stage 2.
+template <typename Screen>
+void TwoStageRule(const PoseDatabase& db, const SearchOptions& o, const QueryViews& q,
+                  const Plan& plan, Screen screen, SearchResult* r) {
+  TopK top(o.k);
+  std::array<float, 3> t = o.thresholds;
+  for (int widen = 0;; ++widen) {
+    top.Clear();
+    r->candidates = 0;
+    screen(t, [&](uint32_t e) {
+      uint32_t d2;
+      if (!Stage2(db, q, plan, e, &d2)) return;
+      ++r->candidates;
+      top.Add(d2, e);
+    });
+    if (r->candidates >= static_cast<uint64_t>(o.min_candidates) || widen == o.max_widenings) break;
+    r->widenings = widen + 1;
+    for (float& x : t) x *= o.widen_factor;
+  }
+  if (r->candidates == 0) {
+    r->widenings = o.max_widenings;
+    r->exhaustive = true;
+    ExhaustiveStage2(db, q, plan, &top);
+  }
+  top.Into(&r->neighbors);
+}
+
+// The start every search shares: which camera screens, or no hand at all.
+bool Begin(const QueryViews& q, const SearchOptions& o, SearchResult* r, Plan* plan) {
+  *r = SearchResult{};
+  *plan = MakePlan(q, o);
+  if (plan->screen < 0) return false;
+  r->hand = true;
+  r->stage1_camera = plan->screen;
+  return true;
+}
+
 }  // namespace
 
 void SearchOptions::Check() const {
@@ -115,24 +154,16 @@ TwoStageSearch::TwoStageSearch(const PoseDatabase& db, const SearchOptions& opti
 }
 
 void TwoStageSearch::Search(const QueryViews& q, SearchResult* r) const {
-  *r = SearchResult{};
-  const Plan plan = MakePlan(q, options_);
-  if (plan.screen < 0) return;
-  r->hand = true;
-  r->stage1_camera = plan.screen;
+  Plan plan;
+  if (!Begin(q, options_, r, &plan)) return;
   const ProportionIndex& index = db_.index(plan.screen);
   const std::array<float, 3>& qp = q[plan.screen].proportions;
-  TopK top(options_.k);
-  std::array<float, 3> t = options_.thresholds;
-  // Stage 1 first collects the candidates (reading the index in sequence), then
-  // stage 2 ranks them, fetching each candidate's cells ahead of its turn: the
-  // cells are scattered over the database and memory latency, not arithmetic,
-  // is the cost.
   std::vector<uint32_t>& candidates = scratch_;
-  for (int widen = 0; widen <= options_.max_widenings; ++widen) {
+  const auto screen = [&](const std::array<float, 3>& t, const auto& rank) {
+    // First collect the candidates, reading the index in sequence; then rank them,
+    // fetching each one's cells ahead of its turn: the cells are scattered over
+    // the database and memory latency, not arithmetic, is the cost.
     candidates.clear();
-    top.Clear();
-    r->candidates = 0;
     int lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
       lo[a] = IndexBin(qp[a] - t[a]);
@@ -151,7 +182,7 @@ void TwoStageSearch::Search(const QueryViews& q, SearchResult* r) const {
         }
       }
     }
-    constexpr size_t kAhead = 32;
+    constexpr size_t kAhead = 16;
     for (size_t c = 0; c < candidates.size(); ++c) {
       if (c + kAhead < candidates.size()) {
         const size_t ahead = static_cast<size_t>(candidates[c + kAhead]) * kNumCells;
@@ -159,23 +190,10 @@ void TwoStageSearch::Search(const QueryViews& q, SearchResult* r) const {
           if (plan.use[cam]) __builtin_prefetch(db_.cells(cam) + ahead);
         }
       }
-      const uint32_t e = candidates[c];
-      uint32_t d2;
-      if (!Stage2(db_, q, plan, e, &d2)) continue;
-      ++r->candidates;
-      top.Add(d2, e);
+      rank(candidates[c]);
     }
-    if (r->candidates >= static_cast<uint64_t>(options_.min_candidates)) break;
-    if (widen == options_.max_widenings) break;
-    r->widenings = widen + 1;
-    for (float& x : t) x *= options_.widen_factor;
-  }
-  if (r->candidates == 0) {
-    r->widenings = options_.max_widenings;
-    r->exhaustive = true;
-    ExhaustiveStage2(db_, q, plan, &top);
-  }
-  top.Into(&r->neighbors);
+  };
+  TwoStageRule(db_, options_, q, plan, screen, r);
 }
 
 LinearTwoStageSearch::LinearTwoStageSearch(const PoseDatabase& db, const SearchOptions& options)
@@ -184,37 +202,17 @@ LinearTwoStageSearch::LinearTwoStageSearch(const PoseDatabase& db, const SearchO
 }
 
 void LinearTwoStageSearch::Search(const QueryViews& q, SearchResult* r) const {
-  *r = SearchResult{};
-  const Plan plan = MakePlan(q, options_);
-  if (plan.screen < 0) return;
-  r->hand = true;
-  r->stage1_camera = plan.screen;
+  Plan plan;
+  if (!Begin(q, options_, r, &plan)) return;
   const float* props = db_.proportions(plan.screen);
   const uint8_t* status = db_.status(plan.screen);
   const std::array<float, 3>& qp = q[plan.screen].proportions;
-  TopK top(options_.k);
-  std::array<float, 3> t = options_.thresholds;
-  for (int widen = 0; widen <= options_.max_widenings; ++widen) {
-    top.Clear();
-    r->candidates = 0;
+  const auto screen = [&](const std::array<float, 3>& t, const auto& rank) {
     for (uint32_t e = 0; e < db_.size(); ++e) {
-      if (status[e] != 0 || !Within(props + 3 * static_cast<size_t>(e), qp, t)) continue;
-      uint32_t d2;
-      if (!Stage2(db_, q, plan, e, &d2)) continue;
-      ++r->candidates;
-      top.Add(d2, e);
+      if (status[e] == 0 && Within(props + 3 * static_cast<size_t>(e), qp, t)) rank(e);
     }
-    if (r->candidates >= static_cast<uint64_t>(options_.min_candidates)) break;
-    if (widen == options_.max_widenings) break;
-    r->widenings = widen + 1;
-    for (float& x : t) x *= options_.widen_factor;
-  }
-  if (r->candidates == 0) {
-    r->widenings = options_.max_widenings;
-    r->exhaustive = true;
-    ExhaustiveStage2(db_, q, plan, &top);
-  }
-  top.Into(&r->neighbors);
+  };
+  TwoStageRule(db_, options_, q, plan, screen, r);
 }
 
 ExhaustiveSearch::ExhaustiveSearch(const PoseDatabase& db, const SearchOptions& options)
@@ -223,11 +221,8 @@ ExhaustiveSearch::ExhaustiveSearch(const PoseDatabase& db, const SearchOptions& 
 }
 
 void ExhaustiveSearch::Search(const QueryViews& q, SearchResult* r) const {
-  *r = SearchResult{};
-  const Plan plan = MakePlan(q, options_);
-  if (plan.screen < 0) return;
-  r->hand = true;
-  r->stage1_camera = plan.screen;
+  Plan plan;
+  if (!Begin(q, options_, r, &plan)) return;
   r->exhaustive = true;
   TopK top(options_.k);
   ExhaustiveStage2(db_, q, plan, &top);
