@@ -37,6 +37,8 @@ done
 one=$(( ${rate[1]} / 2 )); all=$(( ${rate[$cores]} / 2 ))
 awk -v one="$one" -v all="$all" -v total="$total" -v c="$cores" -v spe="$size_per_entry" 'BEGIN {
   printf "mean entries/s: 1 thread %d, %d threads %d (%.2fx)\n", one, c, all, all / one
+  # The proportion index has a fixed part (2 cameras x (64^3 + 2) bucket starts x 4 bytes).
+  fixed = 2 * (64 * 64 * 64 + 2) * 4
   printf "full grid (%d entries) extrapolated: %.1f min with %d threads, %.0f min with 1; file %.0f MB\n",
-         total, total / all / 60, c, total / one / 60, total * spe / 1e6
+         total, total / all / 60, c, total / one / 60, ((spe * 20301 - fixed) / 20301 * total + fixed) / 1e6
 }'
