@@ -4,6 +4,7 @@ add_library(handpose_shared
   src/core/default_paths.cc
   src/core/error.cc
   src/core/image_io.cc
+  src/core/text_file.cc
   src/hand/hand_pose.cc
   src/hand/hand_model.cc
   src/rig/camera_rig.cc

@@ -10,6 +10,7 @@
 
 #include "handpose/builder/natural_pose_prior.h"
 #include "handpose/core/error.h"
+#include "handpose/core/text_file.h"
 
 namespace handpose {
 namespace {
@@ -188,11 +189,7 @@ PoseGrid PoseGrid::Parse(const std::string& text, const std::string& source) {
 }
 
 PoseGrid PoseGrid::Load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the grid file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return Parse(text.str(), path);
+  return Parse(ReadTextFile(path, "grid"), path);
 }
 
 HandPose PoseGrid::PoseAt(uint64_t index) const {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "handpose/core/error.h"
+#include "handpose/core/text_file.h"
 
 namespace handpose {
 
@@ -110,11 +111,7 @@ CameraRig CameraRig::Parse(const std::string& yaml_text, const std::string& sour
 }
 
 CameraRig CameraRig::Load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the rig file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return Parse(text.str(), path);
+  return Parse(ReadTextFile(path, "rig"), path);
 }
 
 std::string CameraRig::ToYaml() const {
