@@ -22,6 +22,7 @@ TEST(PoseGrid, BundledGridsHaveTheDocumentedSizes) {
   EXPECT_EQ(paper.patterns()[0].size(), 376320u);  // basic
   EXPECT_EQ(paper.patterns()[1].size(), 395136u);  // additional
   EXPECT_EQ(PoseGrid::Load(GridPath("natural.yaml")).size(), 771456u);
+  EXPECT_EQ(PoseGrid::Load(GridPath("mixed.yaml")).size(), 771456u);
   const PoseGrid small = PoseGrid::Load(GridPath("small.yaml"));
   EXPECT_GE(small.size(), 2000u);
   EXPECT_LE(small.size(), 10000u);
