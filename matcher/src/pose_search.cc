@@ -68,12 +68,17 @@ Plan MakePlan(const QueryViews& q, const SearchOptions& o) {
 }
 
 // Stage 2 of one entry; false when the entry lacks a view the plan compares.
+// Once the sum passes `bound` (the worst of the k best so far) the entry cannot
+// make the k best: the second camera's cells are not read at all, which saves a
+// cache miss for most candidates. *d2 is then only a lower bound, which is enough.
 inline bool Stage2(const PoseDatabase& db, const QueryViews& q, const Plan& p, uint32_t e,
-                   uint32_t* d2) {
-  uint32_t sum = 0;
+                   uint32_t bound, uint32_t* d2) {
   for (int cam = 0; cam < 2; ++cam) {
+    if (p.use[cam] && db.status(cam)[e] != 0) return false;
+  }
+  uint32_t sum = 0;
+  for (int cam = 0; cam < 2 && sum <= bound; ++cam) {
     if (!p.use[cam]) continue;
-    if (db.status(cam)[e] != 0) return false;
     sum += SquaredDistance(db.cells(cam) + static_cast<size_t>(e) * kNumCells, q[cam].cells.data());
   }
   *d2 = sum;
@@ -88,7 +93,7 @@ inline bool Within(const float* p, const std::array<float, 3>& q, const std::arr
 void ExhaustiveStage2(const PoseDatabase& db, const QueryViews& q, const Plan& p, TopK* top) {
   for (uint32_t e = 0; e < db.size(); ++e) {
     uint32_t d2;
-    if (Stage2(db, q, p, e, &d2)) top->Add(d2, e);
+    if (Stage2(db, q, p, e, top->worst(), &d2)) top->Add(d2, e);
   }
 }
 
@@ -105,7 +110,7 @@ void TwoStageRule(const PoseDatabase& db, const SearchOptions& o, const QueryVie
     r->candidates = 0;
     screen(t, [&](uint32_t e) {
       uint32_t d2;
-      if (!Stage2(db, q, plan, e, &d2)) return;
+      if (!Stage2(db, q, plan, e, top.worst(), &d2)) return;
       ++r->candidates;
       top.Add(d2, e);
     });
