@@ -17,19 +17,12 @@
 #include "handpose/builder/pose_grid.h"
 #include "handpose/builder/progress_bar.h"
 #include "handpose/core/error.h"
+#include "handpose/core/fnv1a.h"
 #include "handpose/database/pose_database_writer.h"
 #include "handpose/features/feature_extractor.h"
 
 namespace handpose {
 namespace {
-
-uint64_t Fnv1a(const std::string& text, uint64_t h = 1469598103934665603ull) {
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 struct Block {
   uint64_t first = 0;  // global grid index of entries[0]
@@ -81,11 +74,11 @@ BuildResult BuildDatabase(const BuildOptions& options, const std::atomic<bool>* 
     header.shard = ShardInfo{options.shard_index, options.shard_count, first, grid.size()};
   }
   // The journal belongs to exactly this build.
-  uint64_t digest = Fnv1a(header.grid_spec);
+  uint64_t digest = Fnv1a64(header.grid_spec);
   for (const std::string& part :
        {header.mesh_digest, header.hand_shape, header.handedness, header.rig, header.feature_params,
         header.builder_version, fmt::format("{}:{}:{}", first, last, options.block_size)}) {
-    digest = Fnv1a(part, digest);
+    digest = Fnv1a64(part, digest);
   }
   internal::BuildJournal journal(options.out_path + ".journal", digest, n, options.block_size,
                                  options.resume);

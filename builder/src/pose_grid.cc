@@ -4,9 +4,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "handpose/builder/natural_pose_prior.h"
 #include "handpose/core/error.h"

@@ -14,6 +14,7 @@
 #include <map>
 
 #include "handpose/core/error.h"
+#include "handpose/core/fnv1a.h"
 
 namespace handpose {
 namespace {
@@ -75,12 +76,7 @@ Eigen::Isometry3d NodeGlobal(const aiNode* node) {
 std::string Fnv1aHex(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return fmt::format("fnv1a64:{:016x}", h);
+  return fmt::format("fnv1a64:{:016x}", Fnv1a64(bytes));
 }
 
 const aiMesh* FindSkinnedMesh(const aiScene* scene) {

@@ -3,8 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fmt/format.h>
-#include <fstream>
-#include <sstream>
 
 #include "handpose/core/error.h"
 #include "handpose/core/text_file.h"
