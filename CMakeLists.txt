@@ -25,6 +25,13 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
+# MuJoCo by hand: Debian's mujocoConfig.cmake (2.2.2-3) names an include folder,
+# /usr/include/libqhull_r/, that no package installs, so its imported target fails.
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+add_library(handpose_mujoco INTERFACE)
+target_link_libraries(handpose_mujoco INTERFACE ${MUJOCO_LIBRARY})
+target_include_directories(handpose_mujoco SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 # The source tree's models/ folder is the default place for the mesh, rigs and

@@ -1,5 +1,7 @@
 # handpose_shared: the core both the builder and the matcher use — the hand model,
-# the camera rig, the silhouette features and the pose database format.
+# the camera rig, the silhouette features, the pose database format and the
+# Barrett hand's kinematics and serial protocol (the driver and the simulator agree
+# through it).
 add_library(handpose_shared
   src/core/default_paths.cc
   src/core/error.cc
@@ -16,6 +18,8 @@ add_library(handpose_shared
   src/database/hdf5_schema.cc
   src/database/pose_database.cc
   src/database/pose_database_writer.cc
+  src/robot/barrett_hand.cc
+  src/robot/barrett_protocol.cc
 )
 target_include_directories(handpose_shared PUBLIC include PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(handpose_shared

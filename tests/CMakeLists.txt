@@ -8,6 +8,7 @@ add_executable(shared_tests
   shared/features/feature_extractor_test.cc
   shared/database/pose_database_test.cc
   shared/rig/camera_rig_test.cc
+  shared/robot/barrett_hand_test.cc
 )
 target_include_directories(shared_tests PRIVATE . shared/features)
 target_include_directories(shared_tests PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -53,6 +54,8 @@ add_executable(matcher_tests
   matcher/hand_extractor_test.cc
   matcher/pose_search_test.cc
   matcher/temporal_filter_test.cc
+  matcher/robot/barrett_mapping_test.cc
+  matcher/robot/safety_guard_test.cc
 )
 target_include_directories(matcher_tests PRIVATE . shared/features)
 target_link_libraries(matcher_tests PRIVATE handpose_matcher GTest::gtest_main)
@@ -71,3 +74,9 @@ add_test(NAME handmatch_eval_small
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/eval_ci_test.sh $<TARGET_FILE:handdb>
           $<TARGET_FILE:handmatch> ${HANDPOSE_MODELS_DIR}/grids/small.yaml)
 set_tests_properties(handmatch_eval_small PROPERTIES TIMEOUT 300)
+
+# The driver against the simulated hand over a real pseudo-terminal.
+add_executable(robot_sim_tests matcher/robot/barrett_link_sim_test.cc)
+target_include_directories(robot_sim_tests PRIVATE .)
+target_link_libraries(robot_sim_tests PRIVATE handpose_matcher handpose_robot_sim GTest::gtest_main)
+gtest_discover_tests(robot_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

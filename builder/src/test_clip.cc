@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
 
 #include <fmt/format.h>
 #include <cmath>
@@ -138,6 +139,17 @@ void AddClutter(cv::Mat* bg, uint64_t seed, int cam) {
   }
 }
 
+// A scripted clip's key pose: the named gesture, or nullopt when the hand is away.
+std::optional<HandPose> ScriptPose(const std::vector<std::string>& script, int k) {
+  const std::string& name = script[std::min<size_t>(k, script.size() - 1)];
+  if (name == "away") return std::nullopt;
+  for (const auto& [gesture, pose] : Gestures()) {
+    if (name == gesture) return HandPose::Parse(pose, gesture);
+  }
+  HANDPOSE_CHECK(false);  // ClipOptions::Check() rejects unknown names
+  return std::nullopt;
+}
+
 HandPose Interpolate(const HandPose& a, const HandPose& b, double t) {
   const double s = 0.5 - 0.5 * std::cos(3.14159265358979323846 * t);  // eased
   HandPose p;
@@ -164,6 +176,11 @@ void ClipOptions::Check() const {
                      "noise >= 0, brightness in (0.2, 3))");
   }
   shape.Check();
+  for (const std::string& name : script) {
+    bool known = name == "away";
+    for (const auto& g : Gestures()) known = known || name == g.first;
+    if (!known) throw InputError("--script", fmt::format("unknown gesture '{}'", name));
+  }
 }
 
 void WriteTestClip(const ClipOptions& o) {
@@ -212,8 +229,33 @@ void WriteTestClip(const ClipOptions& o) {
       from = to;
       to = KeyPose(o.motion, o.seed, segment + 1);
     }
-    const HandPose pose =
+    HandPose pose =
         Interpolate(from, to, static_cast<double>(f % o.frames_per_pose) / o.frames_per_pose);
+    bool away = false;
+    if (!o.script.empty()) {
+      // Scripted: move from the previous gesture to this one over the first
+      // half of its frames, then hold it.
+      const auto here = ScriptPose(o.script, segment);
+      const auto before = segment > 0 ? ScriptPose(o.script, segment - 1) : here;
+      away = !here.has_value();
+      if (here) {
+        const double t = std::min(1.0, 2.0 * (f % o.frames_per_pose) / o.frames_per_pose);
+        pose = Interpolate(before ? *before : *here, *here, t);
+      }
+    }
+    if (away) {
+      for (int cam = 0; cam < 2; ++cam) {
+        backgrounds[cam].convertTo(frame, -1, o.conditions.brightness);
+        add_noise(&frame);
+        videos[cam].write(frame);
+      }
+      nlohmann::ordered_json j;
+      j["frame"] = o.background_frames + f;
+      j["time"] = (o.background_frames + f) / o.fps;
+      j["hand"] = false;
+      truth << j.dump() << "\n";
+      continue;
+    }
     model.Pose(pose, o.hand, &mesh);
     for (int cam = 0; cam < 2; ++cam) {
       renderer.RenderShaded(mesh, rig.cameras[cam], ShadingOptions{}, &shaded);
@@ -245,6 +287,7 @@ void WriteTestClip(const ClipOptions& o) {
   meta["background_frames"] = o.background_frames;
   meta["fps"] = o.fps;
   meta["motion"] = o.motion == Motion::kNatural ? "natural (with scripted gestures)" : "uniform";
+  if (!o.script.empty()) meta["script"] = o.script;
   meta["frames_per_pose"] = o.frames_per_pose;
   meta["conditions"] = {
       {"orbit_deg", o.conditions.orbit_deg},   {"distance_spread", o.conditions.distance_spread},

@@ -31,6 +31,10 @@ Action AddClipCommand(CLI::App& app) {
   cmd->add_option("--palm-breadth", o->shape.palm_breadth)->capture_default_str();
   auto uniform = std::make_shared<bool>(false);
   cmd->add_flag("--uniform", *uniform, "independent uniform joints instead of natural motion");
+  cmd->add_option("--script", o->script,
+                  "gestures in order instead (open,grasp,pinch,point,two,three,four,letter_y,"
+                  "letter_l; away = no hand), each held for --frames-per-pose")
+      ->delimiter(',');
   ClipConditions& c = o->conditions;
   cmd->add_option("--orbit", c.orbit_deg, "move each camera up to this many degrees round the hand")
       ->capture_default_str();

@@ -74,6 +74,12 @@ void ResultWriter::Write(const FrameRecord& r) {
     }
     j["latency_us"] = std::round(r.latency_us);
     if (!r.note.empty()) j["note"] = r.note;
+    if (r.robot != nullptr) {
+      j["robot"] = {{"wall", std::round(r.robot->wall_s * 1e4) / 1e4},
+                    {"state", SafetyStateName(r.robot->command.state)},
+                    {"counts", r.robot->command.counts},
+                    {"mapped", r.robot->mapped.counts}};
+    }
     std::fprintf(out_, "%s\n", j.dump().c_str());
   }
   if (std::ferror(out_)) throw InputError(path_, "write failed (disk full?)");

@@ -7,14 +7,18 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
+#include <thread>
 
 #include "commands.h"
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
+#include "handpose/matcher/barrett_serial_link.h"
 #include "handpose/matcher/frame_source.h"
 #include "handpose/matcher/placement.h"
 #include "handpose/matcher/result_writer.h"
+#include "handpose/matcher/udp_joint_stream.h"
 
 namespace handpose::cli {
 namespace {
@@ -32,7 +36,43 @@ struct RunArgs {
   EstimatorOptions options;
   std::string stage2 = "both";
   bool nearest = false, no_filter = false;
+  std::vector<std::string> robots;
+  std::string mapping = std::string(HANDPOSE_MODELS_DIR) + "/robots/bh8_fingertip.yaml";
+  int baud = 9600;
+  bool realtime = false;
 };
+
+// The robot side of a run: mapping, safety guard and the outputs it feeds.
+struct RobotDrive {
+  std::unique_ptr<HandToBarrett> mapper;
+  std::unique_ptr<SafetyGuard> guard;
+  std::vector<std::unique_ptr<RobotOutput>> outputs;
+  std::vector<BarrettSerialLink*> links;
+};
+
+RobotDrive MakeRobotDrive(const RunArgs& a, const HandModel& model, Handedness hand) {
+  RobotDrive drive;
+  if (a.robots.empty()) return drive;
+  const BarrettMapping mapping = BarrettMapping::Load(a.mapping);
+  drive.mapper = std::make_unique<HandToBarrett>(mapping, model, hand);
+  drive.guard = std::make_unique<SafetyGuard>(mapping);
+  for (const std::string& spec : a.robots) {
+    if (spec.rfind("barrett:", 0) == 0) {
+      BarrettLinkOptions o;
+      o.device = spec.substr(8);
+      o.baud = a.baud;
+      auto link = std::make_unique<BarrettSerialLink>(o);
+      drive.links.push_back(link.get());
+      drive.outputs.push_back(std::move(link));
+    } else if (spec.rfind("udp:", 0) == 0) {
+      drive.outputs.push_back(std::make_unique<UdpJointStream>(spec.substr(4)));
+    } else {
+      throw InputError("--robot",
+                       fmt::format("'{}' is neither barrett:DEVICE nor udp:HOST:PORT", spec));
+    }
+  }
+  return drive;
+}
 
 constexpr int kDefaultBackgroundFrames = 10;
 constexpr int kPlacementFrames = 20;
@@ -74,6 +114,13 @@ Action AddRunCommand(CLI::App& app) {
   cmd->add_option("--masks", a->masks,
                   "write each frame pair's hand masks as DIR/mask_FRAME.png (to check extraction)");
   cmd->add_option("--max-frames", a->max_frames, "stop after this many frame pairs");
+  cmd->add_option("--robot", a->robots,
+                  "drive a robot: barrett:DEVICE (BH8 serial line) or udp:HOST:PORT (JSON "
+                  "stream); repeatable");
+  cmd->add_option("--mapping", a->mapping, "human-to-robot mapping (YAML)")->capture_default_str();
+  cmd->add_option("--baud", a->baud, "serial baud rate (8N1)")->capture_default_str();
+  cmd->add_flag("--realtime", a->realtime,
+                "pace a recorded clip at its frame rate, as a camera would deliver it");
   SearchOptions& s = a->options.search;
   cmd->add_option("--k", s.k, "entries blended")->capture_default_str();
   cmd->add_option("--th-tall", s.thresholds[0], "stage-1 threshold on R_tall")
@@ -161,6 +208,7 @@ Action AddRunCommand(CLI::App& app) {
       a->show = false;
     }
 
+    RobotDrive robot = MakeRobotDrive(*a, model, left ? Handedness::kLeft : Handedness::kRight);
     PoseEstimator estimator(db, options);
     ResultWriter writer(a->out);
     const double fps = source0.fps();
@@ -213,7 +261,13 @@ Action AddRunCommand(CLI::App& app) {
     StageTimes sum;
     size_t next_pending = 0;
     std::array<cv::Mat, 2> pair;
+    const auto run_start = now();
     while (a->max_frames < 0 || frame_index - first_frame < a->max_frames) {
+      if (a->realtime) {
+        std::this_thread::sleep_until(
+            run_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>((frame_index - first_frame) / fps)));
+      }
       if (next_pending < pending.size()) {
         pair = pending[next_pending++];
       } else if (ended || !read_pair(&pair)) {
@@ -245,6 +299,26 @@ Action AddRunCommand(CLI::App& app) {
         }
       }
       record.estimate = &e;
+      RobotFrame robot_frame;
+      if (robot.guard) {
+        robot_frame.frame = frame_index;
+        robot_frame.time_s = record.time_s;
+        robot_frame.hand = e.hand;
+        robot_frame.confidence = e.confidence;
+        robot_frame.pose = e.pose;
+        if (e.hand) robot_frame.mapped = robot.mapper->Map(e.pose, record.joints);
+        for (BarrettSerialLink* link : robot.links) {
+          MotorCounts actual;
+          if (link->TakeReconnected(&actual)) robot.guard->Reset(actual);
+        }
+        robot_frame.command =
+            robot.guard->Step(record.time_s, e.hand, e.confidence, robot_frame.mapped.counts);
+        robot_frame.wall_s =
+            std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+                .count();
+        for (auto& output : robot.outputs) output->Publish(robot_frame);
+        record.robot = &robot_frame;
+      }
       writer.Write(record);
       if (!a->masks.empty() && record.note != "empty frame" &&
           record.note != "frame size changed") {
@@ -275,6 +349,9 @@ Action AddRunCommand(CLI::App& app) {
                  pairs, with_hand, 100.0 * with_hand / n, total_us > 0 ? 1e6 * n / total_us : 0.0,
                  total_us / n, sum.extraction_us / n, sum.features_us / n, sum.search_us / n,
                  sum.filter_us / n);
+    for (const auto& output : robot.outputs) {
+      std::fprintf(stderr, "handmatch: %s\n", output->Summary().c_str());
+    }
     return 0;
   };
 }

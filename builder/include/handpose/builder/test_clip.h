@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "handpose/hand/hand_model.h"
 
@@ -42,6 +43,10 @@ struct ClipOptions {
   int background_frames = 10;  // hand-free frame pairs before them
   int frames_per_pose = 20;    // the motion passes a new pose this often
   double fps = 30;
+  // Non-empty: the key poses are these gestures in order (open, grasp, pinch,
+  // point, two, three, four, letter_y, letter_l; "away": the hand out of view),
+  // each held for frames_per_pose, instead of the motion above.
+  std::vector<std::string> script;
   void Check() const;  // throws InputError
 };
 

@@ -9,6 +9,7 @@
 
 #include "handpose/hand/hand_model.h"
 #include "handpose/matcher/pose_estimator.h"
+#include "handpose/matcher/robot_output.h"
 
 namespace handpose {
 
@@ -18,7 +19,8 @@ struct FrameRecord {
   const Estimate* estimate = nullptr;
   std::array<Eigen::Vector3d, kNumMeshJoints> joints;  // valid when estimate->hand
   double latency_us = 0;
-  std::string note;  // e.g. "empty frame"; empty when there is nothing to say
+  std::string note;                   // e.g. "empty frame"; empty when there is nothing to say
+  const RobotFrame* robot = nullptr;  // with --robot: what was sent (JSON lines only)
 };
 
 class ResultWriter {

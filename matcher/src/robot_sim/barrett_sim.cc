@@ -1,0 +1,282 @@
+#include "handpose/robot_sim/barrett_sim.h"
+
+#include <GL/osmesa.h>
+#include <fmt/format.h>
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "handpose/core/error.h"
+
+namespace handpose {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+// A link lagging its servo by more than this is touching something: the BH8's
+// clutch and stall sensing act on the same kind of threshold.
+constexpr double kBlockedDeg = 5.0;
+constexpr double kStallSeconds = 0.1;  // blocked this long, the motor stops
+constexpr double kOuterMaxDeg = 130.0;
+constexpr const char* kFingerNames[kBarrettFingers] = {"f1", "f2", "f3"};
+
+}  // namespace
+
+struct BarrettSim::Renderer {
+  OSMesaContext context = nullptr;
+  std::vector<unsigned char> buffer;
+  mjvScene scene;
+  mjvCamera camera;
+  mjvOption option;
+  mjrContext gl;
+  int width = 0, height = 0;
+  ~Renderer() {
+    if (context != nullptr) {
+      mjr_freeContext(&gl);
+      mjv_freeScene(&scene);
+      OSMesaDestroyContext(context);
+    }
+  }
+};
+
+BarrettSim::BarrettSim(const std::string& path, const SimObject& object, const BarrettSpec& spec)
+    : spec_(spec) {
+  char error[1000] = "";
+  model_ = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+  if (model_ == nullptr) throw InputError(path, fmt::format("not a MuJoCo model: {}", error));
+  const auto id = [&](mjtObj type, const std::string& name) {
+    const int i = mj_name2id(model_, type, name.c_str());
+    if (i < 0) throw InputError(path, fmt::format("the model has no '{}'", name));
+    return i;
+  };
+  for (int f = 0; f < kBarrettFingers; ++f) {
+    const std::string n = kFingerNames[f];
+    inner_qpos_[f] = model_->jnt_qposadr[id(mjOBJ_JOINT, n + "_inner")];
+    outer_qpos_[f] = model_->jnt_qposadr[id(mjOBJ_JOINT, n + "_outer")];
+    inner_act_[f] = id(mjOBJ_ACTUATOR, n + "_inner");
+    outer_act_[f] = id(mjOBJ_ACTUATOR, n + "_outer");
+  }
+  spread_qpos_ = model_->jnt_qposadr[id(mjOBJ_JOINT, "f1_spread")];
+  spread_act_ = id(mjOBJ_ACTUATOR, "spread");
+  object_body_ = id(mjOBJ_BODY, "object");
+  const int hand = id(mjOBJ_BODY, "hand");
+  hand_mocap_ = model_->body_mocapid[hand];
+  if (hand_mocap_ < 0) throw InputError(path, "the 'hand' body must be a mocap body");
+  const int object_geom = id(mjOBJ_GEOM, "object");
+  model_->geom_size[3 * object_geom] = object.radius_m;
+  model_->geom_size[3 * object_geom + 1] = object.half_length_m;
+  model_->body_mass[object_body_] = object.mass_kg;
+  data_ = mj_makeData(model_);
+  // Every hinge starts at its lower limit: the open hand (motor counts 0).
+  for (int j = 0; j < model_->njnt; ++j) {
+    if (model_->jnt_type[j] == mjJNT_HINGE)
+      data_->qpos[model_->jnt_qposadr[j]] = model_->jnt_range[2 * j];
+  }
+  const int object_q = model_->jnt_qposadr[model_->body_jntadr[object_body_]];
+  if (object.present) {
+    // Resting on the post: its bottom where the default cylinder's is.
+    data_->qpos[object_q + 2] += object.radius_m - 0.035 + 0.0005;
+  } else {
+    data_->qpos[object_q] = 1.0;  // parked on the table, out of reach and out of view
+    data_->qpos[object_q + 2] = object.radius_m + 0.0005;
+  }
+  lift_from_ = lift_to_ = data_->mocap_pos[3 * hand_mocap_ + 2];
+  StepMotors(0);
+  mj_forward(model_, data_);
+}
+
+BarrettSim::~BarrettSim() {
+  renderer_.reset();
+  if (data_ != nullptr) mj_deleteData(data_);
+  if (model_ != nullptr) mj_deleteModel(model_);
+}
+
+void BarrettSim::Move(const std::array<bool, kBarrettMotors>& motors, const MotorCounts& counts) {
+  for (int m = 0; m < kBarrettMotors; ++m) {
+    if (!motors[m]) continue;
+    MotorState& s = motors_[m];
+    s.target = std::clamp(counts[m], 0, spec_.MaxCounts(m));
+    s.moving = std::lround(s.counts) != s.target;
+    s.stalled = false;
+    s.stall_time = 0;
+  }
+}
+
+void BarrettSim::Stop() {
+  for (MotorState& s : motors_) {
+    s.target = static_cast<int>(std::lround(s.counts));
+    s.moving = false;
+  }
+}
+
+bool BarrettSim::Moving(const std::array<bool, kBarrettMotors>& motors) const {
+  for (int m = 0; m < kBarrettMotors; ++m)
+    if (motors[m] && motors_[m].moving) return true;
+  return false;
+}
+
+void BarrettSim::StepMotors(double dt) {
+  for (int f = 0; f < kBarrettFingers; ++f) {
+    MotorState& s = motors_[f];
+    const double inner = data_->qpos[inner_qpos_[f]] / kDeg;
+    const double outer = data_->qpos[outer_qpos_[f]] / kDeg;
+    const double inner_want = data_->ctrl[inner_act_[f]] / kDeg;
+    const double outer_want = data_->ctrl[outer_act_[f]] / kDeg;
+    if (s.moving) {
+      const double dir = s.target > s.counts ? 1.0 : -1.0;
+      bool blocked = false;
+      if (dir > 0 && dt > 0) {
+        if (s.breakaway_counts < 0 && inner_want - inner > kBlockedDeg)
+          s.breakaway_counts = s.counts;
+        blocked = s.breakaway_counts >= 0 &&
+                  (outer_want - outer > kBlockedDeg || outer_want >= kOuterMaxDeg);
+      }
+      if (blocked) {
+        s.stall_time += dt;
+        if (s.stall_time >= kStallSeconds) {
+          s.moving = false;
+          s.stalled = true;
+        }
+      } else {
+        s.stall_time = 0;
+        const double step = std::min(kFingerSpeed * dt, std::abs(s.target - s.counts));
+        s.counts += dir * step;
+        if (std::abs(s.target - s.counts) < 0.5) s.moving = false;
+      }
+    }
+    // Opened back past the point the clutch slipped: the links are coupled again.
+    if (s.breakaway_counts >= 0 && s.counts < s.breakaway_counts - 100) s.breakaway_counts = -1;
+    const double held = s.breakaway_counts >= 0 ? s.breakaway_counts : s.counts;
+    const double inner_deg = held / spec_.inner_counts_per_deg + spec_.inner_offset_deg;
+    // After breakaway the motor's travel that drove the inner link drives the
+    // outer one: the finger keeps curling at the same overall rate.
+    double outer_deg = s.counts / spec_.outer_counts_per_deg + spec_.outer_offset_deg;
+    if (s.breakaway_counts >= 0)
+      outer_deg += (s.counts - s.breakaway_counts) / spec_.inner_counts_per_deg;
+    data_->ctrl[inner_act_[f]] = inner_deg * kDeg;
+    data_->ctrl[outer_act_[f]] = std::min(outer_deg, kOuterMaxDeg) * kDeg;
+  }
+  MotorState& s = motors_[kSpread];
+  if (s.moving) {
+    const double want = data_->ctrl[spread_act_] / kDeg;
+    const double actual = data_->qpos[spread_qpos_] / kDeg;
+    if (std::abs(want - actual) > 2 * kBlockedDeg && dt > 0) {
+      s.stall_time += dt;
+      if (s.stall_time >= kStallSeconds) s.moving = false, s.stalled = true;
+    } else {
+      s.stall_time = 0;
+      const double dir = s.target > s.counts ? 1.0 : -1.0;
+      s.counts += dir * std::min(kSpreadSpeed * dt, std::abs(s.target - s.counts));
+      if (std::abs(s.target - s.counts) < 0.5) s.moving = false;
+    }
+  }
+  data_->ctrl[spread_act_] = s.counts / spec_.spread_counts_per_deg * kDeg;
+}
+
+void BarrettSim::Advance(double seconds) {
+  const double dt = model_->opt.timestep;
+  const double end = data_->time + seconds;
+  while (data_->time + 0.5 * dt < end) {
+    StepMotors(dt);
+    if (lift_start_ >= 0) {
+      const double u = std::clamp((data_->time - lift_start_) / lift_seconds_, 0.0, 1.0);
+      data_->mocap_pos[3 * hand_mocap_ + 2] = lift_from_ + u * (lift_to_ - lift_from_);
+    }
+    mj_step(model_, data_);
+  }
+}
+
+void BarrettSim::Lift(double metres, double seconds) {
+  lift_from_ = data_->mocap_pos[3 * hand_mocap_ + 2];
+  lift_to_ = lift_from_ + metres;
+  lift_start_ = data_->time;
+  lift_seconds_ = std::max(seconds, 1e-3);
+}
+
+double BarrettSim::hand_height() const { return data_->mocap_pos[3 * hand_mocap_ + 2]; }
+
+double BarrettSim::time() const { return data_->time; }
+
+MotorCounts BarrettSim::Counts() const {
+  MotorCounts c;
+  for (int m = 0; m < kBarrettMotors; ++m) c[m] = static_cast<int>(std::lround(motors_[m].counts));
+  return c;
+}
+
+BarrettJoints BarrettSim::Joints() const {
+  BarrettJoints j;
+  j.spread_deg = data_->qpos[spread_qpos_] / kDeg;
+  for (int f = 0; f < kBarrettFingers; ++f) {
+    j.fingers[f].inner_deg = data_->qpos[inner_qpos_[f]] / kDeg;
+    j.fingers[f].outer_deg = data_->qpos[outer_qpos_[f]] / kDeg;
+  }
+  return j;
+}
+
+Eigen::Vector3d BarrettSim::ObjectPosition() const {
+  const double* p = data_->xpos + 3 * object_body_;
+  return {p[0], p[1], p[2]};
+}
+
+std::array<bool, kBarrettFingers> BarrettSim::FingerContacts() const {
+  std::array<bool, kBarrettFingers> touching{};
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& c = data_->contact[i];
+    const int b1 = model_->geom_bodyid[c.geom1], b2 = model_->geom_bodyid[c.geom2];
+    if (b1 != object_body_ && b2 != object_body_) continue;
+    const int other = b1 == object_body_ ? b2 : b1;
+    const std::string name =
+        mj_id2name(model_, mjOBJ_BODY, other) ? mj_id2name(model_, mjOBJ_BODY, other) : "";
+    for (int f = 0; f < kBarrettFingers; ++f) {
+      if (name.rfind(kFingerNames[f], 0) == 0) touching[f] = true;
+    }
+  }
+  return touching;
+}
+
+cv::Mat BarrettSim::Render(int width, int height) {
+  if (!renderer_) {
+    renderer_ = std::make_unique<Renderer>();
+    Renderer& r = *renderer_;
+    r.width = std::min(width, model_->vis.global.offwidth);
+    r.height = std::min(height, model_->vis.global.offheight);
+    r.context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+    if (r.context == nullptr) throw InputError("OSMesa", "cannot create a rendering context");
+    r.buffer.resize(static_cast<size_t>(model_->vis.global.offwidth) *
+                    model_->vis.global.offheight * 4);
+    if (!OSMesaMakeCurrent(r.context, r.buffer.data(), GL_UNSIGNED_BYTE,
+                           model_->vis.global.offwidth, model_->vis.global.offheight)) {
+      throw InputError("OSMesa", "cannot make the rendering context current");
+    }
+    mjv_defaultScene(&r.scene);
+    mjv_defaultCamera(&r.camera);
+    mjv_defaultOption(&r.option);
+    mjr_defaultContext(&r.gl);
+    mjv_makeScene(model_, &r.scene, 2000);
+    mjr_makeContext(model_, &r.gl, mjFONTSCALE_100);
+    mjr_setBuffer(mjFB_OFFSCREEN, &r.gl);
+    r.camera.type = mjCAMERA_FREE;
+    r.camera.lookat[0] = 0;
+    r.camera.lookat[1] = 0;
+    r.camera.lookat[2] = 0.12;
+    r.camera.distance = 0.42;
+    r.camera.azimuth = 60;
+    r.camera.elevation = -15;
+  }
+  Renderer& r = *renderer_;
+  OSMesaMakeCurrent(r.context, r.buffer.data(), GL_UNSIGNED_BYTE, model_->vis.global.offwidth,
+                    model_->vis.global.offheight);
+  mjv_updateScene(model_, data_, &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
+  const mjrRect viewport{0, 0, r.width, r.height};
+  mjr_render(viewport, &r.scene, &r.gl);
+  cv::Mat rgb(r.height, r.width, CV_8UC3);
+  mjr_readPixels(rgb.data, nullptr, viewport, &r.gl);
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  cv::flip(bgr, bgr, 0);  // OpenGL rows run bottom up
+  return bgr;
+}
+
+}  // namespace handpose

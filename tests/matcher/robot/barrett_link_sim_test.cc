@@ -1,0 +1,133 @@
+// The serial driver against handrobot-sim's server over a real pseudo-terminal,
+// with the MuJoCo hand stepping in real time on another thread.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "handpose/matcher/barrett_serial_link.h"
+#include "handpose/robot_sim/barrett_serial_server.h"
+
+namespace handpose {
+namespace {
+
+const std::string kModel = std::string(HANDPOSE_MODELS_DIR) + "/robots/barrett_bh8.xml";
+
+struct RunningSim {
+  explicit RunningSim(const SimObject& object = {}, const SimServerOptions& options = {})
+      : sim(kModel, object),
+        server(&sim, options),
+        thread([this] { summary = server.Run(stop); }) {}
+  ~RunningSim() { Finish(); }
+  void Finish() {
+    stop = true;
+    if (thread.joinable()) thread.join();
+  }
+  BarrettSim sim;
+  BarrettSerialServer server;
+  std::atomic<bool> stop{false};
+  SimSummary summary;
+  std::thread thread;
+};
+
+void Wait(double seconds) { std::this_thread::sleep_for(std::chrono::duration<double>(seconds)); }
+
+TEST(BarrettLinkSimTest, ProtocolEchoPromptAndErrors) {
+  RunningSim s;
+  SerialPort port;
+  port.Open(s.server.pty_path(), 9600);
+  Wait(0.1);
+  port.DiscardInput();
+  EXPECT_EQ(BarrettSerialLink::Exchange(&port, "1M 100", 2).error, kErrNotInitialised);
+  EXPECT_EQ(BarrettSerialLink::Exchange(&port, "HI", 5).error, kErrNone);
+  EXPECT_EQ(BarrettSerialLink::Exchange(&port, "XM 5", 2).error, kErrBadPrefix);
+  EXPECT_EQ(BarrettSerialLink::Exchange(&port, "2M 99999", 2).error, kErrOutOfRange);
+  EXPECT_EQ(BarrettSerialLink::Exchange(&port, "FGET Q", 2).error, kErrUnknownProperty);
+  EXPECT_EQ(BarrettSerialLink::Exchange(&port, "2M 5000", 5).error, kErrNone);
+  EXPECT_EQ(BarrettSerialLink::Exchange(&port, "SIC 300", 5).error, kErrNone);
+  const BarrettReply p = BarrettSerialLink::Exchange(&port, "FGET P", 2);
+  ASSERT_EQ(p.lines.size(), 1u);
+  EXPECT_EQ(p.lines[0], "0 5000 0 300");  // M waits for the motor: the move is complete
+  const BarrettReply one = BarrettSerialLink::Exchange(&port, "2FGET P", 2);
+  EXPECT_EQ(one.lines, std::vector<std::string>{"5000"});
+}
+
+TEST(BarrettLinkSimTest, DriverFollowsTargetsAndSurvivesADrop) {
+  auto s = std::make_unique<RunningSim>();
+  BarrettLinkOptions o;
+  o.device = s->server.pty_path();
+  o.retry_s = 0.2;
+  BarrettSerialLink link(o);
+  RobotFrame f;
+  f.command.counts = {6000, 7000, 8000, 1000};
+  link.Publish(f);
+  for (int i = 0; i < 100 && s->sim.Counts() != f.command.counts; ++i) Wait(0.05);
+  EXPECT_EQ(s->sim.Counts(), f.command.counts);
+  EXPECT_TRUE(link.connected());
+  // The hand goes away: publishing must not block, and the link reports the drop.
+  s.reset();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 50; ++i) {
+    f.command.counts[kF1] = 6000 + 100 * i;
+    link.Publish(f);
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.05);
+  for (int i = 0; i < 40 && link.connected(); ++i) Wait(0.05);
+  EXPECT_FALSE(link.connected());
+  EXPECT_NE(link.Summary().find("1 link drops"), std::string::npos) << link.Summary();
+}
+
+TEST(BarrettLinkSimTest, HangupStopsMotion) {
+  RunningSim s;
+  {
+    SerialPort port;
+    port.Open(s.server.pty_path(), 9600);
+    Wait(0.1);
+    port.DiscardInput();
+    BarrettSerialLink::Exchange(&port, "HI", 5);
+    port.Write("GM 17500\r", 1);  // a full close takes about a second
+    Wait(0.3);
+  }  // the host hangs up mid-motion
+  Wait(0.3);
+  const int at_drop = s.sim.Counts()[kF1];
+  Wait(0.5);
+  EXPECT_GT(at_drop, 1000);
+  EXPECT_LT(at_drop, 17000);
+  EXPECT_EQ(s.sim.Counts()[kF1], at_drop);  // stopped, not finishing the move
+}
+
+TEST(BarrettLinkSimTest, ClosedFingersHoldTheCylinderWhenLifted) {
+  SimObject object;
+  object.present = true;
+  SimServerOptions options;
+  options.lift_on_grasp_m = 0.1;
+  RunningSim s(object, options);
+  SerialPort port;
+  port.Open(s.server.pty_path(), 9600);
+  Wait(0.1);
+  port.DiscardInput();
+  BarrettSerialLink::Exchange(&port, "HI", 5);
+  BarrettSerialLink::Exchange(&port, "GC", 5);
+  Wait(2.0);  // grip detected, then a 1 s lift
+  s.Finish();
+  EXPECT_TRUE(s.summary.lifted);
+  EXPECT_GT(s.summary.object_rise_m, 0.04);  // carried up with the hand, not left behind
+}
+
+TEST(BarrettLinkSimTest, OpenCommandOpensTheFingers) {
+  RunningSim s;
+  SerialPort port;
+  port.Open(s.server.pty_path(), 9600);
+  Wait(0.1);
+  port.DiscardInput();
+  BarrettSerialLink::Exchange(&port, "HI", 5);
+  BarrettSerialLink::Exchange(&port, "GM 12000", 5);
+  EXPECT_GT(s.sim.Joints().fingers[0].inner_deg, 80);
+  BarrettSerialLink::Exchange(&port, "GO", 5);
+  Wait(0.2);
+  for (int f = 0; f < kBarrettFingers; ++f) EXPECT_LT(s.sim.Joints().fingers[f].inner_deg, 6);
+}
+
+}  // namespace
+}  // namespace handpose
