@@ -56,9 +56,10 @@ add_executable(matcher_tests
   matcher/temporal_filter_test.cc
   matcher/robot/barrett_mapping_test.cc
   matcher/robot/safety_guard_test.cc
+  matcher/robot/udp_joint_stream_test.cc
 )
 target_include_directories(matcher_tests PRIVATE . shared/features)
-target_link_libraries(matcher_tests PRIVATE handpose_matcher GTest::gtest_main)
+target_link_libraries(matcher_tests PRIVATE handpose_matcher nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(matcher_tests DISCOVERY_TIMEOUT 60)
 
 # Tests that need both rendering and matching (the libraries never depend on each other).

@@ -37,7 +37,8 @@ void BarrettLinkOptions::Check() const {
   if (!SerialPort::ValidBaud(baud)) {
     throw InputError("--baud", fmt::format("{} is not a standard rate (1200 to 230400)", baud));
   }
-  if (deadband_counts < 0 || max_step_counts < 1 || !(reply_timeout_s > 0) || !(retry_s > 0)) {
+  if (deadband_counts < 0 || max_step_counts < 1 || !(reply_timeout_s > 0) || !(retry_s > 0) ||
+      !(keepalive_s > 0)) {
     throw InputError("barrett link", "deadband >= 0, step >= 1, timeouts > 0");
   }
 }
@@ -101,7 +102,13 @@ void BarrettSerialLink::Report(const std::string& line) {
 
 void BarrettSerialLink::Send(const std::string& command) {
   const auto start = Clock::now();
-  const BarrettReply reply = Exchange(&port_, command, options_.reply_timeout_s);
+  BarrettReply reply = Exchange(&port_, command, options_.reply_timeout_s);
+  if ((reply.error & kErrNotInitialised) && options_.initialise && command != "HI") {
+    // The hand was restarted behind the line (power cycle): initialise it again.
+    Report("the hand lost its initialisation; sending HI");
+    Send("HI");
+    reply = Exchange(&port_, command, options_.reply_timeout_s);
+  }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++commands_;
@@ -209,14 +216,23 @@ void BarrettSerialLink::Worker() {
       }
     }
     MotorCounts target;
+    bool idle = false;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || fresh_ || short_of_target_; });
+      const bool woken = wake_.wait_for(lock, std::chrono::duration<double>(options_.keepalive_s),
+                                        [&] { return stop_ || fresh_ || short_of_target_; });
       if (stop_) break;
+      idle = !woken;
       target = target_;
       fresh_ = false;
     }
     try {
+      if (idle) {
+        // Nothing to send for a while: ask where the motors are, so a line that
+        // died while idle is noticed now and not at the next move.
+        Send("FGET P");
+        continue;
+      }
       const bool short_of_target = SendMoves(target);
       std::lock_guard<std::mutex> lock(mutex_);
       short_of_target_ = short_of_target;

@@ -17,7 +17,8 @@
 
      Contacts: the fingers (contype 1) touch the table and the object, not the
      palm (contype 2), which the real hand's knuckle housings keep them off; the
-     knuckle bases (4) touch nothing; the object (3) touches fingers, palm and table. -->
+     knuckle bases (4) touch nothing; the object (3, affinity 11) touches fingers,
+     palm, table and its post (8). -->
 <mujoco model="barrett_bh8">
   <compiler angle="degree" autolimits="true"/>
   <option timestep="0.001" gravity="0 0 -9.81" cone="elliptic" impratio="5"/>
@@ -41,8 +42,15 @@
     <light pos="0.3 -0.4 0.8" dir="-0.3 0.4 -0.8" diffuse="0.8 0.8 0.8"/>
     <light pos="-0.4 0.3 0.6" dir="0.4 -0.3 -0.6" diffuse="0.3 0.3 0.3"/>
     <geom name="table" type="plane" size="0.5 0.5 0.01" material="floor"/>
-    <!-- A thin post holds the object up, so the fingertips can reach under it. -->
-    <geom name="post" type="box" size="0.01 0.006 0.0475" pos="0 0 0.0475" rgba="0.5 0.5 0.5 1"/>
+    <!-- A thin post holds the object up, so the fingertips can reach under it; two
+         lips on top keep it from rolling off when one finger arrives first. The
+         post touches only the object (contype 8). -->
+    <geom name="post" type="box" size="0.01 0.006 0.0475" pos="0 0 0.0475" rgba="0.5 0.5 0.5 1"
+          contype="8" conaffinity="0"/>
+    <geom name="lip_a" type="box" size="0.01 0.003 0.003" pos="0 0.024 0.098"
+          rgba="0.5 0.5 0.5 1" contype="8" conaffinity="0"/>
+    <geom name="lip_b" type="box" size="0.01 0.003 0.003" pos="0 -0.024 0.098"
+          rgba="0.5 0.5 0.5 1" contype="8" conaffinity="0"/>
 
     <body name="hand" mocap="true" pos="0 0 0.18" quat="0 1 0 0">
       <geom name="palm" type="cylinder" size="0.045 0.04" pos="0 0 -0.04" rgba="0.25 0.25 0.28 1"
@@ -101,7 +109,7 @@
     <body name="object" pos="0 0 0.13" euler="0 90 0">
       <freejoint name="object"/>
       <geom name="object" type="cylinder" size="0.035 0.07" mass="0.15" rgba="0.85 0.45 0.15 1"
-            contype="3" conaffinity="3"/>
+            contype="3" conaffinity="11"/>
     </body>
   </worldbody>
 

@@ -253,6 +253,11 @@ void BarrettSerialServer::FinishMotion() {
   for (const char c : input) OnByte(c);
 }
 
+SimSnapshot BarrettSerialServer::Snapshot() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return {sim_->Counts(), sim_->Joints(), sim_->ObjectPosition()};
+}
+
 SimSummary BarrettSerialServer::Run(const std::atomic<bool>& stop) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
@@ -262,6 +267,7 @@ SimSummary BarrettSerialServer::Run(const std::atomic<bool>& stop) {
   Event(fmt::format("\"event\":\"start\",\"pty\":\"{}\"", pty_path_));
   char buf[256];
   while (!stop) {
+    std::unique_lock<std::mutex> lock(mutex_);
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     if (options_.duration_s > 0 && elapsed >= options_.duration_s) break;
     // Real time: catch up with the wall clock, but never by more than 0.1 s at a
@@ -295,8 +301,10 @@ SimSummary BarrettSerialServer::Run(const std::atomic<bool>& stop) {
       Event(fmt::format("\"event\":\"frame\",\"file\":\"{}\"", file));
       next_frame += options_.frame_every_s;
     }
+    lock.unlock();
     pollfd p{master_, POLLIN, 0};
     poll(&p, 1, 1);
+    lock.lock();
     if (p.revents & POLLIN) {
       const ssize_t n = read(master_, buf, sizeof(buf));
       if (n > 0) {
@@ -321,6 +329,7 @@ SimSummary BarrettSerialServer::Run(const std::atomic<bool>& stop) {
         Event("\"event\":\"hangup\"");
         if (options_.exit_on_hangup) break;
       }
+      lock.unlock();
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     } else if (!host_ && (p.revents & POLLIN) == 0) {
       // Opened but silent so far: greet it as the hand greets at power-up.
@@ -329,6 +338,7 @@ SimSummary BarrettSerialServer::Run(const std::atomic<bool>& stop) {
       Reply(fmt::format("{}\r\n{}", kBanner, kBarrettPrompt));
     }
   }
+  std::lock_guard<std::mutex> lock(mutex_);
   Log(Wall());
   summary_.object_rise_m = sim_->ObjectPosition().z() - object_z0;
   Event(fmt::format("\"event\":\"end\",\"object_rise_m\":{:.4f}", summary_.object_rise_m));

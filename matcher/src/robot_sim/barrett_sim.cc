@@ -20,6 +20,9 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kBlockedDeg = 5.0;
 constexpr double kStallSeconds = 0.1;  // blocked this long, the motor stops
 constexpr double kOuterMaxDeg = 130.0;
+// A motor stalled closing keeps pushing, as the BH8's does against an object:
+// its servos aim this far beyond where the links stopped.
+constexpr double kSqueezeDeg = 12.0;
 constexpr const char* kFingerNames[kBarrettFingers] = {"f1", "f2", "f3"};
 
 }  // namespace
@@ -155,8 +158,9 @@ void BarrettSim::StepMotors(double dt) {
     double outer_deg = s.counts / spec_.outer_counts_per_deg + spec_.outer_offset_deg;
     if (s.breakaway_counts >= 0)
       outer_deg += (s.counts - s.breakaway_counts) / spec_.inner_counts_per_deg;
-    data_->ctrl[inner_act_[f]] = inner_deg * kDeg;
-    data_->ctrl[outer_act_[f]] = std::min(outer_deg, kOuterMaxDeg) * kDeg;
+    const double squeeze = s.stalled && s.target > s.counts ? kSqueezeDeg : 0.0;
+    data_->ctrl[inner_act_[f]] = (inner_deg + squeeze) * kDeg;
+    data_->ctrl[outer_act_[f]] = (std::min(outer_deg, kOuterMaxDeg) + squeeze) * kDeg;
   }
   MotorState& s = motors_[kSpread];
   if (s.moving) {

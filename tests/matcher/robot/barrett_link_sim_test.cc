@@ -8,6 +8,7 @@
 
 #include "handpose/matcher/barrett_serial_link.h"
 #include "handpose/robot_sim/barrett_serial_server.h"
+#include "test_paths.h"
 
 namespace handpose {
 namespace {
@@ -62,8 +63,8 @@ TEST(BarrettLinkSimTest, DriverFollowsTargetsAndSurvivesADrop) {
   RobotFrame f;
   f.command.counts = {6000, 7000, 8000, 1000};
   link.Publish(f);
-  for (int i = 0; i < 100 && s->sim.Counts() != f.command.counts; ++i) Wait(0.05);
-  EXPECT_EQ(s->sim.Counts(), f.command.counts);
+  for (int i = 0; i < 100 && s->server.Snapshot().counts != f.command.counts; ++i) Wait(0.05);
+  EXPECT_EQ(s->server.Snapshot().counts, f.command.counts);
   EXPECT_TRUE(link.connected());
   // The hand goes away: publishing must not block, and the link reports the drop.
   s.reset();
@@ -90,11 +91,11 @@ TEST(BarrettLinkSimTest, HangupStopsMotion) {
     Wait(0.3);
   }  // the host hangs up mid-motion
   Wait(0.3);
-  const int at_drop = s.sim.Counts()[kF1];
+  const int at_drop = s.server.Snapshot().counts[kF1];
   Wait(0.5);
   EXPECT_GT(at_drop, 1000);
   EXPECT_LT(at_drop, 17000);
-  EXPECT_EQ(s.sim.Counts()[kF1], at_drop);  // stopped, not finishing the move
+  EXPECT_EQ(s.server.Snapshot().counts[kF1], at_drop);  // stopped, not finishing the move
 }
 
 TEST(BarrettLinkSimTest, ClosedFingersHoldTheCylinderWhenLifted) {
@@ -123,10 +124,46 @@ TEST(BarrettLinkSimTest, OpenCommandOpensTheFingers) {
   port.DiscardInput();
   BarrettSerialLink::Exchange(&port, "HI", 5);
   BarrettSerialLink::Exchange(&port, "GM 12000", 5);
-  EXPECT_GT(s.sim.Joints().fingers[0].inner_deg, 80);
+  EXPECT_GT(s.server.Snapshot().joints.fingers[0].inner_deg, 80);
   BarrettSerialLink::Exchange(&port, "GO", 5);
   Wait(0.2);
-  for (int f = 0; f < kBarrettFingers; ++f) EXPECT_LT(s.sim.Joints().fingers[f].inner_deg, 6);
+  for (int f = 0; f < kBarrettFingers; ++f)
+    EXPECT_LT(s.server.Snapshot().joints.fingers[f].inner_deg, 6);
+}
+
+}  // namespace
+}  // namespace handpose
+
+namespace handpose {
+namespace {
+
+TEST(BarrettLinkSimTest, DriverReconnectsWhenTheHandComesBack) {
+  SimServerOptions options;
+  options.link_path = test::TempPath("bh8_link");
+  auto s = std::make_unique<RunningSim>(SimObject{}, options);
+  BarrettLinkOptions o;
+  o.device = options.link_path;  // a stable name, as udev gives a USB adapter
+  o.retry_s = 0.2;
+  BarrettSerialLink link(o);
+  RobotFrame f;
+  f.command.counts = {3000, 3000, 3000, 0};
+  link.Publish(f);
+  for (int i = 0; i < 100 && s->server.Snapshot().counts != f.command.counts; ++i) Wait(0.05);
+  MotorCounts actual;
+  EXPECT_TRUE(link.TakeReconnected(&actual));
+  s.reset();  // the hand goes away ...
+  link.Publish(f);
+  for (int i = 0; i < 40 && link.connected(); ++i) Wait(0.05);
+  EXPECT_FALSE(link.connected());
+  s = std::make_unique<RunningSim>(SimObject{}, options);  // ... and comes back, homed at 0
+  for (int i = 0; i < 60 && !link.connected(); ++i) Wait(0.05);
+  ASSERT_TRUE(link.connected());
+  ASSERT_TRUE(link.TakeReconnected(&actual));
+  EXPECT_EQ(actual, (MotorCounts{0, 0, 0, 0}));  // read back, for the safety guard to start from
+  f.command.counts = {5000, 5000, 5000, 0};
+  link.Publish(f);
+  for (int i = 0; i < 100 && s->server.Snapshot().counts != f.command.counts; ++i) Wait(0.05);
+  EXPECT_EQ(s->server.Snapshot().counts, f.command.counts);
 }
 
 }  // namespace

@@ -31,6 +31,7 @@ struct BarrettLinkOptions {
   int max_step_counts = 1500;
   double reply_timeout_s = 5.0;  // a motion command may take this long (a full close is ~1 s)
   double retry_s = 1.0;          // reconnect attempts after a drop
+  double keepalive_s = 0.5;      // idle this long: query the positions (notices a dead line)
   void Check() const;            // throws InputError
 };
 

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <fstream>
+#include <mutex>
 #include <string>
 
 #include "handpose/robot/barrett_protocol.h"
@@ -26,6 +27,13 @@ struct SimServerOptions {
   void Check() const;           // throws InputError
 };
 
+// The hand's state, read safely while Run() steps it on another thread.
+struct SimSnapshot {
+  MotorCounts counts{};
+  BarrettJoints joints;
+  Eigen::Vector3d object = Eigen::Vector3d::Zero();
+};
+
 struct SimSummary {
   long long commands = 0, errors = 0, hangups = 0, frames = 0;
   bool lifted = false;
@@ -39,6 +47,7 @@ class BarrettSerialServer {
   const std::string& pty_path() const { return pty_path_; }
   // Runs until the duration ends, `stop` turns true, or (with exit_on_hangup) the host hangs up.
   SimSummary Run(const std::atomic<bool>& stop);
+  SimSnapshot Snapshot() const;
 
  private:
   void OnByte(char c);
@@ -49,6 +58,7 @@ class BarrettSerialServer {
   void Event(const std::string& json_fields);
   double Wall() const;
 
+  mutable std::mutex mutex_;  // the simulation, between Run() and Snapshot()
   BarrettSim* sim_;
   SimServerOptions options_;
   int master_ = -1;
