@@ -81,3 +81,9 @@ add_executable(robot_sim_tests matcher/robot/barrett_link_sim_test.cc)
 target_include_directories(robot_sim_tests PRIVATE .)
 target_link_libraries(robot_sim_tests PRIVATE handpose_matcher handpose_robot_sim GTest::gtest_main)
 gtest_discover_tests(robot_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+add_test(NAME robot_drive_end_to_end
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/robot_drive_test.sh $<TARGET_FILE:handdb>
+          $<TARGET_FILE:handmatch> $<TARGET_FILE:handrobot-sim>
+          ${HANDPOSE_MODELS_DIR}/grids/small.yaml ${HANDPOSE_MODELS_DIR}/robots/bh8_direct.yaml)
+# Real time: the simulator and the paced clips must not share the cores with other tests.
+set_tests_properties(robot_drive_end_to_end PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -144,7 +144,6 @@ bool BarrettSerialLink::Connect() {
       throw LinkError(options_.device + ": cannot read the motor positions");
     std::lock_guard<std::mutex> lock(mutex_);
     actual_ = sent_ = actual;
-    sent_any_ = true;
     reconnected_ = true;
     ever_connected_ = true;
     connected_ = true;
@@ -158,32 +157,38 @@ bool BarrettSerialLink::Connect() {
 }
 
 bool BarrettSerialLink::SendMoves(const MotorCounts& target) {
-  std::array<bool, kBarrettMotors> move{};
-  MotorCounts step = target;
-  bool any = false;
-  for (int m = 0; m < kBarrettMotors; ++m) {
-    move[m] = !sent_any_ || std::abs(target[m] - sent_[m]) > options_.deadband_counts;
-    if (sent_any_) {
-      step[m] = sent_[m] + std::clamp(target[m] - sent_[m], -options_.max_step_counts,
-                                      options_.max_step_counts);
+  const auto wanted = [&](int m) {
+    return std::abs(target[m] - sent_[m]) > options_.deadband_counts;
+  };
+  std::array<bool, kBarrettMotors> done{};
+  // Fingers going the same way move together: one step command (IC/IO with the
+  // group's prefix) moves them at once, where M would take one motor at a time.
+  for (const int dir : {1, -1}) {
+    std::array<bool, kBarrettMotors> group{};
+    int members = 0, step = options_.max_step_counts;
+    for (int m = 0; m < kBarrettFingers; ++m) {
+      if (wanted(m) && (target[m] - sent_[m]) * dir > 0) {
+        group[m] = true;
+        ++members;
+        step = std::min(step, std::abs(target[m] - sent_[m]));
+      }
     }
-    any = any || move[m];
+    if (members < 2) continue;
+    Send(fmt::format("{}{} {}", BarrettPrefix(group), dir > 0 ? "IC" : "IO", step));
+    for (int m = 0; m < kBarrettFingers; ++m) {
+      if (group[m]) sent_[m] += dir * step, done[m] = true;
+    }
   }
-  if (!any) return false;
-  // The three fingers going to one position take one command (G prefix).
-  if (move[kF1] && move[kF2] && move[kF3] && step[kF1] == step[kF2] && step[kF2] == step[kF3]) {
-    Send(fmt::format("GM {}", step[kF1]));
-    move[kF1] = move[kF2] = move[kF3] = false;
-    sent_[kF1] = sent_[kF2] = sent_[kF3] = step[kF1];
+  // The rest, one motor at a time, in steps so that none holds the line long.
+  for (int m = 0; m < kBarrettMotors; ++m) {
+    if (done[m] || !wanted(m)) continue;
+    const int next = sent_[m] + std::clamp(target[m] - sent_[m], -options_.max_step_counts,
+                                           options_.max_step_counts);
+    Send(fmt::format("{}M {}", BarrettMotorPrefix(m), next));
+    sent_[m] = next;
   }
   for (int m = 0; m < kBarrettMotors; ++m) {
-    if (!move[m]) continue;
-    Send(fmt::format("{}M {}", BarrettMotorPrefix(m), step[m]));
-    sent_[m] = step[m];
-  }
-  sent_any_ = true;
-  for (int m = 0; m < kBarrettMotors; ++m) {
-    if (std::abs(target[m] - sent_[m]) > options_.deadband_counts) return true;
+    if (wanted(m)) return true;
   }
   return false;
 }

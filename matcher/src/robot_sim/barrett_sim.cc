@@ -264,8 +264,8 @@ cv::Mat BarrettSim::Render(int width, int height) {
     r.camera.type = mjCAMERA_FREE;
     r.camera.lookat[0] = 0;
     r.camera.lookat[1] = 0;
-    r.camera.lookat[2] = 0.12;
-    r.camera.distance = 0.42;
+    r.camera.lookat[2] = 0.17;
+    r.camera.distance = 0.55;
     r.camera.azimuth = 60;
     r.camera.elevation = -15;
   }

@@ -1,10 +1,10 @@
 // The Barrett BH8 over its serial line. Publish() only leaves the newest target
 // in a mailbox; a worker thread owns the line: it connects (and reconnects after
-// a drop, every retry_s), initialises the hand once (HI), and sends position
-// moves (M with the motor prefixes) for the motors whose target moved, one
-// command at a time, each waiting for its echo and prompt and paced to what the
-// line's baud rate carries. Targets that arrive while a command runs replace
-// each other: the hand always goes to the newest.
+// a drop, every retry_s), initialises the hand (HI), and sends moves for the
+// motors whose target moved (IC/IO steps for fingers moving together, M with
+// the motor prefix otherwise), one command at a time, each waiting for its echo
+// and prompt and paced to what the line's baud rate carries. Targets that arrive while a command
+// runs replace each other: the hand always goes to the newest.
 #pragma once
 
 #include <atomic>
@@ -25,9 +25,10 @@ struct BarrettLinkOptions {
   int baud = 9600;
   bool initialise = true;    // HI on the first connection
   int deadband_counts = 60;  // a motor is sent a move only when its target moved this far
-  // A move command blocks the line until the motor arrives, so one finger's long
+  // A move command blocks the line until the motion ends, so one finger's long
   // move would make the others wait: moves are cut into steps of at most this
-  // many counts, the motors taking turns, and the fingers close together.
+  // many counts. Fingers moving the same way step together (IC/IO with their
+  // prefix); the others take turns with M.
   int max_step_counts = 1500;
   double reply_timeout_s = 5.0;  // a motion command may take this long (a full close is ~1 s)
   double retry_s = 1.0;          // reconnect attempts after a drop
@@ -78,7 +79,6 @@ class BarrettSerialLink : public RobotOutput {
   bool reconnected_ = false;
   MotorCounts actual_{};
   bool ever_connected_ = false;
-  bool sent_any_ = false;
   bool short_of_target_ = false;
   MotorCounts sent_{};
   // Counters (under mutex_).
