@@ -142,6 +142,8 @@ void ForEachLine(const std::string& path, F f) {
 std::map<long long, HandPose> ReadGroundTruth(const std::string& path) {
   std::map<long long, HandPose> truth;
   ForEachLine(path, [&](const nlohmann::json& j, long long line) {
+    // A scripted clip's hand-away frames have no pose to compare with.
+    if (!j.value("hand", true)) return;
     truth[j["frame"].get<long long>()] =
         AnglesOf(j.value("angles", nlohmann::json::object()), path, line);
   });
