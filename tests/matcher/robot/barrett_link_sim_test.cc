@@ -34,12 +34,26 @@ struct RunningSim {
 
 void Wait(double seconds) { std::this_thread::sleep_for(std::chrono::duration<double>(seconds)); }
 
+// Driver options that retry quickly, for tests that take the hand away.
+BarrettLinkOptions QuickRetry(const std::string& device) {
+  BarrettLinkOptions o;
+  o.device = device;
+  o.retry_s = 0.2;
+  return o;
+}
+
+// A host on the simulator's line, past its greeting; initialised unless told not to.
+void Connect(const RunningSim& s, SerialPort* port, bool initialise = true) {
+  port->Open(s.server.pty_path(), 9600);
+  Wait(0.1);
+  port->DiscardInput();
+  if (initialise) ASSERT_EQ(BarrettSerialLink::Exchange(port, "HI", 5).error, kErrNone);
+}
+
 TEST(BarrettLinkSimTest, ProtocolEchoPromptAndErrors) {
   RunningSim s;
   SerialPort port;
-  port.Open(s.server.pty_path(), 9600);
-  Wait(0.1);
-  port.DiscardInput();
+  Connect(s, &port, false);
   EXPECT_EQ(BarrettSerialLink::Exchange(&port, "1M 100", 2).error, kErrNotInitialised);
   EXPECT_EQ(BarrettSerialLink::Exchange(&port, "HI", 5).error, kErrNone);
   EXPECT_EQ(BarrettSerialLink::Exchange(&port, "XM 5", 2).error, kErrBadPrefix);
@@ -56,10 +70,7 @@ TEST(BarrettLinkSimTest, ProtocolEchoPromptAndErrors) {
 
 TEST(BarrettLinkSimTest, DriverFollowsTargetsAndSurvivesADrop) {
   auto s = std::make_unique<RunningSim>();
-  BarrettLinkOptions o;
-  o.device = s->server.pty_path();
-  o.retry_s = 0.2;
-  BarrettSerialLink link(o);
+  BarrettSerialLink link(QuickRetry(s->server.pty_path()));
   RobotFrame f;
   f.command.counts = {6000, 7000, 8000, 1000};
   link.Publish(f);
@@ -83,10 +94,7 @@ TEST(BarrettLinkSimTest, HangupStopsMotion) {
   RunningSim s;
   {
     SerialPort port;
-    port.Open(s.server.pty_path(), 9600);
-    Wait(0.1);
-    port.DiscardInput();
-    BarrettSerialLink::Exchange(&port, "HI", 5);
+    Connect(s, &port);
     port.Write("GM 17500\r", 1);  // a full close takes about a second
     Wait(0.3);
   }  // the host hangs up mid-motion
@@ -105,10 +113,7 @@ TEST(BarrettLinkSimTest, ClosedFingersHoldTheCylinderWhenLifted) {
   options.lift_on_grasp_m = 0.1;
   RunningSim s(object, options);
   SerialPort port;
-  port.Open(s.server.pty_path(), 9600);
-  Wait(0.1);
-  port.DiscardInput();
-  BarrettSerialLink::Exchange(&port, "HI", 5);
+  Connect(s, &port);
   BarrettSerialLink::Exchange(&port, "GC", 5);
   Wait(2.0);  // grip detected, then a 1 s lift
   s.Finish();
@@ -119,10 +124,7 @@ TEST(BarrettLinkSimTest, ClosedFingersHoldTheCylinderWhenLifted) {
 TEST(BarrettLinkSimTest, OpenCommandOpensTheFingers) {
   RunningSim s;
   SerialPort port;
-  port.Open(s.server.pty_path(), 9600);
-  Wait(0.1);
-  port.DiscardInput();
-  BarrettSerialLink::Exchange(&port, "HI", 5);
+  Connect(s, &port);
   BarrettSerialLink::Exchange(&port, "GM 12000", 5);
   EXPECT_GT(s.server.Snapshot().joints.fingers[0].inner_deg, 80);
   BarrettSerialLink::Exchange(&port, "GO", 5);
@@ -131,20 +133,11 @@ TEST(BarrettLinkSimTest, OpenCommandOpensTheFingers) {
     EXPECT_LT(s.server.Snapshot().joints.fingers[f].inner_deg, 6);
 }
 
-}  // namespace
-}  // namespace handpose
-
-namespace handpose {
-namespace {
-
 TEST(BarrettLinkSimTest, DriverReconnectsWhenTheHandComesBack) {
   SimServerOptions options;
   options.link_path = test::TempPath("bh8_link");
   auto s = std::make_unique<RunningSim>(SimObject{}, options);
-  BarrettLinkOptions o;
-  o.device = options.link_path;  // a stable name, as udev gives a USB adapter
-  o.retry_s = 0.2;
-  BarrettSerialLink link(o);
+  BarrettSerialLink link(QuickRetry(options.link_path));  // a stable name, as udev gives
   RobotFrame f;
   f.command.counts = {3000, 3000, 3000, 0};
   link.Publish(f);
