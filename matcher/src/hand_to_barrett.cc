@@ -43,7 +43,7 @@ Eigen::Vector3d Righted(const Eigen::Vector3d& p, Handedness hand) {
 }  // namespace
 
 HandToBarrett::HandToBarrett(const BarrettMapping& mapping, const HandModel& model, Handedness hand)
-    : mapping_(mapping), hand_(hand) {
+    : mapping_(mapping), curve_(mapping.spec), hand_(hand) {
   const auto rest = model.JointPositions(HandPose{}, Handedness::kRight);
   for (int f = 0; f < 5; ++f) {
     HumanFingerFrame& fr = frames_[f];
@@ -84,7 +84,7 @@ BarrettTarget HandToBarrett::Map(const HandPose& pose,
       t.tip_mm[f] = {spec.l1_mm + local.x(), local.y(), local.z()};
       t.ik[f] = FingertipIk(t.tip_mm[f], spec);
       const Eigen::Vector2d in_plane(std::hypot(t.tip_mm[f].x(), t.tip_mm[f].y()), t.tip_mm[f].z());
-      t.counts[f] = Clamp(NearestFingerCounts(in_plane, spec), fm.counts);
+      t.counts[f] = Clamp(curve_.Nearest(in_plane), fm.counts);
     } else {
       double sum = 0, range = 0;
       for (const Dof d : FlexionDofs(fm.human)) {

@@ -207,7 +207,7 @@ void BarrettSerialServer::Execute(const std::string& line) {
     return finish(kErrNone);
   }
   if (v == "T") {
-    sim_->Stop();
+    sim_->Release(cmd->motors);
     return finish(kErrNone);
   }
   // Motion.

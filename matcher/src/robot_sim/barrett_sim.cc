@@ -25,6 +25,13 @@ constexpr double kOuterMaxDeg = 130.0;
 constexpr double kSqueezeDeg = 12.0;
 constexpr const char* kFingerNames[kBarrettFingers] = {"f1", "f2", "f3"};
 
+// A position servo's force is kp * (ctrl - q): gain kp and bias -kp; zero both
+// and it pushes nothing.
+void SetServoGain(mjModel* m, int actuator, double kp) {
+  m->actuator_gainprm[actuator * mjNGAIN] = kp;
+  m->actuator_biasprm[actuator * mjNBIAS + 1] = -kp;
+}
+
 }  // namespace
 
 struct BarrettSim::Renderer {
@@ -64,6 +71,10 @@ BarrettSim::BarrettSim(const std::string& path, const SimObject& object, const B
   spread_qpos_ = model_->jnt_qposadr[id(mjOBJ_JOINT, "f1_spread")];
   spread_act_ = id(mjOBJ_ACTUATOR, "spread");
   object_body_ = id(mjOBJ_BODY, "object");
+  if (model_->nu != static_cast<int>(servo_kp_.size())) {
+    throw InputError(path, fmt::format("the model has {} actuators, not the BH8's 7", model_->nu));
+  }
+  for (int a = 0; a < model_->nu; ++a) servo_kp_[a] = model_->actuator_gainprm[a * mjNGAIN];
   const int hand = id(mjOBJ_BODY, "hand");
   hand_mocap_ = model_->body_mocapid[hand];
   if (hand_mocap_ < 0) throw InputError(path, "the 'hand' body must be a mocap body");
@@ -99,11 +110,31 @@ BarrettSim::~BarrettSim() {
 void BarrettSim::Move(const std::array<bool, kBarrettMotors>& motors, const MotorCounts& counts) {
   for (int m = 0; m < kBarrettMotors; ++m) {
     if (!motors[m]) continue;
+    // Switched on again (after T), from where the limp joints came to rest.
+    if (m == kSpread) {
+      SetServoGain(model_, spread_act_, servo_kp_[spread_act_]);
+    } else {
+      SetServoGain(model_, inner_act_[m], servo_kp_[inner_act_[m]]);
+      SetServoGain(model_, outer_act_[m], servo_kp_[outer_act_[m]]);
+    }
     MotorState& s = motors_[m];
     s.target = std::clamp(counts[m], 0, spec_.MaxCounts(m));
     s.moving = std::lround(s.counts) != s.target;
     s.stalled = false;
     s.stall_time = 0;
+  }
+}
+
+void BarrettSim::Release(const std::array<bool, kBarrettMotors>& motors) {
+  for (int m = 0; m < kBarrettMotors; ++m) {
+    if (!motors[m]) continue;
+    motors_[m].moving = false;
+    if (m == kSpread) {
+      SetServoGain(model_, spread_act_, 0);
+    } else {
+      SetServoGain(model_, inner_act_[m], 0);
+      SetServoGain(model_, outer_act_[m], 0);
+    }
   }
 }
 

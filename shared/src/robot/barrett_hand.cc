@@ -69,26 +69,30 @@ FingerIk FingertipIk(const Eigen::Vector3d& tip, const BarrettSpec& spec) {
   return ik;
 }
 
-int NearestFingerCounts(const Eigen::Vector2d& target, const BarrettSpec& spec) {
-  const auto distance = [&](int q) {
+FingerCurve::FingerCurve(const BarrettSpec& spec) : tips_(spec.finger_max_counts + 1) {
+  for (int q = 0; q <= spec.finger_max_counts; ++q) {
     const BarrettJoints j = JointsFromCounts({q, 0, 0, 0}, spec);
     const Eigen::Vector3d p =
         FingertipPosition(0, j.fingers[0].inner_deg, j.fingers[0].outer_deg, spec);
-    return std::hypot(p.x() - target.x(), p.z() - target.y());
-  };
-  // The curve is smooth and short (17,500 counts, 0.2 mm per 10 counts at the
-  // tip): a coarse scan then a fine one around its best is exact enough and
-  // cannot fall into a local minimum the way a descent could.
+    tips_[q] = {p.x(), p.z()};
+  }
+}
+
+int FingerCurve::Nearest(const Eigen::Vector2d& target) const {
+  // The curve is smooth and short (0.2 mm per 10 counts at the tip): a coarse
+  // pass then a fine one round its best is exact and, unlike a descent, cannot
+  // stop in a local minimum.
   constexpr int kCoarse = 50;
+  const int last = static_cast<int>(tips_.size()) - 1;
   int best = 0;
-  double best_d = distance(0);
-  for (int q = kCoarse; q <= spec.finger_max_counts; q += kCoarse) {
-    const double d = distance(q);
+  double best_d = (tips_[0] - target).squaredNorm();
+  for (int q = kCoarse; q <= last; q += kCoarse) {
+    const double d = (tips_[q] - target).squaredNorm();
     if (d < best_d) best_d = d, best = q;
   }
-  const int lo = std::max(0, best - kCoarse), hi = std::min(spec.finger_max_counts, best + kCoarse);
+  const int lo = std::max(0, best - kCoarse), hi = std::min(last, best + kCoarse);
   for (int q = lo; q <= hi; ++q) {
-    const double d = distance(q);
+    const double d = (tips_[q] - target).squaredNorm();
     if (d < best_d) best_d = d, best = q;
   }
   return best;

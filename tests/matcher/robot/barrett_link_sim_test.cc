@@ -161,3 +161,27 @@ TEST(BarrettLinkSimTest, DriverReconnectsWhenTheHandComesBack) {
 
 }  // namespace
 }  // namespace handpose
+
+namespace handpose {
+namespace {
+
+TEST(BarrettLinkSimTest, SpreadTurnsBothFingersAndTLetsTheFingersGoLimp) {
+  RunningSim s;
+  SerialPort port;
+  Connect(s, &port);
+  BarrettSerialLink::Exchange(&port, "SM 1575", 5);
+  EXPECT_NEAR(s.server.Snapshot().joints.spread_deg, 90, 1.0);
+  BarrettSerialLink::Exchange(&port, "GM 2000", 5);
+  const double held = s.server.Snapshot().joints.fingers[0].inner_deg;
+  EXPECT_NEAR(held, InnerDegFromCounts(2000), 2.0);
+  BarrettSerialLink::Exchange(&port, "GT", 2);
+  Wait(1.0);
+  // Palm down, a limp finger swings down under its own weight.
+  EXPECT_GT(s.server.Snapshot().joints.fingers[0].inner_deg, held + 20);
+  BarrettSerialLink::Exchange(&port, "GM 2000", 5);
+  Wait(0.3);
+  EXPECT_NEAR(s.server.Snapshot().joints.fingers[0].inner_deg, held, 2.0);
+}
+
+}  // namespace
+}  // namespace handpose

@@ -69,6 +69,28 @@ TEST_P(HandToBarrettTest, AFistClosesAndAnOpenHandOpens) {
   for (int m = 0; m < kBarrettMotors; ++m) EXPECT_NEAR(l.counts[m], f.counts[m], 60);
 }
 
+TEST(HandToBarrettSpreadTest, SpreadFollowsItsSource) {
+  const HandModel model = HandModel::Load(test::MeshPath());
+  BarrettMapping m;
+  HandPose pose = HandPose::Parse("index_spread=10,middle_spread=-5", "spread");
+  const auto joints = model.JointPositions(pose, Handedness::kRight);
+  m.spread.source = SpreadSource::kHumanSpread;
+  m.spread.scale = 3;
+  // 3 x (10 - (-5)) = 45 degrees at 17.5 counts a degree.
+  EXPECT_EQ(HandToBarrett(m, model, Handedness::kRight).Map(pose, joints).counts[kSpread], 788);
+  m.spread.source = SpreadSource::kFixed;
+  m.spread.fixed_deg = 60;
+  EXPECT_EQ(HandToBarrett(m, model, Handedness::kRight).Map(pose, joints).counts[kSpread], 1050);
+  // From the fingertips (eq. 18's theta1): index and middle tips apart open the spread.
+  m.spread.source = SpreadSource::kFingertips;
+  const BarrettTarget apart = HandToBarrett(m, model, Handedness::kRight).Map(pose, joints);
+  const HandPose together{};
+  const BarrettTarget closed =
+      HandToBarrett(m, model, Handedness::kRight)
+          .Map(together, model.JointPositions(together, Handedness::kRight));
+  EXPECT_GT(apart.counts[kSpread], closed.counts[kSpread] + 200);
+}
+
 INSTANTIATE_TEST_SUITE_P(BundledMappings, HandToBarrettTest,
                          ::testing::Values("bh8_fingertip.yaml", "bh8_direct.yaml"));
 

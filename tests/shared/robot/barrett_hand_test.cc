@@ -37,10 +37,12 @@ TEST(BarrettHandTest, InverseKinematicsInvertsForwardKinematics) {
 }
 
 TEST(BarrettHandTest, NearestCountsRecoverAPointOnTheCoupledCurve) {
+  const FingerCurve curve;
   for (int q : {0, 3000, 9000, 17500}) {
     const BarrettJoints j = JointsFromCounts({q, 0, 0, 0});
     const Eigen::Vector3d p = FingertipPosition(0, j.fingers[0].inner_deg, j.fingers[0].outer_deg);
-    EXPECT_NEAR(NearestFingerCounts({p.x(), p.z()}), q, 2);
+    EXPECT_NEAR(curve.Nearest({p.x(), p.z()}), q, 2);
+    EXPECT_LT((curve.Tip(q) - Eigen::Vector2d(p.x(), p.z())).norm(), 1e-9);
   }
 }
 

@@ -41,6 +41,7 @@ class HandToBarrett {
                         const std::array<Eigen::Vector3d, kNumMeshJoints>& joints) const;
 
   BarrettMapping mapping_;
+  FingerCurve curve_;
   Handedness hand_;
   std::array<HumanFingerFrame, 5> frames_;
 };

@@ -49,6 +49,9 @@ class BarrettSim {
   void Move(const std::array<bool, kBarrettMotors>& motors, const MotorCounts& counts);
   // Stops every motor where it is (the link to the host dropped).
   void Stop();
+  // Switches the marked motors off (the T command): their joints go limp until
+  // the next motion command for them.
+  void Release(const std::array<bool, kBarrettMotors>& motors);
   // True while any marked motor is still moving.
   bool Moving(const std::array<bool, kBarrettMotors>& motors) const;
 
@@ -82,6 +85,7 @@ class BarrettSim {
   std::array<int, kBarrettFingers> inner_qpos_{}, outer_qpos_{};
   int spread_qpos_ = 0, object_body_ = 0, hand_mocap_ = 0;
   std::array<int, kBarrettFingers> inner_act_{}, outer_act_{};
+  std::array<double, 7> servo_kp_{};  // each actuator's gain, to switch it back on
   int spread_act_ = 0;
   double lift_from_ = 0, lift_to_ = 0, lift_start_ = -1, lift_seconds_ = 1;
   struct Renderer;

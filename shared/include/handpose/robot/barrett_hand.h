@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <vector>
 
 namespace handpose {
 
@@ -72,9 +73,18 @@ struct FingerIk {
 FingerIk FingertipIk(const Eigen::Vector3d& tip_mm, const BarrettSpec& spec = {});
 
 // A finger motor drives both of its joints (eq. 16), so its tip moves on one
-// curve in the finger plane: the motor count whose tip comes nearest to the
-// point (radial distance, height) in mm.
-int NearestFingerCounts(const Eigen::Vector2d& radial_height_mm, const BarrettSpec& spec = {});
+// curve in the finger plane. The curve is tabulated once, every count.
+class FingerCurve {
+ public:
+  explicit FingerCurve(const BarrettSpec& spec = {});
+  // The motor count whose tip comes nearest to the point (radial distance from
+  // the spread axis, height), mm.
+  int Nearest(const Eigen::Vector2d& radial_height_mm) const;
+  const Eigen::Vector2d& Tip(int counts) const { return tips_[counts]; }
+
+ private:
+  std::vector<Eigen::Vector2d> tips_;  // [counts] -> (radial, height), mm
+};
 
 // Radial direction (degrees in the palm plane, 0 = +x, 90 = +y) and spread-axis
 // position (mm) of each finger at a spread angle. At spread 0, F1 and F2 lie side
