@@ -136,6 +136,7 @@ bool BarrettSerialLink::Connect() {
     port_.Write("\r", 1.0);
     port_.ReadUntil(kBarrettPrompt, 2.0);
     if (options_.initialise && !ever_connected_) Send("HI");
+    if (options_.home && !ever_connected_) Send("GHOME");
     const BarrettReply reply = Exchange(&port_, "FGET P", 2.0);
     MotorCounts actual{};
     std::istringstream in(reply.lines.empty() ? "" : reply.lines.front());
@@ -257,10 +258,15 @@ void BarrettSerialLink::Worker() {
   }
 }
 
+bool BarrettSerialLink::ok() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return ever_connected_;
+}
+
 std::string BarrettSerialLink::Summary() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return fmt::format(
-      "robot barrett {}: {} targets, {} commands sent, {} superseded while busy, {} errors, {} "
+      "robot barrett {}: {} targets, {} commands sent, {} replaced by newer ones unsent, {} errors, {} "
       "link drops{}",
       options_.device, published_, commands_, superseded_, errors_, drops_,
       connected_ ? "" : fmt::format(" (not connected: {})", last_error_));

@@ -349,10 +349,13 @@ Action AddRunCommand(CLI::App& app) {
                  pairs, with_hand, 100.0 * with_hand / n, total_us > 0 ? 1e6 * n / total_us : 0.0,
                  total_us / n, sum.extraction_us / n, sum.features_us / n, sum.search_us / n,
                  sum.filter_us / n);
+    bool robots_ok = true;
     for (const auto& output : robot.outputs) {
       std::fprintf(stderr, "handmatch: %s\n", output->Summary().c_str());
+      robots_ok = robots_ok && output->ok();
     }
-    return 0;
+    // The estimate is complete, but a robot asked for was never reached.
+    return robots_ok ? 0 : 2;
   };
 }
 

@@ -190,7 +190,8 @@ void BarrettSerialServer::Execute(const std::string& line) {
         } else {
           return finish(kErrUnknownProperty);
         }
-        values += (values.empty() ? "" : " ") + std::to_string(value);
+        if (!values.empty()) values += ' ';
+        values += std::to_string(value);
       }
       answer = values + "\r\n";
       return finish(kErrNone);

@@ -47,7 +47,9 @@ void Connect(const RunningSim& s, SerialPort* port, bool initialise = true) {
   port->Open(s.server.pty_path(), 9600);
   Wait(0.1);
   port->DiscardInput();
-  if (initialise) ASSERT_EQ(BarrettSerialLink::Exchange(port, "HI", 5).error, kErrNone);
+  if (initialise) {
+    ASSERT_EQ(BarrettSerialLink::Exchange(port, "HI", 5).error, kErrNone);
+  }
 }
 
 TEST(BarrettLinkSimTest, ProtocolEchoPromptAndErrors) {

@@ -23,7 +23,8 @@ namespace handpose {
 struct BarrettLinkOptions {
   std::string device;
   int baud = 9600;
-  bool initialise = true;    // HI on the first connection
+  bool initialise = true;    // HI on the first connection (and when the hand lost it)
+  bool home = true;          // then GHOME: the fingers to their home, open position
   int deadband_counts = 60;  // a motor is sent a move only when its target moved this far
   // A move command blocks the line until the motion ends, so one finger's long
   // move would make the others wait: moves are cut into steps of at most this
@@ -51,6 +52,7 @@ class BarrettSerialLink : public RobotOutput {
   std::string Summary() const override;
 
   bool connected() const { return connected_; }
+  bool ok() const override;  // false: never reached the hand
   // True once after each (re)connection, with the motor positions read back
   // then: the caller's safety guard moves on from there.
   bool TakeReconnected(MotorCounts* actual);

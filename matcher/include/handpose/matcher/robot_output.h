@@ -28,6 +28,8 @@ class RobotOutput {
   virtual void Publish(const RobotFrame& frame) = 0;
   // One line for the end-of-run report.
   virtual std::string Summary() const = 0;
+  // False when the output never worked (a robot that was never reached).
+  virtual bool ok() const { return true; }
 };
 
 }  // namespace handpose
