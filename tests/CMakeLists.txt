@@ -80,7 +80,8 @@ set_tests_properties(handmatch_eval_small PROPERTIES TIMEOUT 300)
 add_executable(robot_sim_tests matcher/robot/barrett_link_sim_test.cc)
 target_include_directories(robot_sim_tests PRIVATE .)
 target_link_libraries(robot_sim_tests PRIVATE handpose_matcher handpose_robot_sim GTest::gtest_main)
-gtest_discover_tests(robot_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+# Real time: kept off the cores the other tests load.
+gtest_discover_tests(robot_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 add_test(NAME robot_drive_end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/robot_drive_test.sh $<TARGET_FILE:handdb>
           $<TARGET_FILE:handmatch> $<TARGET_FILE:handrobot-sim>

@@ -93,7 +93,11 @@ BarrettSim::BarrettSim(const std::string& path, const SimObject& object, const B
     // Resting on the post: its bottom where the default cylinder's is.
     data_->qpos[object_q + 2] += object.radius_m - 0.035 + 0.0005;
   } else {
-    data_->qpos[object_q] = 1.0;  // parked on the table, out of reach and out of view
+    // The object and its stand parked on the table, out of reach and out of view.
+    for (const char* stand : {"post", "lip_a", "lip_b"}) {
+      model_->geom_pos[3 * id(mjOBJ_GEOM, stand)] += 1.0;
+    }
+    data_->qpos[object_q] = 1.0;
     data_->qpos[object_q + 2] = object.radius_m + 0.0005;
   }
   lift_from_ = lift_to_ = data_->mocap_pos[3 * hand_mocap_ + 2];
