@@ -53,7 +53,7 @@ grep -q "0 errors, 0 link drops" "$dir/grasp.err" || fail "the link reported err
 # timeout every frame is under the watchdog, and the commands stay where they were.
 watchdog=$(grep -c '"state":"watchdog"' "$dir/grasp.jsonl")
 [ "$watchdog" -ge 70 ] || fail "watchdog fired on $watchdog frames, expected >= 70"
-first=$(grep '"state":"watchdog"' "$dir/grasp.jsonl" | head -1 | sed 's/.*"counts":\(\[[0-9,]*\]\).*/\1/')
+first=$(grep -m1 '"state":"watchdog"' "$dir/grasp.jsonl" | sed 's/.*"counts":\(\[[0-9,]*\]\).*/\1/')
 final=$(tail -1 "$dir/grasp.jsonl" | sed 's/.*"counts":\(\[[0-9,]*\]\).*/\1/')
 [ "$first" = "$final" ] || fail "the robot did not hold under the watchdog: $first then $final"
 

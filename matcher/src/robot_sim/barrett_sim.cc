@@ -97,7 +97,7 @@ BarrettSim::BarrettSim(const std::string& path, const SimObject& object, const B
     for (const char* stand : {"post", "lip_a", "lip_b"}) {
       model_->geom_pos[3 * id(mjOBJ_GEOM, stand)] += 1.0;
     }
-    data_->qpos[object_q] = 1.0;
+    data_->qpos[object_q] = -1.0;
     data_->qpos[object_q + 2] = object.radius_m + 0.0005;
   }
   lift_from_ = lift_to_ = data_->mocap_pos[3 * hand_mocap_ + 2];
