@@ -54,9 +54,9 @@ add_executable(matcher_tests
   matcher/hand_extractor_test.cc
   matcher/pose_search_test.cc
   matcher/temporal_filter_test.cc
-  matcher/robot/barrett_mapping_test.cc
-  matcher/robot/safety_guard_test.cc
-  matcher/robot/udp_joint_stream_test.cc
+  matcher/barrett_mapping_test.cc
+  matcher/safety_guard_test.cc
+  matcher/udp_joint_stream_test.cc
 )
 target_include_directories(matcher_tests PRIVATE . shared/features)
 target_link_libraries(matcher_tests PRIVATE handpose_matcher nlohmann_json::nlohmann_json GTest::gtest_main)
@@ -77,7 +77,7 @@ add_test(NAME handmatch_eval_small
 set_tests_properties(handmatch_eval_small PROPERTIES TIMEOUT 300)
 
 # The driver against the simulated hand over a real pseudo-terminal.
-add_executable(robot_sim_tests matcher/robot/barrett_link_sim_test.cc)
+add_executable(robot_sim_tests matcher/robot_sim/barrett_serial_server_test.cc)
 target_include_directories(robot_sim_tests PRIVATE .)
 target_link_libraries(robot_sim_tests PRIVATE handpose_matcher handpose_robot_sim GTest::gtest_main)
 # Real time: kept off the cores the other tests load.
