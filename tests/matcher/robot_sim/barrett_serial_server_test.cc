@@ -1,5 +1,4 @@
-// handrobot-sim's serial server (matcher/src/robot_sim) and the driver that talks to it.
-// The serial driver against handrobot-sim's server over a real pseudo-terminal,
+// handrobot-sim's serial server (matcher/src/robot_sim) against the serial driver over a real pseudo-terminal,
 // with the MuJoCo hand stepping in real time on another thread.
 #include <gtest/gtest.h>
 
