@@ -1,5 +1,6 @@
-// handrobot-sim's serial server (matcher/src/robot_sim) against the serial driver over a real pseudo-terminal,
-// with the MuJoCo hand stepping in real time on another thread.
+// handrobot-sim's serial server (matcher/src/robot_sim) against the serial
+// driver, over a real pseudo-terminal, with the MuJoCo hand stepping in real time
+// on another thread.
 #include <gtest/gtest.h>
 
 #include <atomic>
