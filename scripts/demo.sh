@@ -29,6 +29,6 @@ trap - EXIT
 cat "$out/sim.log"
 build/bin/handrobot-sim report --log "$out/sim.jsonl" --estimate "$out/estimate.jsonl" \
   --cam0 "$clip/cam0.avi" --cam1 "$clip/cam1.avi" --frames "$out/sim_frames" \
-  --out "$out/robot_strip.png"
+  --truth "$clip/ground_truth.jsonl" --out "$out/robot_strip.png"
 build/bin/handmatch eval-file --estimate "$out/estimate.jsonl" --truth "$clip/ground_truth.jsonl"
 echo "demo: estimate in $out/estimate.jsonl, simulated hand in $out/sim.jsonl and $out/robot_strip.png"

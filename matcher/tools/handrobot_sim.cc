@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
   rep->add_option("--cam0", report.cam0, "the input video of camera 0")->required();
   rep->add_option("--cam1", report.cam1, "the input video of camera 1")->required();
   rep->add_option("--frames", report.frames_dir, "handrobot-sim's frames folder")->required();
+  rep->add_option("--truth", report.truth_path,
+                  "the clip's ground_truth.jsonl, to compare with the operator's true angles");
   rep->add_option("--out", report.strip_path, "the PNG strip")->required();
   rep->add_option("--columns", report.columns, "moments shown")->capture_default_str();
 

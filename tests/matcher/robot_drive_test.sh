@@ -44,7 +44,8 @@ last_counts() {
 mkdir "$dir/grasp"
 "$handdb" clip --out "$dir/grasp" --script open,grasp,grasp,grasp,grasp,away,away,away \
   --frames 240 --frames-per-pose 30 --seed 3 > /dev/null
-drive grasp --object --lift-on-grasp 0.1
+mkdir "$dir/grasp_frames"
+drive grasp --object --lift-on-grasp 0.1 --frames "$dir/grasp_frames" --frame-every 0.5
 grep -q "lifted; object rose" "$dir/grasp.sim.err" || fail "the fingers never gripped the object"
 rise=$(sed -n 's/.*object rose \(-\?[0-9.]*\) m.*/\1/p' "$dir/grasp.sim.err")
 awk -v r="$rise" 'BEGIN { exit !(r > 0.05) }' || fail "the object was not carried up (rose $rise m of 0.1)"
@@ -56,6 +57,16 @@ watchdog=$(grep -c '"state":"watchdog"' "$dir/grasp.jsonl")
 first=$(grep -m1 '"state":"watchdog"' "$dir/grasp.jsonl" | sed 's/.*"counts":\(\[[0-9,]*\]\).*/\1/')
 final=$(tail -1 "$dir/grasp.jsonl" | sed 's/.*"counts":\(\[[0-9,]*\]\).*/\1/')
 [ "$first" = "$final" ] || fail "the robot did not hold under the watchdog: $first then $final"
+
+# The report: the follow figures and a PNG strip of the cameras above the simulated hand.
+"$sim" report --log "$dir/grasp.sim.jsonl" --estimate "$dir/grasp.jsonl" \
+  --cam0 "$dir/grasp/cam0.avi" --cam1 "$dir/grasp/cam1.avi" --frames "$dir/grasp_frames" \
+  --truth "$dir/grasp/ground_truth.jsonl" --out "$dir/strip.png" > "$dir/report.txt"
+cat "$dir/report.txt"
+grep -q "the simulated hand follows .* s behind" "$dir/report.txt" || fail "report: no lag"
+[ "$(grep -c "inner joint: target" "$dir/report.txt")" -eq 3 ] || fail "report: not every finger"
+grep -q "operator (ground truth) vs simulated" "$dir/report.txt" || fail "report: no operator line"
+[ "$(head -c 4 "$dir/strip.png" | od -An -c | tr -d ' ')" = "211PNG" ] || fail "report: no PNG strip"
 
 # 2: a grasp, then an open hand.
 mkdir "$dir/open"

@@ -32,6 +32,19 @@ struct Sent {
   std::string state;
 };
 
+// The operator's flexion of the fingers that drive F1, F2, F3 in the bundled
+// mappings (index, middle, thumb), degrees, summed over the finger's joints.
+std::array<double, 3> OperatorFlexion(const nlohmann::json& angles) {
+  const auto sum = [&](std::initializer_list<const char*> names) {
+    double total = 0;
+    for (const char* n : names) total += angles.value(n, 0.0);
+    return total;
+  };
+  return {sum({"index_mcp_flexion", "index_pip_flexion"}),
+          sum({"middle_mcp_flexion", "middle_pip_flexion"}),
+          sum({"thumb_cm_flexion", "thumb_mcp_flexion", "thumb_ip_flexion"})};
+}
+
 std::vector<nlohmann::json> ReadJsonLines(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot open");
@@ -98,6 +111,13 @@ std::string WriteSimReport(const ReportOptions& o) {
   if (sent.size() < 2) {
     throw InputError(o.estimate_path, "no robot targets (run handmatch with --robot)");
   }
+  // The operator's hand: the clip's ground truth when given, else the estimate.
+  std::map<long long, std::array<double, 3>> operator_flexion;
+  for (const auto& j : ReadJsonLines(o.truth_path.empty() ? o.estimate_path : o.truth_path)) {
+    if (j.contains("angles") && j["angles"].is_object()) {
+      operator_flexion[j["frame"].get<long long>()] = OperatorFlexion(j["angles"]);
+    }
+  }
   // The hand follows with a lag (the motors' speed, one command at a time): find
   // it as the delay that best lines the simulated motors up with the targets.
   double best_lag = 0, best_error = 1e300;
@@ -128,6 +148,22 @@ std::string WriteSimReport(const ReportOptions& o) {
         "correlation {:.2f}\n",
         f + 1, *lo, *hi, abs_deg, Correlation(want, got));
   }
+  // Does the robot follow the person, not just the commands?
+  text += fmt::format("  operator ({}) vs simulated inner joints, correlation:",
+                      o.truth_path.empty() ? "estimated" : "ground truth");
+  const char* names[3] = {"index-F1", "middle-F2", "thumb-F3"};
+  for (int f = 0; f < 3; ++f) {
+    std::vector<double> human, robot;
+    for (const Sent& s : sent) {
+      const auto it = operator_flexion.find(s.frame);
+      if (it == operator_flexion.end()) continue;
+      human.push_back(it->second[f]);
+      robot.push_back(At(sim, s.wall + best_lag).inner_deg[f]);
+    }
+    text += human.size() > 2 ? fmt::format(" {} {:.2f}", names[f], Correlation(human, robot))
+                             : fmt::format(" {} -", names[f]);
+  }
+  text += "\n";
   std::map<std::string, int> states;
   for (const Sent& s : sent) ++states[s.state];
   text += "  safety states:";
