@@ -105,4 +105,16 @@ set -e
 [ $rc -eq 2 ] && [ "$(wc -l < "$dir/x.jsonl")" -eq 20 ] \
   && grep -q "no-such-tty: link down (.*cannot open: No such file or directory); retrying" "$dir/bad.err" \
   && grep -q "(not connected: " "$dir/bad.err" || fail "unreachable robot: rc $rc, $(cat "$dir/bad.err")"
+# The simulator's own bad input: one line, exit 2.
+printf '<mujoco><worldbody><body name="x"></worldbody></mujoco>' > "$dir/bad.xml"
+for args in "--model $dir/missing.xml" "--model $dir/bad.xml" \
+            "report --log $dir/missing.jsonl --estimate $dir/grasp.jsonl --cam0 a --cam1 b --frames . --out x.png"; do
+  set +e
+  # shellcheck disable=SC2086
+  "$sim" $args > /dev/null 2> "$dir/bad.err"
+  rc=$?
+  set -e
+  [ $rc -eq 2 ] && [ "$(wc -l < "$dir/bad.err")" -eq 1 ] && grep -q "^handrobot-sim: $dir/" "$dir/bad.err" \
+    || fail "handrobot-sim $args: rc $rc, $(cat "$dir/bad.err")"
+done
 echo "robot_drive_test: grasp held (object rose $rise m), watchdog on $watchdog frames, open hand opened ($f1 $f2 $f3 after $closed)"

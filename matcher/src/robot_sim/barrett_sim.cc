@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -53,9 +54,16 @@ struct BarrettSim::Renderer {
 
 BarrettSim::BarrettSim(const std::string& path, const SimObject& object, const BarrettSpec& spec)
     : spec_(spec) {
+  if (!std::ifstream(path)) throw InputError(path, "cannot open the model");
   char error[1000] = "";
   model_ = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
-  if (model_ == nullptr) throw InputError(path, fmt::format("not a MuJoCo model: {}", error));
+  if (model_ == nullptr) {
+    // MuJoCo's message spans lines; the error tiers want one.
+    std::string message = error;
+    for (char& c : message) c = c == '\n' ? ' ' : c;
+    while (!message.empty() && message.back() == ' ') message.pop_back();
+    throw InputError(path, "not a MuJoCo model: " + message);
+  }
   const auto id = [&](mjtObj type, const std::string& name) {
     const int i = mj_name2id(model_, type, name.c_str());
     if (i < 0) throw InputError(path, fmt::format("the model has no '{}'", name));
