@@ -22,9 +22,16 @@ namespace handpose {
 namespace {
 
 constexpr const char* kBanner = "Barrett Technology BH8-262 hand (handrobot-sim)";
+constexpr size_t kMaxLine = 80;
 
 double UnixSeconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// A command line as a JSON string for the log; line noise is not UTF-8, so
+// invalid bytes become U+FFFD instead of an exception.
+std::string JsonString(const std::string& text) {
+  return nlohmann::json(text).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 bool ParseInt(const std::string& s, int* out) {
@@ -144,6 +151,9 @@ void BarrettSerialServer::OnByte(char c) {
     if (!line_.empty()) line_.pop_back(), Reply("\b \b");
     return;
   }
+  // The firmware's line buffer is short: what does not fit is dropped, not
+  // echoed, and the line fails as an unknown command.
+  if (line_.size() >= kMaxLine) return;
   line_ += c;
   Reply(std::string(1, c));  // echo as typed
 }
@@ -162,8 +172,7 @@ void BarrettSerialServer::Execute(const std::string& line) {
       ++summary_.errors;
       answer += fmt::format("ERR {}\r\n", err);
     }
-    Event(fmt::format("\"event\":\"command\",\"line\":{},\"error\":{}", nlohmann::json(line).dump(),
-                      err));
+    Event(fmt::format("\"event\":\"command\",\"line\":{},\"error\":{}", JsonString(line), err));
     Reply(answer + std::string(kBarrettPrompt));
   };
   if (!cmd) return finish(error);
@@ -245,8 +254,7 @@ void BarrettSerialServer::Execute(const std::string& line) {
 
 void BarrettSerialServer::FinishMotion() {
   busy_ = false;
-  Event(fmt::format("\"event\":\"command\",\"line\":{},\"error\":0",
-                    nlohmann::json(busy_line_).dump()));
+  Event(fmt::format("\"event\":\"command\",\"line\":{},\"error\":0", JsonString(busy_line_)));
   Reply(std::string(kBarrettPrompt));
   // Bytes the host sent during the motion, as the firmware reads them now.
   const std::string input = std::move(pending_input_);

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <random>
 #include <thread>
 
 #include "handpose/matcher/barrett_serial_link.h"
@@ -184,6 +185,33 @@ TEST(BarrettLinkSimTest, SpreadTurnsBothFingersAndTLetsTheFingersGoLimp) {
   BarrettSerialLink::Exchange(&port, "GM 2000", 5);
   Wait(0.3);
   EXPECT_NEAR(s.server.Snapshot().joints.fingers[0].inner_deg, held, 2.0);
+}
+
+}  // namespace
+}  // namespace handpose
+
+namespace handpose {
+namespace {
+
+TEST(BarrettLinkSimTest, LineNoiseGetsErrorsNotAStuckHand) {
+  RunningSim s;
+  SerialPort port;
+  Connect(s, &port);
+  std::mt19937 rng(7);
+  for (int burst = 0; burst < 20; ++burst) {
+    std::string noise;
+    for (int i = 0; i < 300; ++i) {
+      char c = static_cast<char>(std::uniform_int_distribution<int>(1, 255)(rng));
+      if (c == '\r') c = 'x';
+      noise += c;
+    }
+    port.Write(noise + "\r", 1);
+    const std::string reply = port.ReadUntil(kBarrettPrompt, 2);
+    EXPECT_NE(reply.find("ERR "), std::string::npos);
+  }
+  const BarrettReply p = BarrettSerialLink::Exchange(&port, "FGET P", 2);
+  EXPECT_EQ(p.error, kErrNone);
+  EXPECT_EQ(p.lines, std::vector<std::string>{"0 0 0 0"});
 }
 
 }  // namespace
