@@ -20,10 +20,15 @@ double Round(double v, double unit) { return std::round(v / unit) * unit; }
 }  // namespace
 
 UdpJointStream::UdpJointStream(const std::string& address) : address_(address) {
+  // "PORT", ":PORT" and "HOST:PORT"; the host defaults to loopback.
   const size_t colon = address.rfind(':');
-  if (colon == std::string::npos) throw InputError(address, "a UDP address is HOST:PORT");
-  const std::string host = colon == 0 ? "127.0.0.1" : address.substr(0, colon);
-  const std::string port = address.substr(colon + 1);
+  const std::string host =
+      colon == std::string::npos || colon == 0 ? "127.0.0.1" : address.substr(0, colon);
+  const std::string port = colon == std::string::npos ? address : address.substr(colon + 1);
+  if (port.empty() || port.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoul(port.substr(0, 6)) > 65535 || std::stoul(port.substr(0, 6)) == 0) {
+    throw InputError(address, "a UDP address is [HOST:]PORT, the port 1 to 65535");
+  }
   addrinfo hints{};
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_DGRAM;

@@ -115,7 +115,7 @@ Action AddRunCommand(CLI::App& app) {
                   "write each frame pair's hand masks as DIR/mask_FRAME.png (to check extraction)");
   cmd->add_option("--max-frames", a->max_frames, "stop after this many frame pairs");
   cmd->add_option("--robot", a->robots,
-                  "drive a robot: barrett:DEVICE (BH8 serial line) or udp:HOST:PORT (JSON "
+                  "drive a robot: barrett:DEVICE (BH8 serial line) or udp:[HOST:]PORT (JSON "
                   "stream); repeatable");
   cmd->add_option("--mapping", a->mapping, "human-to-robot mapping (YAML)")->capture_default_str();
   cmd->add_option("--baud", a->baud, "serial baud rate (8N1)")->capture_default_str();

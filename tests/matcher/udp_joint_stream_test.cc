@@ -57,7 +57,10 @@ TEST(UdpJointStreamTest, OneDatagramPerFrameWithAnglesAndTargets) {
 }
 
 TEST(UdpJointStreamTest, BadAddressesAreInputErrors) {
-  EXPECT_THROW(UdpJointStream("localhost"), InputError);
+  EXPECT_THROW(UdpJointStream("localhost"), InputError);  // no port
+  EXPECT_THROW(UdpJointStream("127.0.0.1:99999"), InputError);
+  EXPECT_THROW(UdpJointStream("127.0.0.1:0"), InputError);
+  EXPECT_NO_THROW(UdpJointStream("9870"));  // loopback
   EXPECT_THROW(UdpJointStream("no.such.host.invalid:9"), InputError);
 }
 

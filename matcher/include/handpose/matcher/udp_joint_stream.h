@@ -12,7 +12,7 @@ namespace handpose {
 
 class UdpJointStream : public RobotOutput {
  public:
-  // "HOST:PORT" or ":PORT" (127.0.0.1). Throws InputError on a bad address.
+  // "HOST:PORT", or "PORT" / ":PORT" for 127.0.0.1. Throws InputError on a bad address.
   explicit UdpJointStream(const std::string& address);
   ~UdpJointStream() override;
 
