@@ -264,7 +264,9 @@ void BarrettSerialServer::FinishMotion() {
 
 SimSnapshot BarrettSerialServer::Snapshot() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return {sim_->Counts(), sim_->Joints(), sim_->ObjectPosition()};
+  SimSnapshot s{sim_->Counts(), sim_->Joints(), sim_->ObjectPosition(), {}};
+  for (int f = 0; f < kBarrettFingers; ++f) s.tips_mm[f] = sim_->TipInHandMm(f);
+  return s;
 }
 
 SimSummary BarrettSerialServer::Run(const std::atomic<bool>& stop) {

@@ -74,6 +74,7 @@ BarrettSim::BarrettSim(const std::string& path, const SimObject& object, const B
     inner_qpos_[f] = model_->jnt_qposadr[id(mjOBJ_JOINT, n + "_inner")];
     outer_qpos_[f] = model_->jnt_qposadr[id(mjOBJ_JOINT, n + "_outer")];
     inner_act_[f] = id(mjOBJ_ACTUATOR, n + "_inner");
+    tip_site_[f] = id(mjOBJ_SITE, n + "_tip");
     outer_act_[f] = id(mjOBJ_ACTUATOR, n + "_outer");
   }
   spread_qpos_ = model_->jnt_qposadr[id(mjOBJ_JOINT, "f1_spread")];
@@ -83,8 +84,8 @@ BarrettSim::BarrettSim(const std::string& path, const SimObject& object, const B
     throw InputError(path, fmt::format("the model has {} actuators, not the BH8's 7", model_->nu));
   }
   for (int a = 0; a < model_->nu; ++a) servo_kp_[a] = model_->actuator_gainprm[a * mjNGAIN];
-  const int hand = id(mjOBJ_BODY, "hand");
-  hand_mocap_ = model_->body_mocapid[hand];
+  hand_body_ = id(mjOBJ_BODY, "hand");
+  hand_mocap_ = model_->body_mocapid[hand_body_];
   if (hand_mocap_ < 0) throw InputError(path, "the 'hand' body must be a mocap body");
   const int object_geom = id(mjOBJ_GEOM, "object");
   model_->geom_size[3 * object_geom] = object.radius_m;
@@ -265,6 +266,15 @@ BarrettJoints BarrettSim::Joints() const {
 Eigen::Vector3d BarrettSim::ObjectPosition() const {
   const double* p = data_->xpos + 3 * object_body_;
   return {p[0], p[1], p[2]};
+}
+
+Eigen::Vector3d BarrettSim::TipInHandMm(int finger) const {
+  const Eigen::Map<const Eigen::Vector3d> tip(data_->site_xpos + 3 * tip_site_[finger]);
+  const Eigen::Map<const Eigen::Vector3d> origin(data_->xpos + 3 * hand_body_);
+  // xmat is row-major: its rows are the world axes in the hand frame.
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> world_from_hand(
+      data_->xmat + 9 * hand_body_);
+  return world_from_hand.transpose() * (tip - origin) * 1000.0;
 }
 
 std::array<bool, kBarrettFingers> BarrettSim::FingerContacts() const {

@@ -216,3 +216,33 @@ TEST(BarrettLinkSimTest, LineNoiseGetsErrorsNotAStuckHand) {
 
 }  // namespace
 }  // namespace handpose
+
+namespace handpose {
+namespace {
+
+// The MJCF and the kinematics the driver maps with must describe one hand:
+// every simulated fingertip where eq. 19 puts it, from the simulated joints.
+TEST(BarrettLinkSimTest, SimulatedFingertipsAreWhereEquation19PutsThem) {
+  RunningSim s;
+  SerialPort port;
+  Connect(s, &port);
+  for (const char* move : {"GM 0", "1M 4000", "2M 9000", "3M 15000", "SM 1050", "SM 3150"}) {
+    ASSERT_EQ(BarrettSerialLink::Exchange(&port, move, 5).error, kErrNone);
+    Wait(0.2);
+    const SimSnapshot snap = s.server.Snapshot();
+    for (int f = 0; f < kBarrettFingers; ++f) {
+      const FingerJoints& j = snap.joints.fingers[f];
+      const Eigen::Vector3d local = FingertipPosition(0, j.inner_deg, j.outer_deg);
+      const double dir = FingerDirectionDeg(f, snap.joints.spread_deg) * 3.14159265358979 / 180;
+      const Eigen::Vector2d base = FingerBaseMm(f);
+      const Eigen::Vector3d expected(base.x() + std::cos(dir) * local.x(),
+                                     base.y() + std::sin(dir) * local.x(), local.z());
+      EXPECT_LT((snap.tips_mm[f] - expected).norm(), 1.0)
+          << move << " finger " << f + 1 << ": simulated " << snap.tips_mm[f].transpose()
+          << ", eq. 19 " << expected.transpose();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace handpose

@@ -32,6 +32,7 @@ struct SimSnapshot {
   MotorCounts counts{};
   BarrettJoints joints;
   Eigen::Vector3d object = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, kBarrettFingers> tips_mm{};  // BarrettSim::TipInHandMm
 };
 
 struct SimSummary {

@@ -63,6 +63,9 @@ class BarrettSim {
   const MotorState& motor(int m) const { return motors_[m]; }
   BarrettJoints Joints() const;            // the joints as simulated (degrees)
   Eigen::Vector3d ObjectPosition() const;  // metres, world
+  // A fingertip in the hand frame (barrett_hand.h: palm face z = 0, +z out of
+  // the palm), millimetres: what eq. 19 predicts from the joint angles.
+  Eigen::Vector3d TipInHandMm(int finger) const;
   // True when each finger touches the object.
   std::array<bool, kBarrettFingers> FingerContacts() const;
   // Lifts the hand (its mocap body) by `metres` over `seconds`.
@@ -83,7 +86,8 @@ class BarrettSim {
   mjData_* data_ = nullptr;
   std::array<MotorState, kBarrettMotors> motors_{};
   std::array<int, kBarrettFingers> inner_qpos_{}, outer_qpos_{};
-  int spread_qpos_ = 0, object_body_ = 0, hand_mocap_ = 0;
+  int spread_qpos_ = 0, object_body_ = 0, hand_mocap_ = 0, hand_body_ = 0;
+  std::array<int, kBarrettFingers> tip_site_{};
   std::array<int, kBarrettFingers> inner_act_{}, outer_act_{};
   std::array<double, 7> servo_kp_{};  // each actuator's gain, to switch it back on
   int spread_act_ = 0;
