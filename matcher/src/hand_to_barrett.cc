@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 namespace handpose {
 namespace {
@@ -15,20 +16,15 @@ constexpr int kBase[5] = {1, 6, 11, 16, 21};
 constexpr int kTip[5] = {4, 9, 14, 19, 24};
 
 // The DOFs whose flexion closes a finger, for the direct mapping.
-std::vector<Dof> FlexionDofs(HumanFinger f) {
-  switch (f) {
-    case HumanFinger::kThumb:
-      return {Dof::kThumbCmFlexion, Dof::kThumbMcpFlexion, Dof::kThumbIpFlexion};
-    case HumanFinger::kIndex:
-      return {Dof::kIndexMcpFlexion, Dof::kIndexPipFlexion};
-    case HumanFinger::kMiddle:
-      return {Dof::kMiddleMcpFlexion, Dof::kMiddlePipFlexion};
-    case HumanFinger::kRing:
-      return {Dof::kRingMcpFlexion, Dof::kRingPipFlexion};
-    case HumanFinger::kLittle:
-      return {Dof::kLittleMcpFlexion, Dof::kLittlePipFlexion};
-  }
-  return {};
+std::span<const Dof> FlexionDofs(HumanFinger f) {
+  static constexpr Dof kThumb[] = {Dof::kThumbCmFlexion, Dof::kThumbMcpFlexion,
+                                   Dof::kThumbIpFlexion};
+  static constexpr Dof kFingers[4][2] = {{Dof::kIndexMcpFlexion, Dof::kIndexPipFlexion},
+                                         {Dof::kMiddleMcpFlexion, Dof::kMiddlePipFlexion},
+                                         {Dof::kRingMcpFlexion, Dof::kRingPipFlexion},
+                                         {Dof::kLittleMcpFlexion, Dof::kLittlePipFlexion}};
+  if (f == HumanFinger::kThumb) return kThumb;
+  return kFingers[static_cast<int>(f) - 1];
 }
 
 int Clamp(double counts, const CountRange& r) {

@@ -95,8 +95,6 @@ BarrettSerialServer::~BarrettSerialServer() {
   if (master_ >= 0) close(master_);
 }
 
-double BarrettSerialServer::Wall() const { return UnixSeconds(); }
-
 void BarrettSerialServer::Reply(const std::string& text) {
   size_t done = 0;
   while (done < text.size()) {
@@ -113,7 +111,8 @@ void BarrettSerialServer::Reply(const std::string& text) {
 
 void BarrettSerialServer::Event(const std::string& fields) {
   if (log_)
-    log_ << fmt::format("{{\"t\":{:.4f},\"wall\":{:.4f},{}}}\n", sim_->time(), Wall(), fields);
+    log_ << fmt::format("{{\"t\":{:.4f},\"wall\":{:.4f},{}}}\n", sim_->time(), UnixSeconds(),
+                        fields);
 }
 
 void BarrettSerialServer::Log(double wall) {
@@ -223,7 +222,7 @@ void BarrettSerialServer::Execute(const std::string& line) {
   // Motion.
   if (v != "HI" && !initialised_) return finish(kErrNotInitialised);
   MotorCounts target = sim_->Counts();
-  const BarrettSpec spec;
+  const BarrettSpec& spec = sim_->spec();
   for (int m = 0; m < kBarrettMotors; ++m) {
     if (!cmd->motors[m]) continue;
     int arg = 0;
@@ -300,7 +299,7 @@ SimSummary BarrettSerialServer::Run(const std::atomic<bool>& stop) {
         Event("\"event\":\"lift\"");
       }
     }
-    const double wall = Wall();
+    const double wall = UnixSeconds();
     if (elapsed >= next_log) {
       Log(wall);
       next_log += options_.log_every_s;
@@ -350,7 +349,7 @@ SimSummary BarrettSerialServer::Run(const std::atomic<bool>& stop) {
     }
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  Log(Wall());
+  Log(UnixSeconds());
   summary_.object_rise_m = sim_->ObjectPosition().z() - object_z0;
   Event(fmt::format("\"event\":\"end\",\"object_rise_m\":{:.4f}", summary_.object_rise_m));
   return summary_;

@@ -196,10 +196,10 @@ void BarrettSim::StepMotors(double dt) {
     // Opened back past the point the clutch slipped: the links are coupled again.
     if (s.breakaway_counts >= 0 && s.counts < s.breakaway_counts - 100) s.breakaway_counts = -1;
     const double held = s.breakaway_counts >= 0 ? s.breakaway_counts : s.counts;
-    const double inner_deg = held / spec_.inner_counts_per_deg + spec_.inner_offset_deg;
+    const double inner_deg = InnerDegFromCounts(held, spec_);
     // After breakaway the motor's travel that drove the inner link drives the
     // outer one: the finger keeps curling at the same overall rate.
-    double outer_deg = s.counts / spec_.outer_counts_per_deg + spec_.outer_offset_deg;
+    double outer_deg = OuterDegFromCounts(s.counts, spec_);
     if (s.breakaway_counts >= 0)
       outer_deg += (s.counts - s.breakaway_counts) / spec_.inner_counts_per_deg;
     const double squeeze = s.stalled && s.target > s.counts ? kSqueezeDeg : 0.0;

@@ -138,7 +138,7 @@ std::string WriteSimReport(const ReportOptions& o) {
     double abs_deg = 0;
     for (const Sent& s : sent) {
       const SimRow& r = At(sim, s.wall + best_lag);
-      want.push_back(InnerDegFromCounts(static_cast<int>(s.counts[f]), spec));
+      want.push_back(InnerDegFromCounts(s.counts[f], spec));
       got.push_back(r.inner_deg[f]);
       abs_deg += std::abs(want.back() - got.back()) / sent.size();
     }

@@ -17,8 +17,12 @@ int ClampCounts(double counts, int max) {
 
 }  // namespace
 
-double InnerDegFromCounts(int counts, const BarrettSpec& spec) {
+double InnerDegFromCounts(double counts, const BarrettSpec& spec) {
   return counts / spec.inner_counts_per_deg + spec.inner_offset_deg;
+}
+
+double OuterDegFromCounts(double counts, const BarrettSpec& spec) {
+  return counts / spec.outer_counts_per_deg + spec.outer_offset_deg;
 }
 
 int CountsFromInnerDeg(double inner_deg, const BarrettSpec& spec) {
@@ -39,7 +43,7 @@ BarrettJoints JointsFromCounts(const MotorCounts& counts, const BarrettSpec& spe
   j.spread_deg = SpreadDegFromCounts(counts[kSpread], spec);
   for (int f = 0; f < kBarrettFingers; ++f) {
     j.fingers[f].inner_deg = InnerDegFromCounts(counts[f], spec);
-    j.fingers[f].outer_deg = counts[f] / spec.outer_counts_per_deg + spec.outer_offset_deg;
+    j.fingers[f].outer_deg = OuterDegFromCounts(counts[f], spec);
   }
   return j;
 }

@@ -57,7 +57,6 @@ class BarrettSerialServer {
   void Reply(const std::string& text);
   void Log(double wall);
   void Event(const std::string& json_fields);
-  double Wall() const;
 
   mutable std::mutex mutex_;  // the simulation, between Run() and Snapshot()
   BarrettSim* sim_;

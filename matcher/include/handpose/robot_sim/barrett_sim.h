@@ -59,6 +59,7 @@ class BarrettSim {
   void Advance(double seconds);
 
   double time() const;
+  const BarrettSpec& spec() const { return spec_; }
   MotorCounts Counts() const;
   const MotorState& motor(int m) const { return motors_[m]; }
   BarrettJoints Joints() const;            // the joints as simulated (degrees)

@@ -54,8 +54,10 @@ struct BarrettJoints {
 };
 
 BarrettJoints JointsFromCounts(const MotorCounts& counts, const BarrettSpec& spec = {});
-// The inner joint angle a finger motor holds, and back (clamped to the motor's range).
-double InnerDegFromCounts(int counts, const BarrettSpec& spec = {});
+// The joint angles a finger motor holds (fractional counts: a motor on its way),
+// and back from the inner one (clamped to the motor's range).
+double InnerDegFromCounts(double counts, const BarrettSpec& spec = {});
+double OuterDegFromCounts(double counts, const BarrettSpec& spec = {});
 int CountsFromInnerDeg(double inner_deg, const BarrettSpec& spec = {});
 double SpreadDegFromCounts(int counts, const BarrettSpec& spec = {});
 int CountsFromSpreadDeg(double spread_deg, const BarrettSpec& spec = {});
