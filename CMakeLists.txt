@@ -33,6 +33,7 @@ add_library(handpose_mujoco INTERFACE)
 target_link_libraries(handpose_mujoco INTERFACE ${MUJOCO_LIBRARY})
 target_include_directories(handpose_mujoco SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 # The source tree's models/ folder is the default place for the mesh, rigs and
 # grids; installed or relocated binaries take --mesh/--rig/--grid instead.

@@ -5,6 +5,7 @@ add_library(handpose_matcher
   src/evaluation.cc
   src/frame_source.cc
   src/hand_extractor.cc
+  src/image_sequence.cc
   src/placement.cc
   src/plots.cc
   src/pose_estimator.cc

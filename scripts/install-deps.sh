@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev          # kinematics and skinning
   libopencv-dev          # image processing and video decoding
   libhdf5-dev hdf5-tools # the pose database (h5ls/h5dump to look inside)
+  libxxhash-dev          # checksums of the database and the build journal
   libtbb-dev             # parallel database build
   libcli11-dev           # command-line parsing
   libfmt-dev libspdlog-dev

@@ -3,6 +3,7 @@
 # Barrett hand's kinematics and serial protocol (the driver and the simulator agree
 # through it).
 add_library(handpose_shared
+  src/core/checksum.cc
   src/core/default_paths.cc
   src/core/error.cc
   src/core/image_io.cc
@@ -16,6 +17,7 @@ add_library(handpose_shared
   src/features/feature_extractor.cc
   src/database/database_format.cc
   src/database/hdf5_schema.cc
+  src/database/mapped_file.cc
   src/database/pose_database.cc
   src/database/pose_database_writer.cc
   src/robot/barrett_hand.cc
@@ -24,7 +26,8 @@ add_library(handpose_shared
 target_include_directories(handpose_shared PUBLIC include PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(handpose_shared
   PUBLIC Eigen3::Eigen ${OpenCV_LIBS} fmt::fmt
-  PRIVATE assimp::assimp yaml-cpp nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
+  PRIVATE assimp::assimp yaml-cpp nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES}
+  PkgConfig::XXHASH)
 target_compile_definitions(handpose_shared PUBLIC
   HANDPOSE_MODELS_DIR="${HANDPOSE_MODELS_DIR}"
   HANDPOSE_VERSION="${PROJECT_VERSION}")

@@ -17,8 +17,14 @@ EntryRenderer::EntryRenderer(const HandModel& model, const CameraRig& rig,
 DatabaseEntry EntryRenderer::Render(const HandPose& pose,
                                     std::array<cv::Mat, CameraRig::kNumCameras>* masks) {
   DatabaseEntry e;
-  for (int d = 0; d < kNumDofs; ++d) e.angles[d] = static_cast<float>(pose.deg[d]);
-  model_.Pose(pose, hand_, &mesh_);
+  // Render the pose as stored (float), so that re-rendering a stored entry
+  // (handdb verify) gives the same silhouettes to the pixel.
+  HandPose stored;
+  for (int d = 0; d < kNumDofs; ++d) {
+    e.angles[d] = static_cast<float>(pose.deg[d]);
+    stored.deg[d] = e.angles[d];
+  }
+  model_.Pose(stored, hand_, &mesh_);
   for (int cam = 0; cam < CameraRig::kNumCameras; ++cam) {
     renderer_.RenderMask(mesh_, rig_.cameras[cam], &mask_);
     e.views[cam] = StoredView::From(extractor_.Extract(mask_));

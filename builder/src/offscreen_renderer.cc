@@ -17,7 +17,8 @@ OffscreenRenderer::OffscreenRenderer(int width, int height)
   // and parallel across contexts is faster. Must be set before the first context.
   setenv("LP_NUM_THREADS", "0", 0);
   context_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
-  if (context_ == nullptr) throw InputError("OSMesa", "cannot create an off-screen GL context");
+  if (context_ == nullptr)
+    throw EnvironmentError("OSMesa", "cannot create an off-screen GL context");
 }
 
 OffscreenRenderer::~OffscreenRenderer() {

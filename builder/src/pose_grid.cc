@@ -44,7 +44,14 @@ void CheckInRange(int dof, double v, const YAML::Node& at, const std::string& so
   }
 }
 
-std::vector<double> ReadStages(int dof, const YAML::Node& spec, const std::string& source) {
+[[noreturn]] void TooMany(const std::string& source, const YAML::Node& at, const std::string& what,
+                          uint64_t max_poses) {
+  Fail(source, at,
+       fmt::format("{} more than {} poses, the limit (--max-poses raises it)", what, max_poses));
+}
+
+std::vector<double> ReadStages(int dof, const YAML::Node& spec, const std::string& source,
+                               uint64_t max_poses) {
   std::vector<double> values;
   if (spec.IsSequence()) {
     if (spec.size() == 0)
@@ -56,11 +63,14 @@ std::vector<double> ReadStages(int dof, const YAML::Node& spec, const std::strin
       Fail(source, spec, "a range needs from, to and stages");
     }
     const double from = spec["from"].as<double>(), to = spec["to"].as<double>();
-    const int stages = spec["stages"].as<int>();
+    const long long stages = spec["stages"].as<long long>();
     if (stages < 1) Fail(source, spec, fmt::format("{} stages: need at least 1", stages));
+    if (static_cast<uint64_t>(stages) > max_poses) {
+      TooMany(source, spec["stages"], fmt::format("{} stages are", stages), max_poses);
+    }
     if (from > to) Fail(source, spec, fmt::format("inverted range from {} to {}", from, to));
     if (stages > 1 && from == to) Fail(source, spec, "empty range: from equals to");
-    for (int k = 0; k < stages; ++k) {
+    for (long long k = 0; k < stages; ++k) {
       values.push_back(stages == 1 ? from : from + (to - from) * k / (stages - 1));
     }
   } else {
@@ -92,7 +102,7 @@ HandPose GridPattern::PoseAt(uint64_t local) const {
   return pose;
 }
 
-PoseGrid PoseGrid::Parse(const std::string& text, const std::string& source) {
+PoseGrid PoseGrid::Parse(const std::string& text, const std::string& source, uint64_t max_poses) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -138,6 +148,9 @@ PoseGrid PoseGrid::Parse(const std::string& text, const std::string& source) {
           Fail(source, p["count"],
                fmt::format("pattern '{}' yields {} poses", pattern.name, count));
         pattern.count = static_cast<uint64_t>(count);
+        if (pattern.count > max_poses) {
+          TooMany(source, p["count"], fmt::format("pattern '{}' has", pattern.name), max_poses);
+        }
         pattern.seed = p["seed"] ? p["seed"].as<uint64_t>() : 0;
       } else {
         if (p["count"] || p["seed"]) Fail(source, p, "count and seed belong to samples");
@@ -163,7 +176,7 @@ PoseGrid PoseGrid::Parse(const std::string& text, const std::string& source) {
               Fail(source, kv.first, fmt::format("{} is on two axes", DofTable()[d].name));
             }
             axis.dofs.push_back(d);
-            axis.values.push_back(ReadStages(d, kv.second, source));
+            axis.values.push_back(ReadStages(d, kv.second, source, max_poses));
             if (axis.values.back().size() != axis.values.front().size()) {
               Fail(source, kv.second,
                    fmt::format("linked DOFs need the same number of stages ({} has {}, {} has {})",
@@ -171,11 +184,24 @@ PoseGrid PoseGrid::Parse(const std::string& text, const std::string& source) {
                                DofTable()[d].name, axis.values.back().size()));
             }
           }
+          // Checked: the product of the stages must not pass the limit (nor wrap).
+          uint64_t poses = axis.stages();
+          for (const GridAxis& before : pattern.axes) {
+            if (__builtin_mul_overflow(poses, before.stages(), &poses) || poses > max_poses) {
+              TooMany(source, a, fmt::format("pattern '{}' yields", pattern.name), max_poses);
+            }
+          }
+          if (poses > max_poses) {
+            TooMany(source, a, fmt::format("pattern '{}' yields", pattern.name), max_poses);
+          }
           pattern.axes.push_back(std::move(axis));
         }
       }
       if (pattern.size() == 0)
         Fail(source, p, fmt::format("pattern '{}' yields no poses", pattern.name));
+      if (pattern.size() > max_poses - grid.total_) {
+        TooMany(source, p, "the grid yields", max_poses);
+      }
       grid.first_.push_back(grid.total_);
       grid.total_ += pattern.size();
       grid.patterns_.push_back(std::move(pattern));
@@ -186,8 +212,8 @@ PoseGrid PoseGrid::Parse(const std::string& text, const std::string& source) {
   return grid;
 }
 
-PoseGrid PoseGrid::Load(const std::string& path) {
-  return Parse(ReadTextFile(path, "grid"), path);
+PoseGrid PoseGrid::Load(const std::string& path, uint64_t max_poses) {
+  return Parse(ReadTextFile(path, "grid"), path, max_poses);
 }
 
 HandPose PoseGrid::PoseAt(uint64_t index) const {

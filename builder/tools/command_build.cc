@@ -44,6 +44,7 @@ Action AddBuildCommand(CLI::App& app) {
   cmd->add_option("--block", args->options.block_size, "entries per journal block")
       ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress output");
+  AddMaxPosesOption(cmd, &args->options.max_poses);
   return [args]() {
     BuildOptions options = args->options;
     options.hand = args->hand == "left" ? Handedness::kLeft : Handedness::kRight;
@@ -60,12 +61,18 @@ Action AddBuildCommand(CLI::App& app) {
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
     const BuildResult r = BuildDatabase(options, &g_stop);
+    if (r.damaged_from >= 0) {
+      std::fprintf(stderr,
+                   "handdb: %s.journal was damaged from entry %lld on; those entries were "
+                   "rendered again\n",
+                   options.out_path.c_str(), static_cast<long long>(r.damaged_from));
+    }
     if (r.interrupted) {
       std::fprintf(stderr,
                    "handdb: interrupted; %s.journal keeps the finished blocks: run the same "
                    "command with --resume to continue\n",
                    options.out_path.c_str());
-      return 130;
+      return kExitInterrupted;
     }
     const uint64_t built = r.entries - r.resumed_from;
     std::printf(
@@ -75,7 +82,7 @@ Action AddBuildCommand(CLI::App& app) {
         static_cast<unsigned long long>(built), r.seconds, r.seconds > 0 ? built / r.seconds : 0.0,
         static_cast<unsigned long long>(r.resumed_from),
         static_cast<unsigned long long>(r.failed_views));
-    return 0;
+    return kExitOk;
   };
 }
 

@@ -8,10 +8,12 @@ namespace handpose::cli {
 
 Action AddGridCommand(CLI::App& app) {
   auto path = std::make_shared<std::string>();
+  auto max_poses = std::make_shared<uint64_t>(kDefaultMaxGridPoses);
   CLI::App* cmd = app.add_subcommand("grid", "count the poses of a grid file per pattern");
   cmd->add_option("grid", *path, "grid specification (YAML)")->required();
-  return [path]() {
-    const PoseGrid grid = PoseGrid::Load(*path);
+  AddMaxPosesOption(cmd, max_poses.get());
+  return [path, max_poses]() {
+    const PoseGrid grid = PoseGrid::Load(*path, *max_poses);
     std::printf("%-16s %-28s %10s\n", "pattern", "kind", "poses");
     for (const GridPattern& p : grid.patterns()) {
       std::string kind = p.sample.empty() ? "grid" : "sample:" + p.sample;

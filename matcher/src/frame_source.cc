@@ -1,60 +1,178 @@
 #include "handpose/matcher/frame_source.h"
 
+#include <unistd.h>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 
 #include "handpose/core/error.h"
+#include "handpose/core/image_io.h"
+#include "image_sequence.h"
 
 namespace handpose {
+namespace {
 
-FrameSource::FrameSource(const std::string& spec) : spec_(spec) {
-  if (spec.empty()) throw InputError("camera source", "empty");
-  const bool index = std::all_of(spec.begin(), spec.end(), ::isdigit);
-  if (index) {
-    capture_.open(std::stoi(spec), cv::CAP_V4L2);
-  } else if (spec.find('!') != std::string::npos) {
-    capture_.open(spec, cv::CAP_GSTREAMER);
-  } else if (spec.rfind("/dev/video", 0) == 0) {
-    capture_.open(spec, cv::CAP_V4L2);
-  } else if (spec.find('%') != std::string::npos) {
-    char first[4096];
-    std::snprintf(first, sizeof first, spec.c_str(), 0);
-    char second[4096];
-    std::snprintf(second, sizeof second, spec.c_str(), 1);
-    if (!std::ifstream(first) && !std::ifstream(second)) {
-      throw InputError(spec, "no image of the sequence exists (looked for " + std::string(first) +
-                                 " and " + second + ")");
-    }
-    capture_.open(spec, cv::CAP_IMAGES);
-  } else {
-    if (!std::ifstream(spec)) throw InputError(spec, "no such video file");
-    capture_.open(spec, cv::CAP_FFMPEG);
-  }
-  if (!capture_.isOpened()) {
-    throw InputError(spec, "cannot open the stream (unsupported format, codec or device?)");
-  }
-  if (!capture_.read(first_) || first_.empty()) {
-    throw InputError(spec, "the stream has no frames (unreadable or empty video?)");
-  }
-  have_first_ = true;
-  size_ = first_.size();
-  const double fps = capture_.get(cv::CAP_PROP_FPS);
-  if (fps > 0 && fps < 10000) fps_ = fps;
+int64_t NowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
-bool FrameSource::Read(cv::Mat* frame) {
+// Opens `capture` while OpenCV's log (silenced by the tools) goes to a
+// temporary file, and returns what the backend said, so that a stream that
+// does not open can say why (a missing GStreamer element, a busy device).
+std::string OpenAndListen(cv::VideoCapture* capture, const std::string& spec, int index, int api) {
+  std::FILE* log = std::tmpfile();
+  const int saved = log != nullptr ? dup(STDERR_FILENO) : -1;
+  const auto level = cv::utils::logging::getLogLevel();
+  if (saved >= 0) {
+    std::fflush(stderr);
+    dup2(fileno(log), STDERR_FILENO);
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_WARNING);
+  }
+  try {
+    if (index >= 0) {
+      capture->open(index, api);
+    } else {
+      capture->open(spec, api);
+    }
+  } catch (const cv::Exception&) {
+    capture->release();
+  }
+  std::string said;
+  if (saved >= 0) {
+    std::fflush(stderr);
+    dup2(saved, STDERR_FILENO);
+    ::close(saved);
+    cv::utils::logging::setLogLevel(level);
+    std::rewind(log);
+    char line[1024];
+    while (std::fgets(line, sizeof line, log) != nullptr) {
+      std::string text(line);
+      while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
+        text.pop_back();
+      // "[ WARN:0@0.01] global cap_gstreamer.cpp:1127 open OpenCV | GStreamer warning: ..."
+      const size_t bar = text.find("| ");
+      if (bar != std::string::npos) text = text.substr(bar + 2);
+      if (!text.empty() && said.find(text) == std::string::npos)
+        said += (said.empty() ? "" : "; ") + text;
+    }
+  }
+  if (log != nullptr) std::fclose(log);
+  return said.substr(0, 300);
+}
+
+}  // namespace
+
+void FrameSourceOptions::Check() const {
+  if (!(fps >= 0 && fps <= 10000)) throw InputError("--fps", "must be 0 (the source's) to 10000");
+  if (max_size.width < 0 || max_size.height < 0) throw InputError("frame size limit", "negative");
+}
+
+FrameSource::~FrameSource() = default;
+FrameSource::FrameSource(FrameSource&&) noexcept = default;
+
+FrameSource::FrameSource(const std::string& spec, const FrameSourceOptions& options)
+    : spec_(spec), options_(options) {
+  options_.Check();
+  if (spec.empty()) throw InputError("camera source", "empty");
+  const bool index = std::all_of(spec.begin(), spec.end(), ::isdigit);
+  std::string said;
+  if (index || spec.rfind("/dev/video", 0) == 0) {
+    live_ = true;
+    said = OpenAndListen(&capture_, spec, index ? std::stoi(spec) : -1, cv::CAP_V4L2);
+  } else if (spec.find('!') != std::string::npos) {
+    live_ = true;
+    said = OpenAndListen(&capture_, spec, -1, cv::CAP_GSTREAMER);
+  } else if (const auto pattern = internal::ParseSequencePattern(spec)) {
+    sequence_ = std::make_unique<internal::ImageSequence>(spec, *pattern);
+  } else {
+    if (!std::ifstream(spec)) throw InputError(spec, "no such video file");
+    said = OpenAndListen(&capture_, spec, -1, cv::CAP_FFMPEG);
+  }
+  if (!sequence_ && !capture_.isOpened()) {
+    throw InputError(spec, said.empty()
+                               ? "cannot open the stream (unsupported format, codec or device?)"
+                               : "cannot open the stream: " + said);
+  }
+  cv::Mat raw;
+  if (!ReadRaw(&raw) || raw.empty()) {
+    throw InputError(spec, "the stream has no frames (unreadable or empty video?)");
+  }
+  native_size_ = raw.size();
+  first_ = ToBgr8(raw, spec);  // an unusable pixel type is an error here, at the start
+  FitWithin(options_.max_size.area() > 0 ? options_.max_size : first_.size(), &first_);
+  size_ = first_.size();
+  have_first_ = true;
+  start_ns_ = NowNs();
+  const double video_fps = capture_.isOpened() ? capture_.get(cv::CAP_PROP_FPS) : 0;
+  if (live_) {
+    fps_source_ = "the clock";
+    if (video_fps > 0 && video_fps < 10000) fps_ = video_fps;
+  } else if (options_.fps > 0) {
+    fps_ = options_.fps;
+    fps_source_ = "--fps";
+  } else if (sequence_) {
+    // OpenCV reports 1 fps for image sequences: a sequence has no rate of its own.
+    fps_source_ = "the default for image sequences (--fps sets it)";
+  } else if (video_fps > 0 && video_fps < 10000) {
+    fps_ = video_fps;
+    fps_source_ = "the video";
+  } else {
+    fps_source_ = "a default: the video states no rate (--fps sets it)";
+  }
+}
+
+bool FrameSource::ReadRaw(cv::Mat* image) {
+  if (sequence_) {
+    const bool ok = sequence_->Read(image);
+    if (!ok) end_reason_ = sequence_->end_reason();
+    return ok;
+  }
+  bool ok = false;
+  try {
+    ok = capture_.read(*image);
+  } catch (const cv::Exception& e) {
+    end_reason_ = std::string("the stream failed: ") + e.what();
+    return false;
+  }
+  if (!ok && live_) end_reason_ = "the camera stopped delivering frames";
+  return ok;
+}
+
+cv::Mat FrameSource::Prepare(const cv::Mat& raw) {
+  if (raw.empty()) return {};
+  cv::Mat bgr;
+  try {
+    bgr = ToBgr8(raw, spec_);
+  } catch (const InputError&) {
+    return {};
+  }
+  if (bgr.data == raw.data) bgr = bgr.clone();  // the capture reuses its buffer
+  FitWithin(options_.max_size.area() > 0 ? options_.max_size : bgr.size(), &bgr);
+  return bgr;
+}
+
+bool FrameSource::Read(cv::Mat* frame, double* time_s) {
   if (have_first_) {
     have_first_ = false;
     *frame = first_;
     first_ = cv::Mat();
-  } else if (!capture_.read(*frame)) {
-    return false;
+  } else {
+    cv::Mat raw;
+    if (!ReadRaw(&raw)) return false;
+    *frame = Prepare(raw);
   }
-  if (!frame->empty() && frame->type() == CV_8UC1) cv::cvtColor(*frame, *frame, cv::COLOR_GRAY2BGR);
+  if (time_s != nullptr) {
+    *time_s =
+        live_ ? (frames_read_ == 0 ? 0.0 : (NowNs() - start_ns_) * 1e-9) : frames_read_ / fps_;
+  }
   ++frames_read_;
   return true;
 }

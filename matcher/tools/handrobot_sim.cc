@@ -2,76 +2,54 @@
 //   handrobot-sim [--object] [--log FILE.jsonl] [--frames DIR] [--duration S] ...
 //     prints the pseudo-terminal's path (/dev/pts/N) on its first line, then
 //     speaks the BH8 serial protocol there until SIGINT/SIGTERM or --duration.
-//   handrobot-sim report --log FILE.jsonl --estimate FILE.jsonl --clip DIR --frames DIR
+//   handrobot-sim report --log FILE.jsonl --estimate FILE.jsonl --cam0 V --cam1 V --frames DIR
 //     compares the simulated fingers with the estimate and writes a PNG strip.
+#include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <memory>
 
-#include <CLI/CLI.hpp>
-#include <opencv2/core/utils/logger.hpp>
-
+#include "handpose/core/cli_main.h"
 #include "handpose/core/default_paths.h"
-#include "handpose/core/error.h"
 #include "handpose/robot_sim/barrett_serial_server.h"
 #include "handpose/robot_sim/sim_report.h"
 
+namespace handpose::cli {
 namespace {
 
 std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop = true; }
+extern "C" void OnSignal(int) { g_stop = true; }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace handpose;
-  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-  CLI::App app{"handrobot-sim: a MuJoCo Barrett BH8 hand behind a pseudo-terminal"};
-  app.require_subcommand(0, 1);
-  std::string model = std::string(HANDPOSE_MODELS_DIR) + "/robots/barrett_bh8.xml";
+struct SimArgs {
+  std::string model = ModelsDir() + "/robots/barrett_bh8.xml";
   SimObject object;
   SimServerOptions server;
-  app.add_option("--model", model, "MJCF of the hand")->capture_default_str();
-  app.add_flag("--object", object.present, "place a cylinder under the palm, between the fingers");
-  app.add_option("--object-radius", object.radius_m, "metres")->capture_default_str();
-  app.add_option("--object-mass", object.mass_kg, "kilograms")->capture_default_str();
-  app.add_option("--lift-on-grasp", server.lift_on_grasp_m,
+};
+
+Action AddSimulator(CLI::App& app) {
+  auto a = std::make_shared<SimArgs>();
+  app.add_option("--model", a->model, "MJCF of the hand")->capture_default_str();
+  app.add_flag("--object", a->object.present,
+               "place a cylinder under the palm, between the fingers");
+  app.add_option("--object-radius", a->object.radius_m, "metres")->capture_default_str();
+  app.add_option("--object-mass", a->object.mass_kg, "kilograms")->capture_default_str();
+  app.add_option("--lift-on-grasp", a->server.lift_on_grasp_m,
                  "once every finger holds the object, lift the hand this far (metres)");
-  app.add_option("--log", server.log_path, "joint states and events, JSON lines");
-  app.add_option("--log-every", server.log_every_s, "seconds between state rows")
+  app.add_option("--log", a->server.log_path, "joint states and events, JSON lines");
+  app.add_option("--log-every", a->server.log_every_s, "seconds between state rows")
       ->capture_default_str();
-  app.add_option("--frames", server.frames_dir, "write PNG frames of the scene into this folder");
-  app.add_option("--frame-every", server.frame_every_s, "seconds between frames")
+  app.add_option("--frames", a->server.frames_dir,
+                 "write PNG frames of the scene into this folder");
+  app.add_option("--frame-every", a->server.frame_every_s, "seconds between frames")
       ->capture_default_str();
-  app.add_option("--link", server.link_path, "also make the line reachable as this symlink");
-  app.add_option("--duration", server.duration_s, "stop after this many seconds (0: on a signal)")
+  app.add_option("--link", a->server.link_path, "also make the line reachable as this symlink");
+  app.add_option("--duration", a->server.duration_s,
+                 "stop after this many seconds (0: on a signal)")
       ->capture_default_str();
-  app.add_flag("--exit-on-hangup", server.exit_on_hangup, "stop when the host closes the line");
-
-  ReportOptions report;
-  CLI::App* rep = app.add_subcommand("report", "how the simulated hand followed the estimate");
-  rep->add_option("--log", report.log_path, "handrobot-sim's log")->required();
-  rep->add_option("--estimate", report.estimate_path, "handmatch run's results (.jsonl)")
-      ->required();
-  rep->add_option("--cam0", report.cam0, "the input video of camera 0")->required();
-  rep->add_option("--cam1", report.cam1, "the input video of camera 1")->required();
-  rep->add_option("--frames", report.frames_dir, "handrobot-sim's frames folder")->required();
-  rep->add_option("--truth", report.truth_path,
-                  "the clip's ground_truth.jsonl, to compare with the operator's true angles");
-  rep->add_option("--out", report.strip_path, "the PNG strip")->required();
-  rep->add_option("--columns", report.columns, "moments shown")->capture_default_str();
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  try {
-    if (rep->parsed()) {
-      std::printf("%s", WriteSimReport(report).c_str());
-      return 0;
-    }
-    BarrettSim sim(model, object);
-    BarrettSerialServer serve(&sim, server);
+  app.add_flag("--exit-on-hangup", a->server.exit_on_hangup, "stop when the host closes the line");
+  return [a]() {
+    BarrettSim sim(a->model, a->object);
+    BarrettSerialServer serve(&sim, a->server);
     std::printf("%s\n", serve.pty_path().c_str());
     std::fflush(stdout);
     std::signal(SIGINT, OnSignal);
@@ -82,9 +60,34 @@ int main(int argc, char** argv) {
                  "rose %.3f m\n",
                  s.commands, s.errors, s.hangups, s.frames, s.lifted ? ", lifted" : "",
                  s.object_rise_m);
-    return 0;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "handrobot-sim: %s\n", e.what());
-    return 2;
-  }
+    return kExitOk;
+  };
+}
+
+Action AddReportCommand(CLI::App& app) {
+  auto report = std::make_shared<ReportOptions>();
+  CLI::App* rep = app.add_subcommand("report", "how the simulated hand followed the estimate");
+  rep->add_option("--log", report->log_path, "handrobot-sim's log")->required();
+  rep->add_option("--estimate", report->estimate_path, "handmatch run's results (.jsonl)")
+      ->required();
+  rep->add_option("--cam0", report->cam0, "the input video of camera 0")->required();
+  rep->add_option("--cam1", report->cam1, "the input video of camera 1")->required();
+  rep->add_option("--frames", report->frames_dir, "handrobot-sim's frames folder")->required();
+  rep->add_option("--truth", report->truth_path,
+                  "the clip's ground_truth.jsonl, to compare with the operator's true angles");
+  rep->add_option("--out", report->strip_path, "the PNG strip")->required();
+  rep->add_option("--columns", report->columns, "moments shown")->capture_default_str();
+  return [report]() {
+    std::printf("%s", WriteSimReport(*report).c_str());
+    return kExitOk;
+  };
+}
+
+}  // namespace
+}  // namespace handpose::cli
+
+int main(int argc, char** argv) {
+  return handpose::cli::RunTool(
+      "handrobot-sim", "handrobot-sim: a MuJoCo Barrett BH8 hand behind a pseudo-terminal",
+      {handpose::cli::AddReportCommand}, argc, argv, handpose::cli::AddSimulator);
 }

@@ -65,8 +65,8 @@ BarrettSerialServer::BarrettSerialServer(BarrettSim* sim, const SimServerOptions
   options_.Check();
   master_ = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
   if (master_ < 0 || grantpt(master_) != 0 || unlockpt(master_) != 0) {
-    throw InputError("/dev/ptmx",
-                     fmt::format("cannot open a pseudo-terminal: {}", std::strerror(errno)));
+    throw EnvironmentError("/dev/ptmx",
+                           fmt::format("cannot open a pseudo-terminal: {}", std::strerror(errno)));
   }
   pty_path_ = ptsname(master_);
   // Raw line discipline on the pair (on Linux the master's settings are the

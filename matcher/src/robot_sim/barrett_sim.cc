@@ -300,12 +300,12 @@ cv::Mat BarrettSim::Render(int width, int height) {
     r.width = std::min(width, model_->vis.global.offwidth);
     r.height = std::min(height, model_->vis.global.offheight);
     r.context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
-    if (r.context == nullptr) throw InputError("OSMesa", "cannot create a rendering context");
+    if (r.context == nullptr) throw EnvironmentError("OSMesa", "cannot create a rendering context");
     r.buffer.resize(static_cast<size_t>(model_->vis.global.offwidth) *
                     model_->vis.global.offheight * 4);
     if (!OSMesaMakeCurrent(r.context, r.buffer.data(), GL_UNSIGNED_BYTE,
                            model_->vis.global.offwidth, model_->vis.global.offheight)) {
-      throw InputError("OSMesa", "cannot make the rendering context current");
+      throw EnvironmentError("OSMesa", "cannot make the rendering context current");
     }
     mjv_defaultScene(&r.scene);
     mjv_defaultCamera(&r.camera);

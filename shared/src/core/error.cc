@@ -7,7 +7,8 @@ namespace handpose {
 
 void CheckFailed(const char* condition, const char* file, int line) {
   std::fprintf(stderr, "internal error: check failed: %s at %s:%d\n", condition, file, line);
-  std::abort();
+  std::fflush(stderr);
+  std::_Exit(kExitInternal);
 }
 
 }  // namespace handpose

@@ -1,5 +1,6 @@
 #include "hdf5_schema.h"
 
+#include <fmt/format.h>
 #include <vector>
 
 #include "handpose/core/error.h"
@@ -36,15 +37,16 @@ const std::array<DatasetSpec, kNumDatasets>& DatasetSpecs() {
                            "entry"};
       s[ibase + kSortedProportions] = {ig + "/sorted_proportions", ElementType::kFloat32, 3,
                                        "this camera's proportions of entry order[i]", "ratio"};
-      s[ibase + kBucketStart] = {ig + "/bucket_start",
-                                 ElementType::kUint32,
-                                 0,
-                                 "order[bucket_start[b] .. bucket_start[b+1]) are the entries "
-                                 "of bucket b = (i * bins + j) * bins + k, where i, j, k = "
-                                 "floor(bins * R) of R_tall, R_topheavy, R_rightbiased; bucket "
-                                 "bins^3 holds the views without a hand (bins: root attribute index_bins)",
-                                 "position in order",
-                                 true};
+      s[ibase + kBucketStart] = {
+          ig + "/bucket_start",
+          ElementType::kUint32,
+          0,
+          "order[bucket_start[b] .. bucket_start[b+1]) are the entries "
+          "of bucket b = (i * bins + j) * bins + k, where i, j, k = "
+          "floor(bins * R) of R_tall, R_topheavy, R_rightbiased; bucket "
+          "bins^3 holds the views without a hand (bins: root attribute index_bins)",
+          "position in order",
+          true};
     }
     return s;
   }();
@@ -97,6 +99,10 @@ void H5Handle::reset(hid_t id) {
 }
 
 namespace {
+[[noreturn]] void AttributeFailed(const char* name) {
+  throw EnvironmentError("HDF5", fmt::format("cannot write the attribute '{}' (disk full?)", name));
+}
+
 H5Handle StringType(size_t size) {
   H5Handle t(H5Tcopy(H5T_C_S1));
   H5Tset_size(t.get(), size);
@@ -110,15 +116,13 @@ void WriteStringAttribute(hid_t obj, const char* name, const std::string& value)
   H5Handle type = StringType(value.size() + 1);
   H5Handle space(H5Screate(H5S_SCALAR));
   H5Handle attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  HANDPOSE_CHECK(attr.valid());
-  HANDPOSE_CHECK(H5Awrite(attr.get(), type.get(), value.c_str()) >= 0);
+  if (!attr.valid() || H5Awrite(attr.get(), type.get(), value.c_str()) < 0) AttributeFailed(name);
 }
 
 void WriteIntAttribute(hid_t obj, const char* name, long long value) {
   H5Handle space(H5Screate(H5S_SCALAR));
   H5Handle attr(H5Acreate2(obj, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  HANDPOSE_CHECK(attr.valid());
-  HANDPOSE_CHECK(H5Awrite(attr.get(), H5T_NATIVE_LLONG, &value) >= 0);
+  if (!attr.valid() || H5Awrite(attr.get(), H5T_NATIVE_LLONG, &value) < 0) AttributeFailed(name);
 }
 
 void WriteStringArrayAttribute(hid_t obj, const char* name,
@@ -131,8 +135,7 @@ void WriteStringArrayAttribute(hid_t obj, const char* name,
   const hsize_t dims[1] = {values.size()};
   H5Handle space(H5Screate_simple(1, dims, nullptr));
   H5Handle attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  HANDPOSE_CHECK(attr.valid());
-  HANDPOSE_CHECK(H5Awrite(attr.get(), type.get(), buffer.data()) >= 0);
+  if (!attr.valid() || H5Awrite(attr.get(), type.get(), buffer.data()) < 0) AttributeFailed(name);
 }
 
 bool ReadStringAttribute(hid_t obj, const char* name, std::string* value) {
@@ -165,6 +168,10 @@ bool ReadIntAttribute(hid_t obj, const char* name, long long* value) {
 
 void SilenceHdf5() {
   static const bool done = [] {
+    // No library shutdown at exit: after a failed close (a full disk) HDF5 1.10
+    // keeps a half-closed file that crashes its own atexit handler. Every file
+    // is closed explicitly, so the shutdown has nothing left to do.
+    H5dont_atexit();
     H5open();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     return true;

@@ -1,4 +1,4 @@
-// The datasets of format version 1, shared by the writer and the reader (internal).
+// The datasets of the format, shared by the writer and the reader (internal).
 #pragma once
 
 #include <hdf5.h>
@@ -27,6 +27,9 @@ enum CameraDataset { kProportions = 0, kCells = 1, kHandArea = 2, kStatus = 3 };
 enum IndexDataset { kOrder = 0, kSortedProportions = 1, kBucketStart = 2 };
 
 const std::array<DatasetSpec, kNumDatasets>& DatasetSpecs();
+
+// Every dataset's attribute holding the checksum of its bytes (ChecksumString).
+inline constexpr const char* kChecksumAttribute = "checksum";
 
 // The file type of an element type: explicitly little-endian.
 hid_t FileType(ElementType t);
@@ -61,7 +64,8 @@ class H5Handle {
   hid_t id_;
 };
 
-// Turns HDF5's own error printing off once: we report errors ourselves.
+// Prepares HDF5 once, before any other call into it: its own error printing off
+// (we report errors ourselves) and no shutdown at exit.
 void SilenceHdf5();
 
 }  // namespace handpose::internal

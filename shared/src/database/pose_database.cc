@@ -1,19 +1,20 @@
 #include "handpose/database/pose_database.h"
 
-#include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <fmt/format.h>
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <vector>
 
+#include "handpose/core/checksum.h"
 #include "handpose/core/error.h"
 #include "hdf5_schema.h"
+#include "mapped_file.h"
 
 namespace handpose {
 
@@ -22,6 +23,9 @@ static_assert(std::endian::native == std::endian::little,
 
 using internal::DatasetSpecs;
 using internal::H5Handle;
+using internal::kNumDatasets;
+
+namespace {
 
 // Memory for a dataset read in (Access::kRead): 2 MiB aligned and marked for
 // transparent huge pages, since the search reads the cells at random and 4 KiB
@@ -38,24 +42,11 @@ struct HugeBuffer {
   ~HugeBuffer() { std::free(data); }
 };
 
-struct PoseDatabase::Storage {
-  void* map = nullptr;
-  size_t map_size = 0;
-  std::array<HugeBuffer, internal::kNumDatasets> buffers;  // kRead
-  ~Storage() {
-    if (map != nullptr) munmap(map, map_size);
-  }
-};
-
-PoseDatabase::PoseDatabase(PoseDatabase&&) noexcept = default;
-PoseDatabase& PoseDatabase::operator=(PoseDatabase&&) noexcept = default;
-PoseDatabase::~PoseDatabase() = default;
-
-namespace {
-
+// Where one dataset's bytes are in the file, and their stored checksum.
 struct DatasetLocation {
   haddr_t offset = 0;
   size_t bytes = 0;
+  uint64_t checksum = 0;
 };
 
 std::string RequireString(hid_t root, const char* name, const std::string& path) {
@@ -74,18 +65,83 @@ long long RequireInt(hid_t root, const char* name, const std::string& path) {
   return value;
 }
 
+// The format, version and root attributes; returns the number of entries.
+uint64_t ReadHeader(hid_t root, const std::string& path, DatabaseHeader* h) {
+  std::string format;
+  if (!internal::ReadStringAttribute(root, "format", &format) || format != kDatabaseFormatName) {
+    throw InputError(path, fmt::format("not a hand pose database (format attribute '{}', "
+                                       "expected '{}')",
+                                       format, kDatabaseFormatName));
+  }
+  const long long version = RequireInt(root, "format_version", path);
+  if (version != kDatabaseFormatVersion) {
+    throw InputError(path, fmt::format("database format version {}, this program reads version "
+                                       "{}; rebuild the database",
+                                       version, kDatabaseFormatVersion));
+  }
+  const long long n = RequireInt(root, "num_entries", path);
+  if (n < 0 || n >= (1ll << 32)) throw InputError(path, fmt::format("num_entries {}", n));
+  h->grid_spec = RequireString(root, "grid_spec", path);
+  h->mesh_digest = RequireString(root, "mesh_digest", path);
+  h->hand_shape = RequireString(root, "hand_shape", path);
+  h->handedness = RequireString(root, "handedness", path);
+  h->rig = RequireString(root, "rig", path);
+  const long long width = RequireInt(root, "image_width", path);
+  const long long height = RequireInt(root, "image_height", path);
+  if (width < 16 || height < 16 || width > 8192 || height > 8192) {
+    throw InputError(path, fmt::format("image size {}x{} is out of range", width, height));
+  }
+  h->image_width = static_cast<int>(width);
+  h->image_height = static_cast<int>(height);
+  h->feature_params = RequireString(root, "feature_params", path);
+  h->builder_version = RequireString(root, "builder_version", path);
+  h->created_utc = RequireString(root, "created_utc", path);
+  if (H5Aexists(root, "shard_index") > 0) {
+    const long long index = RequireInt(root, "shard_index", path);
+    const long long count = RequireInt(root, "shard_count", path);
+    const long long first = RequireInt(root, "shard_first_entry", path);
+    const long long grid = RequireInt(root, "grid_entries", path);
+    if (count < 1 || count > 1000000 || index < 0 || index >= count || first < 0 || grid < 0 ||
+        first > grid || n > grid - first) {
+      throw InputError(path, "inconsistent shard attributes");
+    }
+    h->shard = ShardInfo{static_cast<int>(index), static_cast<int>(count),
+                         static_cast<uint64_t>(first), static_cast<uint64_t>(grid)};
+  }
+  if (const long long bins = RequireInt(root, "index_bins", path); bins != kIndexBins) {
+    throw InputError(
+        path, fmt::format("proportion index of {} bins, this program reads {}", bins, kIndexBins));
+  }
+  return static_cast<uint64_t>(n);
+}
+
+void RequireDatasetExists(hid_t file, const std::string& name, const std::string& path) {
+  // H5Lexists needs every parent group to exist, so test the path prefix by prefix.
+  for (size_t slash = name.find('/', 1);; slash = name.find('/', slash + 1)) {
+    if (H5Lexists(file, name.substr(0, slash).c_str(), H5P_DEFAULT) <= 0) {
+      throw InputError(path, fmt::format("dataset {} is missing", name));
+    }
+    if (slash == std::string::npos) return;
+  }
+}
+
+uint64_t ReadChecksum(hid_t ds, const std::string& name, const std::string& path) {
+  std::string text;
+  uint64_t value = 0;
+  char tail = 0;
+  if (!internal::ReadStringAttribute(ds, internal::kChecksumAttribute, &text) ||
+      std::sscanf(text.c_str(), "xxh3_64:%16lx%c", &value, &tail) != 1 ||
+      ChecksumString(value) != text) {
+    throw InputError(path, fmt::format("dataset {} has no readable checksum attribute", name));
+  }
+  return value;
+}
+
 // Checks one dataset against the schema and returns where its bytes are.
 DatasetLocation CheckDataset(hid_t file, const internal::DatasetSpec& spec, uint64_t entries,
                              uint64_t file_size, const std::string& path) {
   const uint64_t n = spec.per_bucket ? kIndexBuckets + 2 : entries;
-  // H5Lexists needs every parent group to exist, so test the path prefix by prefix.
-  for (size_t slash = spec.path.find('/', 1);; slash = spec.path.find('/', slash + 1)) {
-    const std::string prefix = spec.path.substr(0, slash);
-    if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) {
-      throw InputError(path, fmt::format("dataset {} is missing", spec.path));
-    }
-    if (slash == std::string::npos) break;
-  }
+  RequireDatasetExists(file, spec.path, path);
   H5Handle ds(H5Dopen2(file, spec.path.c_str(), H5P_DEFAULT));
   if (!ds.valid()) throw InputError(path, fmt::format("dataset {} cannot be opened", spec.path));
   H5Handle type(H5Dget_type(ds.get()));
@@ -123,142 +179,184 @@ DatasetLocation CheckDataset(hid_t file, const internal::DatasetSpec& spec, uint
     throw InputError(
         path, fmt::format("dataset {} lies beyond the end of the file (truncated?)", spec.path));
   }
+  loc.checksum = ReadChecksum(ds.get(), spec.path, path);
   return loc;
 }
 
 }  // namespace
 
-PoseDatabase PoseDatabase::Open(const std::string& path, Access access) {
+struct PoseDatabase::Storage {
+  std::unique_ptr<internal::MappedFile> file;
+  std::array<HugeBuffer, kNumDatasets> buffers;  // Access::kRead
+  std::array<const uint8_t*, kNumDatasets> data{};
+  std::array<DatasetLocation, kNumDatasets> location;
+};
+
+PoseDatabase::PoseDatabase(PoseDatabase&&) noexcept = default;
+PoseDatabase& PoseDatabase::operator=(PoseDatabase&&) noexcept = default;
+PoseDatabase::~PoseDatabase() = default;
+
+PoseDatabase PoseDatabase::Open(const std::string& path, Access access, Content content) {
   internal::SilenceHdf5();
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw InputError(path, "no such database file");
   if (!S_ISREG(st.st_mode)) throw InputError(path, "not a regular file");
-  const uint64_t file_size = static_cast<uint64_t>(st.st_size);
-  {
-    const int fd = ::open(path.c_str(), O_RDONLY);
-    if (fd < 0) throw InputError(path, fmt::format("cannot read: {}", std::strerror(errno)));
-    ::close(fd);
-  }
+  PoseDatabase db;
+  db.path_ = path;
+  db.storage_ = std::make_unique<Storage>();
+  Storage& s = *db.storage_;
+  s.file = std::make_unique<internal::MappedFile>(path);
   if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path, "not an HDF5 file");
   H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (!file.valid()) throw InputError(path, "corrupt or truncated HDF5 file (cannot open it)");
-  const hid_t root = file.get();
-
-  std::string format;
-  if (!internal::ReadStringAttribute(root, "format", &format) || format != kDatabaseFormatName) {
-    throw InputError(path, fmt::format("not a hand pose database (format attribute '{}', "
-                                       "expected '{}')",
-                                       format, kDatabaseFormatName));
+  db.size_ = ReadHeader(file.get(), path, &db.header_);
+  for (int d = 0; d < kNumDatasets; ++d) {
+    s.location[d] = CheckDataset(file.get(), DatasetSpecs()[d], db.size_, s.file->size(), path);
   }
-  const long long version = RequireInt(root, "format_version", path);
-  if (version != kDatabaseFormatVersion) {
-    throw InputError(path, fmt::format("database format version {}, this program reads version "
-                                       "{}; rebuild the database",
-                                       version, kDatabaseFormatVersion));
-  }
-  const long long n = RequireInt(root, "num_entries", path);
-  if (n < 0) throw InputError(path, "negative num_entries");
-
-  PoseDatabase db;
-  db.path_ = path;
-  db.size_ = static_cast<uint64_t>(n);
-  DatabaseHeader& h = db.header_;
-  h.grid_spec = RequireString(root, "grid_spec", path);
-  h.mesh_digest = RequireString(root, "mesh_digest", path);
-  h.hand_shape = RequireString(root, "hand_shape", path);
-  h.handedness = RequireString(root, "handedness", path);
-  h.rig = RequireString(root, "rig", path);
-  h.image_width = static_cast<int>(RequireInt(root, "image_width", path));
-  h.image_height = static_cast<int>(RequireInt(root, "image_height", path));
-  h.feature_params = RequireString(root, "feature_params", path);
-  h.builder_version = RequireString(root, "builder_version", path);
-  h.created_utc = RequireString(root, "created_utc", path);
-  if (H5Aexists(root, "shard_index") > 0) {
-    ShardInfo shard;
-    shard.index = static_cast<int>(RequireInt(root, "shard_index", path));
-    shard.count = static_cast<int>(RequireInt(root, "shard_count", path));
-    shard.first_entry = static_cast<uint64_t>(RequireInt(root, "shard_first_entry", path));
-    shard.grid_entries = static_cast<uint64_t>(RequireInt(root, "grid_entries", path));
-    if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count ||
-        shard.first_entry + db.size_ > shard.grid_entries) {
-      throw InputError(path, "inconsistent shard attributes");
-    }
-    h.shard = shard;
-  }
-
-  if (RequireInt(root, "index_bins", path) != kIndexBins) {
-    throw InputError(path, fmt::format("proportion index of {} bins, this program reads {}",
-                                       RequireInt(root, "index_bins", path), kIndexBins));
-  }
-  const auto& specs = DatasetSpecs();
-  std::array<DatasetLocation, internal::kNumDatasets> loc;
-  for (int d = 0; d < internal::kNumDatasets; ++d) {
-    loc[d] = CheckDataset(root, specs[d], db.size_, file_size, path);
-  }
-
-  db.storage_ = std::make_unique<Storage>();
-  std::array<const uint8_t*, internal::kNumDatasets> data{};
-  if (access != Access::kRead && file_size > 0) {
-    const int fd = ::open(path.c_str(), O_RDONLY);
-    void* map = fd >= 0 ? mmap(nullptr, file_size, PROT_READ, MAP_SHARED, fd, 0) : MAP_FAILED;
-    if (fd >= 0) ::close(fd);
-    if (map != MAP_FAILED) {
-      db.storage_->map = map;
-      db.storage_->map_size = file_size;
-      db.mapped_ = true;
-      for (int d = 0; d < internal::kNumDatasets; ++d) {
-        data[d] = static_cast<const uint8_t*>(map) + loc[d].offset;
+  if (access != Access::kRead && s.file->Map()) {
+    db.mapped_ = true;
+    for (int d = 0; d < kNumDatasets; ++d) s.data[d] = s.file->data() + s.location[d].offset;
+  } else if (access == Access::kMap) {
+    throw InputError(path, fmt::format("cannot memory-map: {}", std::strerror(errno)));
+  } else {
+    for (int d = 0; d < kNumDatasets; ++d) {
+      HugeBuffer& buffer = s.buffers[d];
+      if (s.location[d].bytes == 0) continue;
+      buffer.Allocate(s.location[d].bytes);
+      if (buffer.data == nullptr)
+        throw EnvironmentError(path, "out of memory reading the database");
+      H5Handle ds(H5Dopen2(file.get(), DatasetSpecs()[d].path.c_str(), H5P_DEFAULT));
+      if (H5Dread(ds.get(), internal::FileType(DatasetSpecs()[d].type), H5S_ALL, H5S_ALL,
+                  H5P_DEFAULT, buffer.data) < 0) {
+        throw InputError(path, fmt::format("cannot read dataset {}", DatasetSpecs()[d].path));
       }
-    } else if (access == Access::kMap) {
-      throw InputError(path, fmt::format("cannot memory-map: {}", std::strerror(errno)));
+      s.data[d] = static_cast<const uint8_t*>(buffer.data);
     }
   }
-  if (!db.mapped_) {
-    for (int d = 0; d < internal::kNumDatasets; ++d) {
-      HugeBuffer& buffer = db.storage_->buffers[d];
-      if (loc[d].bytes == 0) continue;
-      buffer.Allocate(loc[d].bytes);
-      if (buffer.data == nullptr) throw InputError(path, "out of memory reading the database");
-      H5Handle ds(H5Dopen2(root, specs[d].path.c_str(), H5P_DEFAULT));
-      if (H5Dread(ds.get(), internal::FileType(specs[d].type), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                  buffer.data) < 0) {
-        throw InputError(path, fmt::format("cannot read dataset {}", specs[d].path));
-      }
-      data[d] = static_cast<const uint8_t*>(buffer.data);
-    }
-  }
-  db.angles_ = reinterpret_cast<const float*>(data[internal::kAngles]);
+  db.PointAtDatasets();
+  db.CheckIndexBounds();
+  if (content == Content::kCheck) db.CheckContent();
+  return db;
+}
+
+void PoseDatabase::PointAtDatasets() {
+  const auto& data = storage_->data;
+  angles_ = reinterpret_cast<const float*>(data[internal::kAngles]);
   for (int cam = 0; cam < 2; ++cam) {
     const int base = cam == 0 ? internal::kCamera0 : internal::kCamera1;
-    db.proportions_[cam] = reinterpret_cast<const float*>(data[base + internal::kProportions]);
-    db.cells_[cam] = data[base + internal::kCells];
-    db.area_[cam] = reinterpret_cast<const uint32_t*>(data[base + internal::kHandArea]);
-    db.status_[cam] = data[base + internal::kStatus];
+    proportions_[cam] = reinterpret_cast<const float*>(data[base + internal::kProportions]);
+    cells_[cam] = data[base + internal::kCells];
+    area_[cam] = reinterpret_cast<const uint32_t*>(data[base + internal::kHandArea]);
+    status_[cam] = data[base + internal::kStatus];
     const int ibase = cam == 0 ? internal::kIndex0 : internal::kIndex1;
-    ProportionIndex& index = db.index_[cam];
+    ProportionIndex& index = index_[cam];
     index.order = reinterpret_cast<const uint32_t*>(data[ibase + internal::kOrder]);
     index.sorted_proportions =
         reinterpret_cast<const float*>(data[ibase + internal::kSortedProportions]);
     index.bucket_start = reinterpret_cast<const uint32_t*>(data[ibase + internal::kBucketStart]);
-    // The search trusts these as array positions: check them (a few ms for 770k).
+  }
+}
+
+// The search trusts these as array positions, from the first query on, so they
+// are checked at open whatever Content says (a few ms for 771k entries).
+void PoseDatabase::CheckIndexBounds() const {
+  for (int cam = 0; cam < 2; ++cam) {
+    const ProportionIndex& index = index_[cam];
     uint32_t previous = 0;
     for (int b = 0; b < kIndexBuckets + 2; ++b) {
-      if (index.bucket_start[b] < previous || index.bucket_start[b] > db.size_) {
-        throw InputError(path, fmt::format("camera {} index: bucket_start is corrupt", cam));
+      if (index.bucket_start[b] < previous || index.bucket_start[b] > size_) {
+        throw InputError(path_, fmt::format("camera {} index: bucket_start is corrupt", cam));
       }
       previous = index.bucket_start[b];
     }
-    if (previous != db.size_ || index.bucket_start[0] != 0) {
-      throw InputError(path, fmt::format("camera {} index does not cover the entries", cam));
+    if (previous != size_ || index.bucket_start[0] != 0) {
+      throw InputError(path_, fmt::format("camera {} index does not cover the entries", cam));
     }
     uint32_t worst = 0;
-    for (uint64_t i = 0; i < db.size_; ++i) worst = std::max(worst, index.order[i]);
-    if (db.size_ > 0 && worst >= db.size_) {
-      throw InputError(path, fmt::format("camera {} index: order is corrupt", cam));
+    for (uint64_t i = 0; i < size_; ++i) worst = std::max(worst, index.order[i]);
+    if (size_ > 0 && worst >= size_) {
+      throw InputError(path_, fmt::format("camera {} index: order is corrupt", cam));
     }
   }
-  return db;
 }
+
+namespace {
+
+// Collects problems up to a limit; Full() stops the scans early.
+struct Problems {
+  size_t max;
+  std::vector<std::string> lines;
+  bool Full() const { return lines.size() >= max; }
+  template <typename... Args>
+  void Add(fmt::format_string<Args...> f, Args&&... args) {
+    if (!Full()) lines.push_back(fmt::format(f, std::forward<Args>(args)...));
+  }
+};
+
+bool InUnitRange(float v) { return std::isfinite(v) && v >= 0.0f && v <= 1.0f; }
+
+}  // namespace
+
+std::vector<std::string> PoseDatabase::ContentProblems(size_t max_problems) const {
+  Problems p{std::max<size_t>(1, max_problems), {}};
+  const Storage& s = *storage_;
+  for (int d = 0; d < kNumDatasets; ++d) {
+    const uint64_t sum = Xxh3(s.data[d], s.location[d].bytes);
+    if (sum != s.location[d].checksum) {
+      p.Add("dataset {}: checksum {} differs from the stored {} (the data is damaged)",
+            DatasetSpecs()[d].path, ChecksumString(sum), ChecksumString(s.location[d].checksum));
+    }
+  }
+  for (uint64_t i = 0; i < size_ && !p.Full(); ++i) {
+    for (int d = 0; d < kNumDofs; ++d) {
+      const float v = angles_[i * kNumDofs + d];
+      const DofInfo& info = DofTable()[d];
+      // Stored as float: allow the rounding of a range end.
+      if (!(std::isfinite(v) && v >= info.min_deg - 1e-3 && v <= info.max_deg + 1e-3)) {
+        p.Add("dataset /angles entry {}: {} = {} is outside its range [{}, {}]", i, info.name, v,
+              info.min_deg, info.max_deg);
+      }
+    }
+  }
+  const uint64_t pixels = static_cast<uint64_t>(header_.image_width) * header_.image_height;
+  for (int cam = 0; cam < 2; ++cam) {
+    for (uint64_t i = 0; i < size_ && !p.Full(); ++i) {
+      const uint8_t status = status_[cam][i];
+      const float* r = proportions_[cam] + i * kNumProportions;
+      if (status > static_cast<uint8_t>(FeatureStatus::kTooSmall)) {
+        p.Add("dataset /camera{}/status entry {}: unknown status {}", cam, i, status);
+      } else if (!InUnitRange(r[0]) || !InUnitRange(r[1]) || !InUnitRange(r[2])) {
+        p.Add("dataset /camera{}/proportions entry {}: {} {} {} not in [0, 1]", cam, i, r[0], r[1],
+              r[2]);
+      } else if (area_[cam][i] > pixels) {
+        p.Add("dataset /camera{}/hand_area entry {}: {} pixels, more than the image's {}", cam, i,
+              area_[cam][i], pixels);
+      }
+    }
+    // The index must be a permutation whose proportions are the entries'.
+    std::vector<bool> seen(size_);
+    const ProportionIndex& index = index_[cam];
+    for (uint64_t k = 0; k < size_ && !p.Full(); ++k) {
+      const uint32_t e = index.order[k];
+      if (seen[e]) p.Add("dataset /index/camera{}/order: entry {} is listed twice", cam, e);
+      seen[e] = true;
+      if (std::memcmp(index.sorted_proportions + k * kNumProportions,
+                      proportions_[cam] + static_cast<uint64_t>(e) * kNumProportions,
+                      sizeof(float) * kNumProportions) != 0) {
+        p.Add("dataset /index/camera{}/sorted_proportions row {}: not the proportions of entry {}",
+              cam, k, e);
+      }
+    }
+  }
+  return p.lines;
+}
+
+void PoseDatabase::CheckContent() const {
+  const std::vector<std::string> problems = ContentProblems(1);
+  if (!problems.empty()) throw InputError(path_, problems.front());
+}
+
+bool PoseDatabase::Unchanged() const { return storage_->file->Unchanged(); }
 
 HandPose PoseDatabase::Pose(uint64_t i) const {
   HANDPOSE_CHECK(i < size_);

@@ -1,28 +1,96 @@
 #include "handpose/database/pose_database_writer.h"
 
+#include <sys/statvfs.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
+#include <filesystem>
 #include <vector>
 
+#include "handpose/core/checksum.h"
 #include "handpose/core/error.h"
 #include "hdf5_schema.h"
+#include "mapped_file.h"
 
 namespace handpose {
 
 using internal::DatasetSpecs;
 using internal::H5Handle;
+using internal::kNumDatasets;
+
+namespace {
+
+// A failed write: the disk (or quota) is full, or the device failed.
+[[noreturn]] void WriteFailed(const std::string& path, const char* what) {
+  const int err = errno;
+  throw EnvironmentError(
+      path, fmt::format("{} failed: {}", what,
+                        err == ENOSPC || err == EDQUOT || err == EFBIG ? "the disk is full"
+                        : err != 0                                     ? std::strerror(err)
+                                   : "write error (disk full?)"));
+}
+
+void RefuseIfInUse(const std::string& path) {
+  if (internal::FileInUse(path)) {
+    throw InputError(
+        path,
+        "is open in a running program (it holds the database's lock); write the new "
+        "database elsewhere and rename it over this one when that program has stopped");
+  }
+}
+
+}  // namespace
+
+uint64_t DatabaseFileBytes(uint64_t num_entries, const DatabaseHeader& header) {
+  uint64_t bytes = 0;
+  for (const internal::DatasetSpec& spec : DatasetSpecs()) {
+    const uint64_t rows = spec.per_bucket ? kIndexBuckets + 2 : num_entries;
+    bytes += rows * std::max(1, spec.columns) * internal::ElementSize(spec.type) + 4096;
+  }
+  constexpr uint64_t kMetadata = 64 << 10;  // groups, attributes, superblock: a generous bound
+  return bytes + kMetadata + header.grid_spec.size() + header.rig.size() +
+         header.hand_shape.size() + header.feature_params.size();
+}
+
+void CheckDatabaseOutput(const std::string& path, uint64_t num_entries,
+                         const DatabaseHeader& header, uint64_t extra_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path, "is a folder, not a database file");
+  const fs::path parent = fs::absolute(path, ec).parent_path();
+  if (!fs::is_directory(parent, ec)) {
+    throw InputError(path, fmt::format("the folder {} does not exist", parent.string()));
+  }
+  if (::access(parent.c_str(), W_OK) != 0) {
+    throw InputError(path, fmt::format("the folder {} is not writable", parent.string()));
+  }
+  RefuseIfInUse(path);
+  struct statvfs fs_info {};
+  if (::statvfs(parent.c_str(), &fs_info) == 0) {
+    const uint64_t free_bytes = static_cast<uint64_t>(fs_info.f_bavail) * fs_info.f_frsize;
+    const uint64_t needed = DatabaseFileBytes(num_entries, header) + extra_bytes;
+    if (free_bytes < needed) {
+      throw EnvironmentError(parent.string(),
+                             fmt::format("the disk is too full: the database needs {:.1f} MB, "
+                                         "{:.1f} MB are free",
+                                         needed / 1e6, free_bytes / 1e6));
+    }
+  }
+}
 
 struct PoseDatabaseWriter::Handles {
   H5Handle file;
-  std::array<H5Handle, internal::kNumDatasets> datasets;
+  std::array<H5Handle, kNumDatasets> datasets;
+  std::array<Xxh3Stream, kNumDatasets> checksums;
   // What the proportion index is built from in Finish().
   std::array<std::vector<std::array<float, kNumProportions>>, 2> proportions;
   std::array<std::vector<uint8_t>, 2> status;
 
-  // Writes rows [first, first + count) of dataset d from `data` (file layout).
+  // Writes rows [first, first + count) of dataset d from `data` (file layout);
+  // rows come in order, so the checksum is of the whole dataset in the end.
   void WriteRows(int d, uint64_t first, uint64_t count, const void* data, const std::string& path) {
     if (count == 0) return;
     const internal::DatasetSpec& spec = DatasetSpecs()[d];
@@ -31,11 +99,23 @@ struct PoseDatabaseWriter::Handles {
     H5Handle file_space(H5Dget_space(datasets[d].get()));
     H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr);
     H5Handle mem_space(H5Screate_simple(spec.columns > 0 ? 2 : 1, size, nullptr));
+    errno = 0;
     // The host is little-endian (checked at build time), so the file type is the memory type.
     if (H5Dwrite(datasets[d].get(), internal::FileType(spec.type), mem_space.get(),
                  file_space.get(), H5P_DEFAULT, data) < 0) {
-      throw InputError(path, "write failed (disk full?)");
+      WriteFailed(path, "writing the database");
     }
+    checksums[d].Update(data, count * std::max(1, spec.columns) * internal::ElementSize(spec.type));
+  }
+
+  // Closes everything; false when the file could not be flushed.
+  bool Close() {
+    for (auto& d : datasets) d.reset();
+    if (!file.valid()) return true;
+    errno = 0;
+    const herr_t flushed = H5Fflush(file.get(), H5F_SCOPE_GLOBAL);
+    const herr_t closed = H5Fclose(file.release());
+    return flushed >= 0 && closed >= 0;
   }
 };
 
@@ -47,29 +127,45 @@ PoseDatabaseWriter::PoseDatabaseWriter(const std::string& path, const DatabaseHe
     throw InputError(path,
                      fmt::format("{} entries: the format holds at most 2^32 - 1", num_entries));
   }
+  RefuseIfInUse(path);
+  h_ = new Handles;
+  try {
+    CreateFile(header);
+    CreateDatasets();
+  } catch (...) {
+    Abandon();
+    throw;
+  }
+  for (int cam = 0; cam < 2; ++cam) {
+    h_->proportions[cam].reserve(num_entries);
+    h_->status[cam].reserve(num_entries);
+  }
+}
+
+void PoseDatabaseWriter::CreateFile(const DatabaseHeader& header) {
   // Metadata with checksums (the 1.10 format) so that a flipped byte in the
   // file's structure is caught on open; objects of 512 bytes and more start on a
-  // 4 KiB page so each dataset can be mapped on its own.
+  // 4 KiB page so each dataset can be mapped on its own. A strong close: closing
+  // the file closes whatever is still open in it, also on an error path.
   H5Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
   H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_V110);
   H5Pset_alignment(fapl.get(), 512, 4096);
-  h_ = new Handles;
+  H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
   // No modification times on the root group (nor, below, on any other object), so
   // that the same input gives the same bytes.
   H5Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
   H5Pset_obj_track_times(fcpl.get(), false);
+  errno = 0;
   h_->file.reset(H5Fcreate(partial_path_.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
   if (!h_->file.valid()) {
-    delete h_;
-    h_ = nullptr;
-    throw InputError(path, fmt::format("cannot create '{}' (does the folder exist, is it "
-                                       "writable?)",
-                                       partial_path_));
+    const int err = errno;
+    throw InputError(path_, fmt::format("cannot create '{}': {}", partial_path_,
+                                        err != 0 ? std::strerror(err) : "unknown error"));
   }
   const hid_t root = h_->file.get();
   internal::WriteStringAttribute(root, "format", kDatabaseFormatName);
   internal::WriteIntAttribute(root, "format_version", kDatabaseFormatVersion);
-  internal::WriteIntAttribute(root, "num_entries", static_cast<long long>(num_entries));
+  internal::WriteIntAttribute(root, "num_entries", static_cast<long long>(num_entries_));
   std::vector<std::string> names;
   for (const DofInfo& d : DofTable()) names.push_back(d.name);
   internal::WriteStringArrayAttribute(root, "dof_names", names);
@@ -92,15 +188,18 @@ PoseDatabaseWriter::PoseDatabaseWriter(const std::string& path, const DatabaseHe
     internal::WriteIntAttribute(root, "grid_entries",
                                 static_cast<long long>(header.shard->grid_entries));
   }
+  internal::WriteIntAttribute(root, "index_bins", kIndexBins);
+}
 
+void PoseDatabaseWriter::CreateDatasets() {
+  const hid_t root = h_->file.get();
   // Groups and datasets without modification times, so that the same input
   // gives the same bytes.
   H5Handle gcpl(H5Pcreate(H5P_GROUP_CREATE));
   H5Pset_obj_track_times(gcpl.get(), false);
-  internal::WriteIntAttribute(root, "index_bins", kIndexBins);
   for (const char* g : {"/camera0", "/camera1", "/index", "/index/camera0", "/index/camera1"}) {
     H5Handle group(H5Gcreate2(root, g, H5P_DEFAULT, gcpl.get(), H5P_DEFAULT));
-    HANDPOSE_CHECK(group.valid());
+    if (!group.valid()) WriteFailed(partial_path_, "creating a group");
     const std::string name = g;
     internal::WriteStringAttribute(group.get(), "description",
                                    name == "/index"
@@ -114,33 +213,30 @@ PoseDatabaseWriter::PoseDatabaseWriter(const std::string& path, const DatabaseHe
   H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER);
   H5Pset_obj_track_times(dcpl.get(), false);
   const auto& specs = DatasetSpecs();
-  for (int d = 0; d < internal::kNumDatasets; ++d) {
-    const hsize_t rows = specs[d].per_bucket ? kIndexBuckets + 2 : num_entries;
+  for (int d = 0; d < kNumDatasets; ++d) {
+    const hsize_t rows = specs[d].per_bucket ? kIndexBuckets + 2 : num_entries_;
     const hsize_t dims[2] = {rows, static_cast<hsize_t>(specs[d].columns)};
     H5Handle space(H5Screate_simple(specs[d].columns > 0 ? 2 : 1, dims, nullptr));
+    errno = 0;
     h_->datasets[d].reset(H5Dcreate2(root, specs[d].path.c_str(), internal::FileType(specs[d].type),
                                      space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
     if (!h_->datasets[d].valid()) {
-      delete h_;
-      h_ = nullptr;
-      std::remove(partial_path_.c_str());
-      throw InputError(path, fmt::format("cannot allocate {} entries (disk full?)", num_entries));
+      WriteFailed(partial_path_, fmt::format("allocating {} entries", num_entries_).c_str());
     }
     internal::WriteStringAttribute(h_->datasets[d].get(), "description", specs[d].description);
     internal::WriteStringAttribute(h_->datasets[d].get(), "units", specs[d].units);
   }
-  for (int cam = 0; cam < 2; ++cam) {
-    h_->proportions[cam].reserve(num_entries);
-    h_->status[cam].reserve(num_entries);
-  }
 }
 
-PoseDatabaseWriter::~PoseDatabaseWriter() {
-  if (h_ != nullptr) {
-    delete h_;
-    std::remove(partial_path_.c_str());
-  }
+void PoseDatabaseWriter::Abandon() {
+  if (h_ == nullptr) return;
+  h_->Close();
+  delete h_;
+  h_ = nullptr;
+  std::remove(partial_path_.c_str());
 }
+
+PoseDatabaseWriter::~PoseDatabaseWriter() { Abandon(); }
 
 void PoseDatabaseWriter::Append(std::span<const DatabaseEntry> entries) {
   HANDPOSE_CHECK(h_ != nullptr);
@@ -150,30 +246,29 @@ void PoseDatabaseWriter::Append(std::span<const DatabaseEntry> entries) {
   const auto& specs = DatasetSpecs();
   std::vector<uint8_t> buffer;
   for (int d = 0; d < internal::kIndex0; ++d) {
-    const int cols = std::max(1, specs[d].columns);
-    const size_t elem = internal::ElementSize(specs[d].type);
-    buffer.resize(n * cols * elem);
+    const size_t row_bytes = std::max(1, specs[d].columns) * internal::ElementSize(specs[d].type);
+    buffer.resize(n * row_bytes);
     for (size_t i = 0; i < n; ++i) {
       const DatabaseEntry& e = entries[i];
-      uint8_t* row = buffer.data() + i * cols * elem;
+      uint8_t* row = buffer.data() + i * row_bytes;
       if (d == internal::kAngles) {
-        std::memcpy(row, e.angles.data(), cols * elem);
+        std::memcpy(row, e.angles.data(), row_bytes);
         continue;
       }
       const int cam = d >= internal::kCamera1 ? 1 : 0;
       const StoredView& v = e.views[cam];
       switch (d - (cam == 0 ? internal::kCamera0 : internal::kCamera1)) {
         case internal::kProportions:
-          std::memcpy(row, v.proportions.data(), cols * elem);
+          std::memcpy(row, v.proportions.data(), row_bytes);
           break;
         case internal::kCells:
-          std::memcpy(row, v.cells.data(), cols * elem);
+          std::memcpy(row, v.cells.data(), row_bytes);
           break;
         case internal::kHandArea:
-          std::memcpy(row, &v.hand_area, elem);
+          std::memcpy(row, &v.hand_area, row_bytes);
           break;
         case internal::kStatus:
-          std::memcpy(row, &v.status, elem);
+          std::memcpy(row, &v.status, row_bytes);
           break;
       }
     }
@@ -188,9 +283,7 @@ void PoseDatabaseWriter::Append(std::span<const DatabaseEntry> entries) {
   written_ += n;
 }
 
-void PoseDatabaseWriter::Finish() {
-  HANDPOSE_CHECK(h_ != nullptr);
-  HANDPOSE_CHECK(written_ == num_entries_);
+void PoseDatabaseWriter::WriteIndex() {
   // The proportion index: a stable counting sort of the entries by bucket, views
   // without a hand in the extra last bucket.
   for (int cam = 0; cam < 2; ++cam) {
@@ -215,20 +308,28 @@ void PoseDatabaseWriter::Finish() {
                   partial_path_);
     h_->WriteRows(base + internal::kBucketStart, 0, start.size(), start.data(), partial_path_);
   }
-  for (auto& d : h_->datasets) d.reset();
-  const herr_t flushed = H5Fflush(h_->file.get(), H5F_SCOPE_GLOBAL);
-  const herr_t closed = H5Fclose(h_->file.release());
-  delete h_;
-  h_ = nullptr;
-  if (flushed < 0 || closed < 0) {
+}
+
+void PoseDatabaseWriter::Finish() {
+  HANDPOSE_CHECK(h_ != nullptr);
+  HANDPOSE_CHECK(written_ == num_entries_);
+  try {
+    WriteIndex();
+    for (int d = 0; d < kNumDatasets; ++d) {
+      internal::WriteStringAttribute(h_->datasets[d].get(), internal::kChecksumAttribute,
+                                     ChecksumString(h_->checksums[d].Digest()));
+    }
+    if (!h_->Close()) WriteFailed(partial_path_, "flushing the database");
+    delete h_;
+    h_ = nullptr;
+    RefuseIfInUse(path_);
+    if (std::rename(partial_path_.c_str(), path_.c_str()) != 0) {
+      WriteFailed(path_, "renaming the finished database into place");
+    }
+  } catch (...) {
+    Abandon();
     std::remove(partial_path_.c_str());
-    throw InputError(partial_path_, "could not flush the database (disk full?)");
-  }
-  if (std::rename(partial_path_.c_str(), path_.c_str()) != 0) {
-    const int err = errno;
-    std::remove(partial_path_.c_str());
-    throw InputError(path_, fmt::format("cannot rename the finished database into place: {}",
-                                        std::strerror(err)));
+    throw;
   }
 }
 

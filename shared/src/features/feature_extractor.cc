@@ -65,9 +65,12 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask) const {
 HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out,
                                        cv::Rect* cutout_out) const {
   HandFeatures f;
+  f.image_size = mask.size();
   const HandRegion region = LargestComponent(mask);
   if (region.empty()) return f;
   f.component_area = region.area;
+  f.component_box = region.box;
+  f.border_sides = BorderSides(region.box, mask.size());
   f.status = FeatureStatus::kTooSmall;
   if (region.area < options_.min_component_area) return f;
 
@@ -79,7 +82,7 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out
   f.s_end = forearm.s_end;
   f.e = forearm.e;
   f.e_end = forearm.e_end;
-  HandRegion hand{region.mask.clone(), region.offset, region.image_size, region.area};
+  HandRegion hand{region.mask.clone(), region.offset, region.image_size, region.box, region.area};
   RemoveForearm(forearm, &hand);
   if (hand.area < options_.min_component_area) {
     // A wrist line that leaves (almost) nothing is wrong: keep the whole region.

@@ -8,6 +8,13 @@
 
 namespace handpose {
 
+int BorderSides(const cv::Rect& box, cv::Size image_size) {
+  if (box.empty()) return 0;
+  return (box.x <= 0 ? kBorderLeft : 0) | (box.y <= 0 ? kBorderTop : 0) |
+         (box.x + box.width >= image_size.width ? kBorderRight : 0) |
+         (box.y + box.height >= image_size.height ? kBorderBottom : 0);
+}
+
 HandRegion LargestComponent(const cv::Mat& mask) {
   HANDPOSE_CHECK(mask.type() == CV_8UC1);
   HandRegion region;
@@ -35,6 +42,7 @@ HandRegion LargestComponent(const cv::Mat& mask) {
   cv::compare(labels, best, component, cv::CMP_EQ);
   const cv::Rect box = cv::boundingRect(component);
   region.area = areas[best];
+  region.box = box + roi.tl();
   region.offset = roi.tl() + box.tl() - cv::Point(1, 1);
   cv::copyMakeBorder(component(box), region.mask, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
   return region;

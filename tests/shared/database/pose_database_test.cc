@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -17,9 +18,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A valid entry: every angle within its DOF's range, proportions in [0, 1).
 DatabaseEntry MakeEntry(uint64_t i) {
   DatabaseEntry e;
-  for (int d = 0; d < kNumDofs; ++d) e.angles[d] = static_cast<float>(i % 97) + 0.25f * d;
+  for (int d = 0; d < kNumDofs; ++d) {
+    const DofInfo& info = DofTable()[d];
+    e.angles[d] =
+        static_cast<float>(info.min_deg + (info.max_deg - info.min_deg) *
+                                              static_cast<double>((i * 13 + d) % 100) / 100.0);
+  }
   for (int cam = 0; cam < 2; ++cam) {
     StoredView& v = e.views[cam];
     for (int k = 0; k < kNumProportions; ++k)
@@ -32,7 +39,8 @@ DatabaseEntry MakeEntry(uint64_t i) {
   return e;
 }
 
-std::string WriteDatabase(const std::string& name, uint64_t n, size_t block = 128) {
+std::string WriteDatabase(const std::string& name, uint64_t n, size_t block = 128,
+                          const std::function<void(uint64_t, DatabaseEntry*)>& edit = {}) {
   const std::string path = test::TempPath("") + name;
   DatabaseHeader header;
   header.grid_spec = "test grid";
@@ -46,6 +54,7 @@ std::string WriteDatabase(const std::string& name, uint64_t n, size_t block = 12
   std::vector<DatabaseEntry> entries;
   for (uint64_t i = 0; i < n; ++i) {
     entries.push_back(MakeEntry(i));
+    if (edit) edit(i, &entries.back());
     if (entries.size() == block || i + 1 == n) {
       writer.Append(entries);
       entries.clear();
@@ -211,39 +220,149 @@ TEST(PoseDatabase, CompressedDatasetIsAClearError) {
   EXPECT_NE(ErrorOf(path).find("compressed"), std::string::npos) << ErrorOf(path);
 }
 
-TEST(PoseDatabase, RandomDamageNeverCrashes) {
+// Everything a reader serves: every entry and both cameras' index.
+std::vector<char> ServedContent(const PoseDatabase& db) {
+  std::vector<char> out;
+  const auto add = [&](const void* p, size_t n) {
+    out.insert(out.end(), static_cast<const char*>(p), static_cast<const char*>(p) + n);
+  };
+  add(db.angles(), db.size() * kNumDofs * 4);
+  for (int cam = 0; cam < 2; ++cam) {
+    add(db.proportions(cam), db.size() * kNumProportions * 4);
+    add(db.cells(cam), db.size() * kNumCells);
+    add(db.hand_area(cam), db.size() * 4);
+    add(db.status(cam), db.size());
+    add(db.index(cam).order, db.size() * 4);
+    add(db.index(cam).sorted_proportions, db.size() * kNumProportions * 4);
+    add(db.index(cam).bucket_start, (kIndexBuckets + 2) * 4);
+  }
+  return out;
+}
+
+// Byte flips anywhere, the datasets included, and truncations: every damaged
+// copy is refused at open, or serves exactly what the good file serves (a flip
+// in the padding between aligned datasets); never a crash, never other data.
+TEST(PoseDatabase, DamageIsRefusedOrHarmless) {
   const std::string path = WriteDatabase("fuzz.h5", 300);
   const auto size = fs::file_size(path);
   std::ifstream in(path, std::ios::binary);
   const std::vector<char> good((std::istreambuf_iterator<char>(in)), {});
+  const std::vector<char> served = ServedContent(PoseDatabase::Open(path));
+  // Where the per-entry datasets are, so that half the flips land in their data.
+  std::vector<std::pair<uint64_t, uint64_t>> data;
+  WithFile(path, [&](hid_t file) {
+    for (const char* name : {"/angles", "/camera0/cells", "/camera1/status", "/camera0/hand_area",
+                             "/index/camera1/order", "/camera1/proportions"}) {
+      const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+      data.push_back({H5Dget_offset(ds), H5Dget_storage_size(ds)});
+      H5Dclose(ds);
+    }
+  });
   std::mt19937 rng(1234);
-  int errors = 0, opened = 0;
-  for (int iteration = 0; iteration < 300; ++iteration) {
+  int refused = 0, harmless = 0;
+  for (int iteration = 0; iteration < 400; ++iteration) {
     std::vector<char> bytes = good;
-    if (iteration % 2 == 0) {
+    if (iteration % 4 == 0) {
       bytes.resize(std::uniform_int_distribution<size_t>(0, size - 1)(rng));
     } else {
-      for (int k = 0; k < 4; ++k) {
-        bytes[std::uniform_int_distribution<size_t>(0, size - 1)(rng)] ^=
-            static_cast<char>(1 << (rng() % 8));
+      size_t at = std::uniform_int_distribution<size_t>(0, size - 1)(rng);
+      if (iteration % 2 == 1) {
+        const auto& [offset, bytes_in] = data[rng() % data.size()];
+        at = offset + std::uniform_int_distribution<size_t>(0, bytes_in - 1)(rng);
       }
+      bytes[at] ^= static_cast<char>(1 << (rng() % 8));
     }
     const std::string bad = test::TempPath("fuzz_case.h5");
     std::ofstream(bad, std::ios::binary).write(bytes.data(), bytes.size());
     try {
       const PoseDatabase db = PoseDatabase::Open(bad);
-      // Damage inside the raw data is not detectable on open; reading it must work.
-      uint64_t sum = 0;
-      for (uint64_t i = 0; i < db.size(); ++i) sum += db.Entry(i).views[1].cells[63];
-      (void)sum;
-      ++opened;
-      EXPECT_EQ(iteration % 2, 1) << "a truncated file opened";
+      EXPECT_EQ(ServedContent(db), served) << "iteration " << iteration << ": damage served";
+      EXPECT_NE(iteration % 4, 0) << "a truncated file opened";
+      ++harmless;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(bad), std::string::npos);
-      ++errors;
+      ++refused;
     }
   }
-  EXPECT_GT(errors, 150);  // every truncation, and the flips that hit the structure
+  EXPECT_GT(refused, 300);  // every truncation and every flip in the data
+}
+
+// Values no builder writes are refused, naming the dataset and the entry, even
+// when the checksums agree (a writer that stored them).
+TEST(PoseDatabase, ImpossibleValuesAreRefused) {
+  const auto refused = [](const std::string& name, std::function<void(DatabaseEntry*)> edit) {
+    const std::string path = WriteDatabase(name, 20, 128, [&](uint64_t i, DatabaseEntry* e) {
+      if (i == 7) edit(e);
+    });
+    return ErrorOf(path);
+  };
+  EXPECT_NE(refused("nan.h5", [](DatabaseEntry* e) { e->angles[6] = std::nanf(""); })
+                .find("dataset /angles entry 7: index_pip_flexion = nan is outside its range"),
+            std::string::npos);
+  EXPECT_NE(refused("huge.h5", [](DatabaseEntry* e) { e->angles[0] = 1e30f; })
+                .find("dataset /angles entry 7: thumb_cm_flexion = 1e+30"),
+            std::string::npos);
+  EXPECT_NE(refused("status.h5", [](DatabaseEntry* e) { e->views[1].status = 9; })
+                .find("dataset /camera1/status entry 7: unknown status 9"),
+            std::string::npos);
+  EXPECT_NE(refused("prop.h5", [](DatabaseEntry* e) { e->views[0].proportions[2] = 1.5f; })
+                .find("dataset /camera0/proportions entry 7"),
+            std::string::npos);
+}
+
+TEST(PoseDatabase, DamagedDataIsListedByContentProblems) {
+  const std::string path = WriteDatabase("problems.h5", 50);
+  WithFile(path, [](hid_t file) {
+    const hid_t ds = H5Dopen2(file, "/camera1/cells", H5P_DEFAULT);
+    std::vector<uint8_t> cells(50 * 64);
+    H5Dread(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, cells.data());
+    cells[700] ^= 1;
+    H5Dwrite(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, cells.data());
+    H5Dclose(ds);
+  });
+  EXPECT_NE(ErrorOf(path).find("dataset /camera1/cells: checksum"), std::string::npos);
+  const PoseDatabase db =
+      PoseDatabase::Open(path, PoseDatabase::Access::kMap, PoseDatabase::Content::kLater);
+  const std::vector<std::string> problems = db.ContentProblems();
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("the data is damaged"), std::string::npos);
+}
+
+TEST(PoseDatabase, WritersRefuseADatabaseThatIsOpen) {
+  const std::string path = WriteDatabase("locked.h5", 10);
+  DatabaseHeader header;
+  {
+    const PoseDatabase db = PoseDatabase::Open(path);
+    try {
+      PoseDatabaseWriter writer(path, header, 10);
+      FAIL() << "an open database was overwritten";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("is open in a running program"), std::string::npos);
+    }
+    EXPECT_THROW(CheckDatabaseOutput(path, 10, header), InputError);
+  }
+  EXPECT_NO_THROW(CheckDatabaseOutput(path, 10, header));  // closed: the lock is gone
+}
+
+TEST(PoseDatabase, RewrittenInPlaceIsNoticed) {
+  const std::string path = WriteDatabase("inplace.h5", 10);
+  const PoseDatabase db = PoseDatabase::Open(path);
+  EXPECT_TRUE(db.Unchanged());
+  std::fstream(path, std::ios::in | std::ios::out | std::ios::binary).write("\x89HDF", 4);
+  EXPECT_FALSE(db.Unchanged());
+}
+
+TEST(PoseDatabaseDeathTest, TruncatedWhileMappedIsOneLine) {
+  const std::string path = WriteDatabase("sigbus.h5", 3000);
+  EXPECT_EXIT(
+      {
+        const PoseDatabase db = PoseDatabase::Open(path, PoseDatabase::Access::kMap);
+        fs::resize_file(path, 4096);
+        volatile uint32_t sum = 0;
+        for (uint64_t i = 0; i < db.size(); ++i) sum = sum + db.cells(1)[i * kNumCells];
+        std::exit(0);
+      },
+      ::testing::ExitedWithCode(kExitBadInput), "sigbus.h5: the database file was truncated");
 }
 
 }  // namespace

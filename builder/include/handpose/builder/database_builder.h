@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <string>
 
+#include "handpose/builder/pose_grid.h"
 #include "handpose/hand/hand_model.h"
 
 namespace handpose {
@@ -27,15 +28,17 @@ struct BuildOptions {
   int threads = 0;      // 0: all cores
   int shard_index = 0;  // build entries of shard shard_index of shard_count
   int shard_count = 1;
-  bool resume = false;    // continue "<out>.journal" from an interrupted build
-  int block_size = 1024;  // entries per journal block
-  bool progress = true;   // a progress bar on stderr
-  void Check() const;     // throws InputError
+  bool resume = false;                        // continue "<out>.journal" from an interrupted build
+  int block_size = 1024;                      // entries per journal block
+  uint64_t max_poses = kDefaultMaxGridPoses;  // a larger grid is refused (PoseGrid::Parse)
+  bool progress = true;                       // a progress bar on stderr
+  void Check() const;                         // throws InputError
 };
 
 struct BuildResult {
   uint64_t entries = 0;       // in this database (shard)
   uint64_t resumed_from = 0;  // entries taken from the journal
+  int64_t damaged_from = -1;  // >= 0: the journal was damaged from this entry on (re-rendered)
   uint64_t failed_views = 0;  // views without a usable hand (status != ok)
   double seconds = 0;         // rendering and features, this run
   bool interrupted = false;   // stopped by *stop; the journal is kept

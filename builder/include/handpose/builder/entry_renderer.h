@@ -21,7 +21,8 @@ class EntryRenderer {
   // The model, rig and extractor must outlive the renderer.
   EntryRenderer(const HandModel& model, const CameraRig& rig, const FeatureExtractor& extractor,
                 Handedness hand);
-  // The entry of `pose`; `masks`, when given, receives the two silhouettes.
+  // The entry of `pose` (rendered at its angles rounded to float, as stored);
+  // `masks`, when given, receives the two silhouettes.
   DatabaseEntry Render(const HandPose& pose,
                        std::array<cv::Mat, CameraRig::kNumCameras>* masks = nullptr);
 

@@ -12,6 +12,11 @@
 
 namespace handpose {
 
+// The most poses a grid may yield unless told otherwise (handdb grid/build
+// --max-poses): 100 million entries make a database of about 28 GB. The file
+// format's own limit is 2^32 - 1.
+inline constexpr uint64_t kDefaultMaxGridPoses = 100'000'000;
+
 // One axis of a grid: DOFs that move together through the same stages.
 struct GridAxis {
   std::vector<int> dofs;                    // DofTable() indices
@@ -36,9 +41,10 @@ class PoseGrid {
  public:
   // Throws InputError naming the file and line: unknown DOF, empty or inverted
   // range, a value outside the DOF's range, linked lists of different lengths, a
-  // pattern with zero poses, an unknown key.
-  static PoseGrid Parse(const std::string& yaml_text, const std::string& source);
-  static PoseGrid Load(const std::string& path);
+  // pattern with zero poses, more than `max_poses` poses in all, an unknown key.
+  static PoseGrid Parse(const std::string& yaml_text, const std::string& source,
+                        uint64_t max_poses = kDefaultMaxGridPoses);
+  static PoseGrid Load(const std::string& path, uint64_t max_poses = kDefaultMaxGridPoses);
 
   uint64_t size() const { return total_; }
   HandPose PoseAt(uint64_t index) const;

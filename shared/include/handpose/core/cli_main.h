@@ -1,5 +1,6 @@
-// The main of every handpose tool (handdb, handmatch): one subcommand a call, and
-// the error tiers' last step — an InputError becomes one line on stderr, exit 2.
+// The main of every handpose tool (handdb, handmatch, handrobot-sim): one
+// subcommand a call, and the error tiers' last step — every error becomes one
+// line on stderr and the exit code of docs/exit-codes.md.
 // Header-only, so that the shared library does not depend on CLI11; the tools do.
 #pragma once
 
@@ -10,6 +11,7 @@
 #include <functional>
 #include <initializer_list>
 #include <map>
+#include <new>
 
 #include "handpose/core/error.h"
 
@@ -19,10 +21,13 @@ namespace handpose::cli {
 using Action = std::function<int()>;
 using AddCommand = Action (*)(CLI::App&);
 
+// Runs the action chosen on the command line. `top_level`, when given, registers
+// options on the tool itself and runs when no subcommand is named.
 inline int RunTool(const char* name, const char* description,
-                   std::initializer_list<AddCommand> commands, int argc, char** argv) {
-  CLI::App app{description};
-  app.require_subcommand(1);
+                   std::initializer_list<AddCommand> commands, int argc, char** argv,
+                   AddCommand top_level = nullptr) {
+  CLI::App app{description, name};
+  app.set_version_flag("--version", std::string(name) + " " + HANDPOSE_VERSION);
   // Errors are reported once, as one line naming the file; OpenCV's own log would repeat them.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   std::map<CLI::App*, Action> actions;
@@ -31,20 +36,39 @@ inline int RunTool(const char* name, const char* description,
     Action action = add(app);
     actions[app.get_subcommands({})[before]] = std::move(action);
   }
+  Action default_action;
+  if (top_level != nullptr) {
+    default_action = top_level(app);
+    app.require_subcommand(0, 1);
+  } else {
+    app.require_subcommand(1);
+  }
+  const auto fail = [name](const char* what, int code) {
+    std::fprintf(stderr, "%s: %s\n", name, what);
+    return code;
+  };
   try {
     app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return fail((std::string(e.what()) + " (see --help)").c_str(), kExitBadInput);
   }
   try {
     for (auto& [command, action] : actions) {
       if (command->parsed()) return action();
     }
+    if (default_action) return default_action();
   } catch (const InputError& e) {
-    std::fprintf(stderr, "%s: %s\n", name, e.what());
-    return 2;
+    return fail(e.what(), kExitBadInput);
+  } catch (const EnvironmentError& e) {
+    return fail(e.what(), kExitEnvironment);
+  } catch (const std::bad_alloc&) {
+    return fail("out of memory", kExitEnvironment);
+  } catch (const std::exception& e) {
+    return fail((std::string("internal error: ") + e.what()).c_str(), kExitInternal);
   }
-  return 2;
+  return fail("no command given (see --help)", kExitBadInput);
 }
 
 }  // namespace handpose::cli

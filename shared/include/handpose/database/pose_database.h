@@ -1,11 +1,13 @@
 // A pose database opened for reading: the HDF5 file's datasets memory-mapped
 // (the file is checked first: format, version, layout, types, sizes, offsets),
-// or read into memory where mapping is impossible.
+// or read into memory where mapping is impossible. While it is open the file
+// holds a shared lock, so that `handdb build` and `merge` refuse to overwrite it.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "handpose/database/database_format.h"
 
@@ -26,15 +28,34 @@ class PoseDatabase {
     kMap,        // map or fail
     kRead,       // read into memory
   };
+  enum class Content {
+    kCheck,  // Open also runs CheckContent(): checksums and values
+    kLater,  // the caller runs CheckContent() (e.g. on another thread) or trusts the file
+  };
 
   // Throws InputError naming the file and the problem: missing, not HDF5,
   // corrupt or truncated, another format or version, a dataset of the wrong
-  // type, shape, layout or filters, or data outside the file.
-  static PoseDatabase Open(const std::string& path, Access access = Access::kMapOrRead);
+  // type, shape, layout or filters, data outside the file, and with
+  // Content::kCheck whatever CheckContent() finds.
+  static PoseDatabase Open(const std::string& path, Access access = Access::kMapOrRead,
+                           Content content = Content::kCheck);
 
   PoseDatabase(PoseDatabase&&) noexcept;
   PoseDatabase& operator=(PoseDatabase&&) noexcept;
   ~PoseDatabase();
+
+  // What is wrong with the data, one line each (at most `max_problems`): a
+  // dataset whose checksum differs from the stored one, and values no builder
+  // writes (angles outside the DOF table's ranges, non-finite floats,
+  // proportions outside [0, 1], unknown status codes, an index that is not a
+  // permutation of the entries). Empty: the data is as the builder wrote it.
+  // Reads every byte once: about 20 ms for 771k entries in the page cache.
+  std::vector<std::string> ContentProblems(size_t max_problems = 10) const;
+  // Throws InputError with the first of ContentProblems().
+  void CheckContent() const;
+  // False when the file was written to or truncated since it was opened (a
+  // database must be replaced by rename, never in place).
+  bool Unchanged() const;
 
   uint64_t size() const { return size_; }
   const DatabaseHeader& header() const { return header_; }
@@ -54,6 +75,8 @@ class PoseDatabase {
 
  private:
   PoseDatabase() = default;
+  void PointAtDatasets();
+  void CheckIndexBounds() const;
   struct Storage;
   std::string path_;
   DatabaseHeader header_;

@@ -26,6 +26,9 @@ struct HandFeatures {
   // Foreground fraction of each cell, row-major from the cutout's top-left.
   std::array<float, kNumCells> cells{};
   int component_area = 0;  // pixels of the largest component (hand and forearm)
+  cv::Rect component_box;  // its bounding box, image coordinates
+  int border_sides = 0;    // the image borders it touches (BorderSide bits)
+  cv::Size image_size;     // of the mask
   int hand_area = 0;       // foreground pixels inside the cutout
   // Where things are, for looking and debugging (image coordinates).
   bool forearm_found = false;

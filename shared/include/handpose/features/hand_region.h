@@ -11,6 +11,7 @@ struct HandRegion {
   cv::Mat mask;
   cv::Point offset;  // image coordinates of mask(0, 0)
   cv::Size image_size;
+  cv::Rect box;  // the component's bounding box, image coordinates
   int area = 0;  // pixels in the component
 
   bool empty() const { return area == 0; }
@@ -19,6 +20,10 @@ struct HandRegion {
     return p.x <= 0 || p.y <= 0 || p.x >= image_size.width - 1 || p.y >= image_size.height - 1;
   }
 };
+
+// The image borders a box touches: kBorderLeft | kBorderTop | ... (0: none).
+enum BorderSide : int { kBorderLeft = 1, kBorderTop = 2, kBorderRight = 4, kBorderBottom = 8 };
+int BorderSides(const cv::Rect& box, cv::Size image_size);
 
 // `mask` is CV_8UC1, any non-zero pixel is foreground. Components are 8-connected
 // (a diagonal step joins, as finger tips touching at a corner do). Ties in area go
