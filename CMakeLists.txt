@@ -59,6 +59,9 @@ if(HANDPOSE_BUILD_BENCHMARKS)
     CLI11::CLI11)
   add_executable(bench_pipeline matcher/bench/pipeline_bench.cc)
   target_link_libraries(bench_pipeline PRIVATE handpose_matcher handpose_builder CLI11::CLI11)
+  # Good frames against garbage: where the minimum confidence and the gates sit.
+  add_executable(bench_confidence matcher/bench/confidence_bench.cc)
+  target_link_libraries(bench_confidence PRIVATE handpose_matcher CLI11::CLI11 nlohmann_json::nlohmann_json)
   # The robot side: mappings, safety guard, and the serial line to the simulator.
   add_executable(bench_robot matcher/bench/robot_bench.cc)
   target_link_libraries(bench_robot PRIVATE handpose_matcher handpose_robot_sim benchmark::benchmark)

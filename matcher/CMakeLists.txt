@@ -18,6 +18,7 @@ add_library(handpose_matcher
   src/serial_port.cc
   src/barrett_serial_link.cc
   src/udp_joint_stream.cc
+  src/view_plausibility.cc
 )
 target_include_directories(handpose_matcher PUBLIC include)
 target_link_libraries(handpose_matcher PUBLIC handpose_shared TBB::tbb

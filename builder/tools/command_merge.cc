@@ -62,6 +62,7 @@ Action AddMergeCommand(CLI::App& app) {
     DatabaseHeader header = shards[0].header();
     header.shard.reset();
     header.created_utc = CreationTimeUtc();
+    CheckDatabaseOutput(args->out, expected, header);
     PoseDatabaseWriter writer(args->out, header, expected);
     std::vector<DatabaseEntry> block;
     for (const PoseDatabase& s : shards) {
@@ -74,7 +75,7 @@ Action AddMergeCommand(CLI::App& app) {
     writer.Finish();
     std::printf("wrote %s: %llu entries from %zu shards\n", args->out.c_str(),
                 static_cast<unsigned long long>(expected), shards.size());
-    return 0;
+    return kExitOk;
   };
 }
 

@@ -23,9 +23,12 @@ void ExtractorOptions::Check() const {
 }
 
 void BackgroundModel::Add(const cv::Mat& bgr) {
-  HANDPOSE_CHECK(bgr.type() == CV_8UC3);
+  if (bgr.type() != CV_8UC3) throw InputError("background", "frames must be 8-bit BGR");
   if (sum_.empty()) sum_ = cv::Mat::zeros(bgr.size(), CV_32FC3);
-  HANDPOSE_CHECK(bgr.size() == sum_.size());
+  if (bgr.size() != sum_.size()) {
+    throw InputError("background", fmt::format("a {}x{} frame among {}x{} ones", bgr.cols, bgr.rows,
+                                               sum_.cols, sum_.rows));
+  }
   cv::accumulate(bgr, sum_);
   ++count_;
 }
@@ -50,8 +53,34 @@ HandExtractor::HandExtractor(const ExtractorOptions& options) : options_(options
   }
 }
 
-void HandExtractor::Extract(const cv::Mat& bgr, const BackgroundModel& background, cv::Mat* mask) {
-  HANDPOSE_CHECK(bgr.type() == CV_8UC3 && bgr.size() == background.size());
+namespace {
+
+// Mean of `a` over mean of `b` on every 4th pixel of every 4th row where `mask`
+// is 0: a sixteenth of the pixels is plenty for a global brightness.
+double MaskedMeanRatio(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
+  uint64_t sum_a = 0, sum_b = 0;
+  for (int y = 0; y < a.rows; y += 4) {
+    const uint8_t *pa = a.ptr<uint8_t>(y), *pb = b.ptr<uint8_t>(y), *pm = mask.ptr<uint8_t>(y);
+    for (int x = 0; x < a.cols; x += 4) {
+      if (pm[x] != 0) continue;
+      sum_a += pa[x];
+      sum_b += pb[x];
+    }
+  }
+  return (sum_a + 1.0) / (sum_b + 1.0);
+}
+
+}  // namespace
+
+ExtractionStats HandExtractor::Extract(const cv::Mat& bgr, const BackgroundModel& background,
+                                       cv::Mat* mask) {
+  if (background.empty()) throw InputError("background", "no hand-free frame was given");
+  if (bgr.type() != CV_8UC3 || bgr.size() != background.size()) {
+    throw InputError("frame", fmt::format("a {}x{} frame of type {} against a {}x{} 8-bit BGR "
+                                          "background",
+                                          bgr.cols, bgr.rows, bgr.type(), background.size().width,
+                                          background.size().height));
+  }
   // Whole-image operations (vectorised by OpenCV) rather than a per-pixel loop:
   // three times faster on 320x240.
   cv::cvtColor(bgr, hsv_, cv::COLOR_BGR2HSV);
@@ -78,6 +107,9 @@ void HandExtractor::Extract(const cv::Mat& bgr, const BackgroundModel& backgroun
   } else {
     cv::morphologyEx(raw_, *mask, cv::MORPH_OPEN, kernel_);
   }
+  ExtractionStats stats;
+  stats.brightness_ratio = MaskedMeanRatio(planes_[2], bg[2], *mask);
+  return stats;
 }
 
 }  // namespace handpose

@@ -21,6 +21,11 @@ double MicrosSince(std::chrono::steady_clock::time_point t0) {
 
 void EstimatorOptions::Check() const {
   extractor.Check();
+  plausibility.Check();
+  if (min_views < 1 || min_views > 2) throw InputError("--min-views", "must be 1 or 2");
+  if (!(min_confidence >= 0 && min_confidence < 1)) {
+    throw InputError("--min-confidence", "must be in [0, 1)");
+  }
   search.Check();
   filter.Check();
   if (!(prior_weight >= 0)) throw InputError("prior weight", "must not be negative");
@@ -45,7 +50,8 @@ void PoseEstimator::Reset() {
   have_previous_ = false;
 }
 
-StoredView PoseEstimator::ViewOf(const cv::Mat& mask, int cam, FeatureStatus* status) {
+StoredView PoseEstimator::ViewOf(const cv::Mat& mask, int cam, double brightness_ratio,
+                                 FeatureStatus* status, ViewCheck* check) {
   const cv::Mat* m = &mask;
   if (options_.mirror[cam]) {
     cv::flip(mask, flipped_[cam], 1);
@@ -53,12 +59,20 @@ StoredView PoseEstimator::ViewOf(const cv::Mat& mask, int cam, FeatureStatus* st
   }
   const HandFeatures f = features_.Extract(*m);
   *status = f.status;
-  return StoredView::From(f);
+  *check = CheckView(f, brightness_ratio, options_.plausibility);
+  StoredView view = StoredView::From(f);
+  // A view that is no hand must not be searched with.
+  if (*check != ViewCheck::kPlausible) view = StoredView::From(HandFeatures{});
+  return view;
 }
 
 QueryViews PoseEstimator::Views(const std::array<cv::Mat, 2>& masks,
-                                std::array<FeatureStatus, 2>* status) {
-  return {ViewOf(masks[0], 0, &(*status)[0]), ViewOf(masks[1], 1, &(*status)[1])};
+                                std::array<FeatureStatus, 2>* status,
+                                std::array<ViewCheck, 2>* checks) {
+  std::array<ViewCheck, 2> local;
+  std::array<ViewCheck, 2>& c = checks != nullptr ? *checks : local;
+  return {ViewOf(masks[0], 0, 1.0, &(*status)[0], &c[0]),
+          ViewOf(masks[1], 1, 1.0, &(*status)[1], &c[1])};
 }
 
 void PoseEstimator::Masks(const std::array<cv::Mat, 2>& frames,
@@ -71,7 +85,7 @@ void PoseEstimator::Masks(const std::array<cv::Mat, 2>& frames,
 Estimate PoseEstimator::FromMasks(const std::array<cv::Mat, 2>& masks, double time_s) {
   Estimate e;
   const auto t0 = std::chrono::steady_clock::now();
-  const QueryViews views = Views(masks, &e.status);
+  const QueryViews views = Views(masks, &e.status, &e.checks);
   e.times.features_us = MicrosSince(t0);
   return Finish(views, time_s, e);
 }
@@ -84,10 +98,12 @@ Estimate PoseEstimator::FromFrames(const std::array<cv::Mat, 2>& frames,
   std::array<double, 2> extract_us{}, feature_us{};
   const auto one = [&](int cam) {
     const auto t0 = std::chrono::steady_clock::now();
-    extractors_[cam].Extract(frames[cam], background[cam], &masks_[cam]);
+    const ExtractionStats stats =
+        extractors_[cam].Extract(frames[cam], background[cam], &masks_[cam]);
+    e.brightness_ratio[cam] = static_cast<float>(stats.brightness_ratio);
     extract_us[cam] = MicrosSince(t0);
     const auto t1 = std::chrono::steady_clock::now();
-    views[cam] = ViewOf(masks_[cam], cam, &e.status[cam]);
+    views[cam] = ViewOf(masks_[cam], cam, stats.brightness_ratio, &e.status[cam], &e.checks[cam]);
     feature_us[cam] = MicrosSince(t1);
   };
   if (parallel) {
@@ -101,13 +117,62 @@ Estimate PoseEstimator::FromFrames(const std::array<cv::Mat, 2>& frames,
   return Finish(views, time_s, e);
 }
 
+std::string PoseEstimator::RefuseViews(const Estimate& e) const {
+  int plausible = 0;
+  for (int cam = 0; cam < 2; ++cam) {
+    const ViewCheck c = e.checks[cam];
+    // Garbage in either view is a failed camera: never estimate from it.
+    if (c != ViewCheck::kPlausible && c != ViewCheck::kNoHand && c != ViewCheck::kTooSmall) {
+      return fmt::format("camera {}: {}", cam, ViewCheckDescription(c));
+    }
+    plausible += c == ViewCheck::kPlausible;
+  }
+  if (plausible >= options_.min_views) return "";
+  for (int cam = 0; cam < 2; ++cam) {
+    if (e.checks[cam] != ViewCheck::kPlausible) {
+      return fmt::format("camera {}: {}", cam, ViewCheckDescription(e.checks[cam]));
+    }
+  }
+  return "no hand";
+}
+
+float PoseEstimator::Confidence(const QueryViews& views, const Neighbor& best,
+                                float* area_ratio) const {
+  const bool both = views[0].status == 0 && views[1].status == 0;
+  const int compared_cells =
+      kNumCells * (both && options_.search.cells == Stage2Cells::kBothCameras ? 2 : 1);
+  const double rms = best.distance / std::sqrt(static_cast<double>(compared_cells)) / 255.0;
+  double log_ratio = 0;
+  int used = 0;
+  for (int cam = 0; cam < 2; ++cam) {
+    const uint32_t stored = db_.hand_area(cam)[best.entry];
+    if (views[cam].status != 0 || stored == 0) continue;
+    log_ratio += std::log(static_cast<double>(views[cam].hand_area) / stored);
+    ++used;
+  }
+  log_ratio = used > 0 ? log_ratio / used : 0.0;
+  *area_ratio = static_cast<float>(std::exp(log_ratio));
+  // The shape: rms 0, the views are in the database; 0.5 (or more), as far as
+  // unrelated shapes.
+  const double shape = std::clamp(1.0 - rms / 0.5, 0.0, 1.0);
+  // The size: a hand is within a factor of 2 in area of the entry that matches
+  // it (hand sizes, a camera 30% nearer or farther); a head or a box that
+  // matches in shape is often 3-10 times larger. Full up to 2x, nothing at 4x.
+  const double kLn2 = 0.6931471805599453;
+  const double size = std::clamp(1.0 - (std::abs(log_ratio) - kLn2) / kLn2, 0.0, 1.0);
+  return static_cast<float>(shape * size);
+}
+
 Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, Estimate e) {
   const auto t0 = std::chrono::steady_clock::now();
+  e.note = RefuseViews(e);
+  if (!e.note.empty()) return e;  // e.outcome is kRefusedViews
   search_->Search(views, &result_);
   e.times.search_us = MicrosSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
-  e.hand = result_.hand && !result_.neighbors.empty();
-  if (!e.hand) {
+  if (!result_.hand || result_.neighbors.empty()) {
+    e.outcome = Outcome::kNoMatch;
+    e.note = "no database entry has the views";
     e.times.filter_us = MicrosSince(t1);
     return e;
   }
@@ -133,13 +198,14 @@ Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, Estimate 
   best.resize(std::min<size_t>(best.size(), options_.search.k));
   e.best_entry = best.front().entry;
   e.distance = best.front().distance;
-  const int compared_cells = kNumCells * ((views[0].status == 0 && views[1].status == 0 &&
-                                           options_.search.cells == Stage2Cells::kBothCameras)
-                                              ? 2
-                                              : 1);
-  const double rms = e.distance / std::sqrt(static_cast<double>(compared_cells)) / 255.0;
-  // rms 0: the view is in the database; 0.5 (or more): as far as unrelated shapes.
-  e.confidence = static_cast<float>(std::clamp(1.0 - rms / 0.5, 0.0, 1.0));
+  e.confidence = Confidence(views, best.front(), &e.area_ratio);
+  if (e.confidence < options_.min_confidence) {
+    e.outcome = Outcome::kLowConfidence;
+    e.note =
+        fmt::format("confidence {:.3f} is below {:.3f}", e.confidence, options_.min_confidence);
+    e.times.filter_us = MicrosSince(t1);
+    return e;
+  }
   const size_t used = options_.blend ? best.size() : 1;
   double total = 0;
   for (size_t i = 0; i < used; ++i) {
@@ -150,6 +216,20 @@ Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, Estimate 
   }
   for (double& a : e.raw.deg) a /= total;
   e.pose = filter_.Filter(e.raw, time_s);
+  // A non-finite angle (from a database that was not checked, or a filter fed
+  // a bad time) must never reach the outputs or the robot.
+  const auto finite = [](const HandPose& p) {
+    return std::all_of(p.deg.begin(), p.deg.end(), [](double a) { return std::isfinite(a); });
+  };
+  if (!finite(e.raw) || !finite(e.pose)) {
+    filter_.Reset();
+    e.outcome = Outcome::kNotFinite;
+    e.note = "the estimate is not finite";
+    e.times.filter_us = MicrosSince(t1);
+    return e;
+  }
+  e.hand = true;
+  e.outcome = Outcome::kHand;
   previous_ = e.pose;
   have_previous_ = true;
   e.times.filter_us = MicrosSince(t1);

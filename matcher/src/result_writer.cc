@@ -80,9 +80,17 @@ void ResultWriter::Write(const FrameRecord& r) {
                     {"counts", r.robot->command.counts},
                     {"mapped", r.robot->mapped.counts}};
     }
-    std::fprintf(out_, "%s\n", j.dump().c_str());
+    std::fprintf(out_, "%s\n",
+                 j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   }
-  if (std::ferror(out_)) throw InputError(path_, "write failed (disk full?)");
+  // Each line as it is made: a reader on a pipe sees every frame at once, and a
+  // stopped run leaves no half line.
+  errno = 0;
+  if (std::fflush(out_) != 0 || std::ferror(out_)) {
+    throw EnvironmentError(
+        path_, fmt::format("cannot write the results: {}",
+                           errno == ENOSPC ? "the disk is full" : std::strerror(errno)));
+  }
 }
 
 }  // namespace handpose

@@ -1,12 +1,19 @@
 // handmatch run --db DB.h5 --cam0 SRC --cam1 SRC [--background K | --bg0 IMG --bg1 IMG]
-//               [--out FILE.jsonl|FILE.csv] [--show] ...
+//               [--out FILE.jsonl|FILE.csv] [--robot ...] [--show] ...
+#include <dlfcn.h>
+#include <unistd.h>
+
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <fmt/format.h>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <future>
 #include <memory>
 #include <thread>
 
@@ -33,14 +40,27 @@ struct RunArgs {
   int threads = 1;
   bool show = false;
   long long max_frames = -1;
+  double fps = 0;
+  bool no_verify = false;
   EstimatorOptions options;
   std::string stage2 = "both";
   bool nearest = false, no_filter = false;
   std::vector<std::string> robots;
-  std::string mapping = std::string(HANDPOSE_MODELS_DIR) + "/robots/bh8_fingertip.yaml";
+  std::string mapping = ModelsDir() + "/robots/bh8_fingertip.yaml";
   int baud = 9600;
   bool realtime = false;
 };
+
+constexpr int kDefaultBackgroundFrames = 10;
+constexpr int kPlacementFrames = 20;
+constexpr long long kUnchangedCheckFrames = 30;  // how often the database file is checked
+
+// SIGINT/SIGTERM: the first stops the loop after the frame in hand (the line
+// is finished, the summary printed, exit 0); a second one exits at once.
+std::atomic<int> g_signals{0};
+extern "C" void OnStopSignal(int) {
+  if (g_signals.fetch_add(1) >= 1) _exit(kExitInterrupted);
+}
 
 // The robot side of a run: mapping, safety guard and the outputs it feeds.
 struct RobotDrive {
@@ -74,8 +94,349 @@ RobotDrive MakeRobotDrive(const RunArgs& a, const HandModel& model, Handedness h
   return drive;
 }
 
-constexpr int kDefaultBackgroundFrames = 10;
-constexpr int kPlacementFrames = 20;
+// A window needs a display the GUI library can reach; without one OpenCV's Qt
+// backend aborts. Checked with libX11 itself (loaded only for this).
+void RequireDisplay() {
+  if (const char* qpa = std::getenv("QT_QPA_PLATFORM"); qpa != nullptr && *qpa != '\0') return;
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0') {
+    throw EnvironmentError("--show", "no display: DISPLAY is not set");
+  }
+  void* x11 = dlopen("libX11.so.6", RTLD_NOW | RTLD_LOCAL);
+  if (x11 == nullptr) throw EnvironmentError("--show", "libX11 is not installed");
+  using Open = void* (*)(const char*);
+  using Close = int (*)(void*);
+  const auto open = reinterpret_cast<Open>(dlsym(x11, "XOpenDisplay"));
+  const auto close = reinterpret_cast<Close>(dlsym(x11, "XCloseDisplay"));
+  void* connection = open != nullptr ? open(display) : nullptr;
+  if (connection != nullptr && close != nullptr) close(connection);
+  if (connection == nullptr) {
+    throw EnvironmentError("--show", fmt::format("cannot reach the display '{}'", display));
+  }
+}
+
+// Everything a run holds, from the options to the end-of-run summary.
+class RunSession {
+ public:
+  explicit RunSession(RunArgs args) : a_(std::move(args)) {}
+  int Run();
+
+ private:
+  void OpenDatabase();
+  void OpenSources();
+  void ReportSources() const;
+  void TakeBackground();
+  bool ReadStreams(std::array<cv::Mat, 2>* pair, double* time_s);
+  bool NextPair(std::array<cv::Mat, 2>* pair, double* time_s);  // the placement's frames first
+  void FindPlacement(PoseEstimator* estimator);
+  void Loop(PoseEstimator* estimator, RobotDrive* robot, ResultWriter* writer);
+  void DriveRobot(const Estimate& e, FrameRecord* record, RobotDrive* robot, RobotFrame* out);
+  void Show(const std::array<cv::Mat, 2>& pair, const Estimate& e, long long frame);
+  int Summary(const RobotDrive& robot) const;
+
+  RunArgs a_;
+  EstimatorOptions options_;
+  bool left_ = false;
+  std::unique_ptr<PoseDatabase> db_;
+  std::future<void> content_check_;
+  std::unique_ptr<HandModel> model_;
+  std::array<std::unique_ptr<FrameSource>, 2> sources_;
+  std::array<BackgroundModel, 2> background_;
+  std::vector<std::pair<std::array<cv::Mat, 2>, double>> pending_;  // read for the placement
+  size_t next_pending_ = 0;
+  bool ended_ = false;
+  long long first_frame_ = 0, frames_ = 0, with_hand_ = 0;
+  double total_us_ = 0;
+  StageTimes sum_;
+  bool interrupted_ = false;
+};
+
+void RunSession::OpenDatabase() {
+  // The structure is checked now; the checksums and values (a full read) on
+  // another thread while the mesh loads and the background is taken, and
+  // waited for before the first result is written.
+  db_ = std::make_unique<PoseDatabase>(
+      PoseDatabase::Open(a_.db, PoseDatabase::Access::kMapOrRead, PoseDatabase::Content::kLater));
+  if (!a_.no_verify) {
+    content_check_ = std::async(std::launch::async, [db = db_.get()] { db->CheckContent(); });
+  }
+  if (db_->header().feature_params != FeatureOptions{}.ToJson()) {
+    throw InputError(a_.db, "built with other feature parameters than this program's; rebuild it");
+  }
+  model_ = std::make_unique<HandModel>(
+      HandModel::Load(a_.mesh, HandShape::FromJson(db_->header().hand_shape, a_.db)));
+  if (model_->mesh_digest() != db_->header().mesh_digest) {
+    throw InputError(a_.db, fmt::format("built from mesh {}, but {} is {}; pass --mesh",
+                                        db_->header().mesh_digest, a_.mesh, model_->mesh_digest()));
+  }
+}
+
+void RunSession::OpenSources() {
+  FrameSourceOptions o;
+  o.fps = a_.fps;
+  // Work at the database's image size at most: bounded time and memory per
+  // frame, and the features at the scale the database was rendered at.
+  o.max_size = {db_->header().image_width, db_->header().image_height};
+  sources_[0] = std::make_unique<FrameSource>(a_.cam0, o);
+  sources_[1] = std::make_unique<FrameSource>(a_.cam1, o);
+  const FrameSource &s0 = *sources_[0], &s1 = *sources_[1];
+  if (s0.size() != s1.size()) {
+    throw InputError(a_.cam1, fmt::format("frames are {}x{}, camera 0's are {}x{}",
+                                          s1.native_size().width, s1.native_size().height,
+                                          s0.native_size().width, s0.native_size().height));
+  }
+}
+
+void RunSession::ReportSources() const {
+  for (const auto& s : sources_) {
+    std::fprintf(stderr, "handmatch: %s: %dx%d%s, %s at %.4g fps (%s)\n", s->spec().c_str(),
+                 s->native_size().width, s->native_size().height,
+                 s->size() != s->native_size()
+                     ? fmt::format(" scaled to {}x{}", s->size().width, s->size().height).c_str()
+                     : "",
+                 s->live() ? "live" : "timed", s->fps(), s->fps_source().c_str());
+  }
+}
+
+void RunSession::TakeBackground() {
+  if (!a_.bg0.empty() || !a_.bg1.empty()) {
+    if (a_.bg0.empty() || a_.bg1.empty()) throw InputError("--bg0/--bg1", "give both or neither");
+    const std::string paths[2] = {a_.bg0, a_.bg1};
+    for (int cam = 0; cam < 2; ++cam) {
+      cv::Mat bg = ReadBgrImage(paths[cam]);
+      FitWithin(sources_[cam]->size(), &bg);
+      if (bg.size() != sources_[cam]->size()) {
+        throw InputError(paths[cam], fmt::format("the background is {}x{}, the camera frames {}x{}",
+                                                 bg.cols, bg.rows, sources_[cam]->size().width,
+                                                 sources_[cam]->size().height));
+      }
+      background_[cam].Add(bg);
+    }
+    return;
+  }
+  const int k = a_.background >= 0 ? a_.background : kDefaultBackgroundFrames;
+  for (int cam = 0; cam < 2; ++cam) {
+    FrameSource& s = *sources_[cam];
+    cv::Mat frame;
+    int taken = 0;
+    for (int i = 0; i < k; ++i) {
+      if (!s.Read(&frame)) {
+        throw InputError(s.spec(), fmt::format("the stream has only {} frames: --background {} "
+                                               "leaves none to estimate",
+                                               s.frames_read(), k));
+      }
+      if (!frame.empty() && frame.size() == s.size()) background_[cam].Add(frame), ++taken;
+    }
+    if (taken == 0) throw InputError(s.spec(), "no readable frame for the background model");
+  }
+}
+
+bool RunSession::NextPair(std::array<cv::Mat, 2>* pair, double* time_s) {
+  if (next_pending_ < pending_.size()) {
+    *pair = pending_[next_pending_].first;
+    *time_s = pending_[next_pending_++].second;
+    return true;
+  }
+  return ReadStreams(pair, time_s);
+}
+
+bool RunSession::ReadStreams(std::array<cv::Mat, 2>* pair, double* time_s) {
+  if (ended_) return false;
+  double t1 = 0;
+  const bool ok0 = sources_[0]->Read(&(*pair)[0], time_s);
+  const bool ok1 = sources_[1]->Read(&(*pair)[1], &t1);
+  if (ok0 && ok1) return true;
+  ended_ = true;
+  for (int cam = 0; cam < 2; ++cam) {
+    const FrameSource& s = *sources_[cam];
+    const bool ok = cam == 0 ? ok0 : ok1;
+    if (!ok && !s.end_reason().empty()) {
+      std::fprintf(stderr, "handmatch: %s: %s\n", s.spec().c_str(), s.end_reason().c_str());
+    }
+  }
+  if (ok0 != ok1) {
+    const FrameSource& done = *sources_[ok0 ? 1 : 0];
+    std::fprintf(stderr, "handmatch: %s ended after %d frames, %s goes on; stopping\n",
+                 done.spec().c_str(), done.frames_read(), sources_[ok0 ? 0 : 1]->spec().c_str());
+  }
+  return false;
+}
+
+void RunSession::FindPlacement(PoseEstimator* estimator) {
+  if (a_.placement != "auto" || a_.mirror0 || a_.mirror1) {
+    std::fprintf(stderr, "handmatch: placement: %s\n", DescribePlacement(options_.mirror).c_str());
+    return;
+  }
+  std::vector<std::array<cv::Mat, 2>> masks;
+  std::array<cv::Mat, 2> pair;
+  double t = 0;
+  while (static_cast<int>(pending_.size()) < kPlacementFrames && ReadStreams(&pair, &t)) {
+    pending_.push_back({{pair[0].clone(), pair[1].clone()}, t});
+    if (pair[0].empty() || pair[1].empty()) continue;
+    std::array<cv::Mat, 2> m;
+    estimator->Masks(pending_.back().first, background_, &m);
+    masks.push_back({m[0].clone(), m[1].clone()});
+  }
+  const Placement p = DetectPlacement(estimator, masks);
+  std::fprintf(stderr,
+               "handmatch: placement from %d frames: %s (mean match distance %.1f; others %.1f "
+               "%.1f %.1f %.1f)\n",
+               p.frames, DescribePlacement(p.mirror).c_str(),
+               p.mean_distance[p.mirror[0] + 2 * p.mirror[1]], p.mean_distance[0],
+               p.mean_distance[1], p.mean_distance[2], p.mean_distance[3]);
+}
+
+void RunSession::DriveRobot(const Estimate& e, FrameRecord* record, RobotDrive* robot,
+                            RobotFrame* out) {
+  out->frame = record->frame;
+  out->time_s = record->time_s;
+  out->hand = e.hand;
+  out->confidence = e.confidence;
+  out->pose = e.pose;
+  if (e.hand) out->mapped = robot->mapper->Map(e.pose, record->joints);
+  for (BarrettSerialLink* link : robot->links) {
+    MotorCounts actual;
+    if (link->TakeReconnected(&actual)) robot->guard->Reset(actual);
+  }
+  out->command = robot->guard->Step(record->time_s, e.hand, e.confidence, out->mapped.counts);
+  out->wall_s =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  for (auto& output : robot->outputs) output->Publish(*out);
+  record->robot = out;
+}
+
+void RunSession::Show(const std::array<cv::Mat, 2>& pair, const Estimate& e, long long frame) {
+  cv::Mat view;
+  cv::hconcat(pair[0], pair[1], view);
+  cv::putText(view,
+              e.hand ? fmt::format("frame {} camera {} conf {:.2f}", frame, e.camera, e.confidence)
+                     : fmt::format("frame {} no hand", frame),
+              {5, 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 255, 255}, 1);
+  cv::imshow("handmatch", view);
+  cv::waitKey(1);
+}
+
+void RunSession::Loop(PoseEstimator* estimator, RobotDrive* robot, ResultWriter* writer) {
+  const Handedness hand = left_ ? Handedness::kLeft : Handedness::kRight;
+  const auto now = [] { return std::chrono::steady_clock::now(); };
+  std::array<cv::Mat, 2> pair;
+  double time_s = 0;
+  // Frames are numbered as in the streams, background frames included.
+  long long frame = first_frame_;
+  const auto run_start = now();
+  double first_time = -1;
+  while (a_.max_frames < 0 || frame - first_frame_ < a_.max_frames) {
+    if (g_signals.load() > 0) {
+      interrupted_ = true;
+      break;
+    }
+    if (!NextPair(&pair, &time_s)) break;
+    if (first_time < 0) first_time = time_s;
+    if (a_.realtime && !sources_[0]->live()) {
+      std::this_thread::sleep_until(run_start +
+                                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                        std::chrono::duration<double>(time_s - first_time)));
+    }
+    FrameRecord record;
+    record.frame = frame;
+    record.time_s = time_s;
+    Estimate e;
+    const bool usable = !pair[0].empty() && !pair[1].empty() &&
+                        pair[0].size() == sources_[0]->size() &&
+                        pair[1].size() == sources_[1]->size();
+    if (!usable) {
+      e.note = pair[0].empty() || pair[1].empty() ? "a frame could not be decoded"
+                                                  : "the frame size changed";
+    } else {
+      const auto t0 = now();
+      e = estimator->FromFrames(pair, background_, time_s, a_.threads == 2);
+      record.latency_us = std::chrono::duration<double, std::micro>(now() - t0).count();
+      total_us_ += record.latency_us;
+      sum_.extraction_us += e.times.extraction_us;
+      sum_.features_us += e.times.features_us;
+      sum_.search_us += e.times.search_us;
+      sum_.filter_us += e.times.filter_us;
+      if (e.hand) {
+        record.joints = model_->JointPositions(e.pose, hand);
+        for (const auto& j : record.joints) {
+          if (!j.allFinite()) {
+            e.hand = false;
+            e.outcome = Outcome::kNotFinite;
+            e.note = "the joint positions are not finite";
+          }
+        }
+      }
+      with_hand_ += e.hand;
+    }
+    record.note = e.note;
+    record.estimate = &e;
+    // Nothing leaves the process before the database is known to be sound.
+    if (content_check_.valid()) content_check_.get();
+    if (frame % kUnchangedCheckFrames == 0 && !db_->Unchanged()) {
+      throw InputError(a_.db,
+                       "the database file was rewritten while in use; replace a database "
+                       "by renaming a new file over it, never in place");
+    }
+    RobotFrame robot_frame;
+    if (robot->guard) DriveRobot(e, &record, robot, &robot_frame);
+    writer->Write(record);
+    if (!a_.masks.empty() && usable) {
+      cv::Mat both;
+      cv::hconcat(estimator->last_masks()[0], estimator->last_masks()[1], both);
+      WriteImage(fmt::format("{}/mask_{:06d}.png", a_.masks, frame), both);
+    }
+    if (a_.show && usable) Show(pair, e, frame);
+    ++frame;
+  }
+  frames_ = frame - first_frame_;
+}
+
+int RunSession::Summary(const RobotDrive& robot) const {
+  const double n = std::max<long long>(frames_, 1);
+  std::fprintf(stderr,
+               "handmatch: %lld frame pairs%s, hand found in %lld (%.1f%%); %.0f frame pairs/s "
+               "(mean %.0f us: extraction %.0f, features %.0f, search %.0f, filter %.0f)\n",
+               frames_, interrupted_ ? " (stopped by a signal)" : "", with_hand_,
+               100.0 * with_hand_ / n, total_us_ > 0 ? 1e6 * n / total_us_ : 0.0, total_us_ / n,
+               sum_.extraction_us / n, sum_.features_us / n, sum_.search_us / n,
+               sum_.filter_us / n);
+  bool robots_ok = true;
+  for (const auto& output : robot.outputs) {
+    std::fprintf(stderr, "handmatch: %s\n", output->Summary().c_str());
+    robots_ok = robots_ok && output->ok();
+  }
+  // The estimate is complete, but a robot asked for was never reached.
+  return robots_ok ? kExitOk : kExitRobotUnreachable;
+}
+
+int RunSession::Run() {
+  options_ = a_.options;
+  options_.search.cells =
+      a_.stage2 == "both" ? Stage2Cells::kBothCameras : Stage2Cells::kOtherCamera;
+  options_.blend = !a_.nearest;
+  options_.filter.enabled = !a_.no_filter;
+  left_ = a_.hand == "left";
+  options_.mirror = {a_.mirror0 != left_, a_.mirror1 != left_};
+  options_.Check();
+  if (a_.show) RequireDisplay();
+  if (!a_.masks.empty() && !std::filesystem::is_directory(a_.masks)) {
+    throw InputError(a_.masks, "the --masks folder does not exist");
+  }
+  OpenDatabase();
+  OpenSources();
+  TakeBackground();
+  first_frame_ = sources_[0]->frames_read();
+  RobotDrive robot = MakeRobotDrive(a_, *model_, left_ ? Handedness::kLeft : Handedness::kRight);
+  PoseEstimator estimator(*db_, options_);
+  ResultWriter writer(a_.out);
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
+  ReportSources();  // once everything is set up: a bad input is the only line
+  FindPlacement(&estimator);
+  Loop(&estimator, &robot, &writer);
+  if (content_check_.valid()) content_check_.get();  // a run of no frames still reports damage
+  return Summary(robot);
+}
 
 }  // namespace
 
@@ -90,9 +451,15 @@ Action AddRunCommand(CLI::App& app) {
   cmd->add_option("--background", a->background,
                   fmt::format("average the first K frames of each stream as the hand-free "
                               "background (default {} when no --bg0/--bg1)",
-                              kDefaultBackgroundFrames));
+                              kDefaultBackgroundFrames))
+      ->check(CLI::Range(1, 10000));
   cmd->add_option("--bg0", a->bg0, "background image of camera 0");
   cmd->add_option("--bg1", a->bg1, "background image of camera 1");
+  cmd->add_option("--fps", a->fps,
+                  fmt::format("frame rate of sources without one (image sequences: default {}); "
+                              "overrides a video's",
+                              FrameSourceOptions::kDefaultSequenceFps))
+      ->check(CLI::Range(0.001, 10000.0));
   cmd->add_option("--out", a->out, "results: .jsonl, .csv, or - for standard output")
       ->capture_default_str();
   cmd->add_option("--mesh", a->mesh, "the database's mesh, for the joint positions")
@@ -110,10 +477,12 @@ Action AddRunCommand(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "1, or 2 to extract the cameras in parallel")
       ->check(CLI::Range(1, 2))
       ->capture_default_str();
-  cmd->add_flag("--show", a->show, "show the frames, masks and estimate in a window");
+  cmd->add_flag("--show", a->show, "show the frames and the estimate in a window");
   cmd->add_option("--masks", a->masks,
                   "write each frame pair's hand masks as DIR/mask_FRAME.png (to check extraction)");
   cmd->add_option("--max-frames", a->max_frames, "stop after this many frame pairs");
+  cmd->add_flag("--no-verify", a->no_verify,
+                "skip the check of the database's checksums and values at start-up");
   cmd->add_option("--robot", a->robots,
                   "drive a robot: barrett:DEVICE (BH8 serial line) or udp:[HOST:]PORT (JSON "
                   "stream); repeatable");
@@ -121,7 +490,14 @@ Action AddRunCommand(CLI::App& app) {
   cmd->add_option("--baud", a->baud, "serial baud rate (8N1)")->capture_default_str();
   cmd->add_flag("--realtime", a->realtime,
                 "pace a recorded clip at its frame rate, as a camera would deliver it");
-  SearchOptions& s = a->options.search;
+  EstimatorOptions& o = a->options;
+  cmd->add_option("--min-confidence", o.min_confidence, "below this an estimate is 'no hand'")
+      ->capture_default_str();
+  cmd->add_option("--min-views", o.min_views, "views that must show a plausible hand (1 or 2)")
+      ->capture_default_str();
+  cmd->add_flag("!--no-gates", o.plausibility.enabled,
+                "take any mask as a hand (no plausibility gates)");
+  SearchOptions& s = o.search;
   cmd->add_option("--k", s.k, "entries blended")->capture_default_str();
   cmd->add_option("--th-tall", s.thresholds[0], "stage-1 threshold on R_tall")
       ->capture_default_str();
@@ -139,16 +515,15 @@ Action AddRunCommand(CLI::App& app) {
       ->check(CLI::IsMember({"both", "other"}))
       ->capture_default_str();
   cmd->add_flag("--nearest", a->nearest, "the best entry alone instead of a blend of the k best");
-  cmd->add_option("--prior-weight", a->options.prior_weight,
+  cmd->add_option("--prior-weight", o.prior_weight,
                   "re-rank candidates towards the previous pose (0: off)")
       ->capture_default_str();
   cmd->add_flag("--no-filter", a->no_filter, "no temporal filter");
-  cmd->add_option("--min-cutoff", a->options.filter.min_cutoff_hz,
-                  "One Euro filter cut-off at rest, Hz")
+  cmd->add_option("--min-cutoff", o.filter.min_cutoff_hz, "One Euro filter cut-off at rest, Hz")
       ->capture_default_str();
-  cmd->add_option("--beta", a->options.filter.beta, "One Euro filter speed coefficient")
+  cmd->add_option("--beta", o.filter.beta, "One Euro filter speed coefficient")
       ->capture_default_str();
-  ExtractorOptions& x = a->options.extractor;
+  ExtractorOptions& x = o.extractor;
   cmd->add_option("--hue-threshold", x.hue_threshold, "background subtraction: hue difference")
       ->capture_default_str();
   cmd->add_option("--saturation-threshold", x.saturation_threshold, "saturation difference")
@@ -157,206 +532,7 @@ Action AddRunCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--opening", x.opening_size, "opening kernel size, pixels")
       ->capture_default_str();
-  return [a]() {
-    EstimatorOptions options = a->options;
-    options.search.cells =
-        a->stage2 == "both" ? Stage2Cells::kBothCameras : Stage2Cells::kOtherCamera;
-    options.blend = !a->nearest;
-    options.filter.enabled = !a->no_filter;
-    const bool left = a->hand == "left";
-    options.mirror = {a->mirror0 != left, a->mirror1 != left};
-
-    const PoseDatabase db = PoseDatabase::Open(a->db);
-    const HandModel model =
-        HandModel::Load(a->mesh, HandShape::FromJson(db.header().hand_shape, a->db));
-    if (model.mesh_digest() != db.header().mesh_digest) {
-      throw InputError(a->db, fmt::format("built from mesh {}, but {} is {}; pass --mesh",
-                                          db.header().mesh_digest, a->mesh, model.mesh_digest()));
-    }
-    FrameSource source0(a->cam0), source1(a->cam1);
-    if (source0.size() != source1.size()) {
-      throw InputError(
-          a->cam1, fmt::format("frames are {}x{}, camera 0's are {}x{}", source1.size().width,
-                               source1.size().height, source0.size().width, source0.size().height));
-    }
-    std::array<BackgroundModel, 2> background;
-    if (!a->bg0.empty() || !a->bg1.empty()) {
-      if (a->bg0.empty() || a->bg1.empty()) throw InputError("--bg0/--bg1", "give both or neither");
-      const std::string paths[2] = {a->bg0, a->bg1};
-      for (int cam = 0; cam < 2; ++cam) {
-        const cv::Mat bg = ReadImage(paths[cam], cv::IMREAD_COLOR);
-        if (bg.size() != source0.size()) {
-          throw InputError(paths[cam], "the background is not the size of the camera frames");
-        }
-        background[cam].Add(bg);
-      }
-    } else {
-      const int k = a->background >= 0 ? a->background : kDefaultBackgroundFrames;
-      FrameSource* sources[2] = {&source0, &source1};
-      cv::Mat frame;
-      for (int cam = 0; cam < 2; ++cam) {
-        for (int i = 0; i < k && sources[cam]->Read(&frame); ++i) {
-          if (!frame.empty() && frame.size() == source0.size()) background[cam].Add(frame);
-        }
-        if (background[cam].empty()) {
-          throw InputError(sources[cam]->spec(), "no frames left for the background model");
-        }
-      }
-    }
-    if (a->show && std::getenv("DISPLAY") == nullptr) {
-      std::fprintf(stderr, "handmatch: --show needs a display (DISPLAY is not set); not showing\n");
-      a->show = false;
-    }
-
-    RobotDrive robot = MakeRobotDrive(*a, model, left ? Handedness::kLeft : Handedness::kRight);
-    PoseEstimator estimator(db, options);
-    ResultWriter writer(a->out);
-    const double fps = source0.fps();
-    const auto now = [] { return std::chrono::steady_clock::now(); };
-
-    // Frames are numbered as in the streams, background frames included.
-    const long long first_frame = source0.frames_read();
-    // Read pairs until either stream ends; buffer the first ones to find the placement.
-    std::vector<std::array<cv::Mat, 2>> pending;
-    bool ended = false;
-    const auto read_pair = [&](std::array<cv::Mat, 2>* pair) {
-      const bool ok0 = source0.Read(&(*pair)[0]);
-      const bool ok1 = source1.Read(&(*pair)[1]);
-      if (ok0 && ok1) return true;
-      if (ok0 != ok1) {
-        std::fprintf(stderr, "handmatch: %s ended after %d frames, %s goes on; stopping\n",
-                     (ok0 ? source1 : source0).spec().c_str(),
-                     (ok0 ? source1 : source0).frames_read(),
-                     (ok0 ? source0 : source1).spec().c_str());
-      }
-      ended = true;
-      return false;
-    };
-    if (a->placement == "auto" && !a->mirror0 && !a->mirror1) {
-      std::vector<std::array<cv::Mat, 2>> masks;
-      std::array<cv::Mat, 2> pair;
-      while (static_cast<int>(pending.size()) < kPlacementFrames && read_pair(&pair)) {
-        pending.push_back({pair[0].clone(), pair[1].clone()});
-        if (pair[0].empty() || pair[1].empty() || pair[0].size() != source0.size() ||
-            pair[1].size() != source0.size()) {
-          continue;
-        }
-        std::array<cv::Mat, 2> m;
-        estimator.Masks(pending.back(), background, &m);
-        masks.push_back({m[0].clone(), m[1].clone()});
-      }
-      const Placement p = DetectPlacement(&estimator, masks);
-      std::fprintf(stderr,
-                   "handmatch: placement from %d frames: %s (mean match distance %.1f; others %.1f "
-                   "%.1f %.1f %.1f)\n",
-                   p.frames, DescribePlacement(p.mirror).c_str(),
-                   p.mean_distance[p.mirror[0] + 2 * p.mirror[1]], p.mean_distance[0],
-                   p.mean_distance[1], p.mean_distance[2], p.mean_distance[3]);
-    } else {
-      std::fprintf(stderr, "handmatch: placement: %s\n", DescribePlacement(options.mirror).c_str());
-    }
-
-    long long frame_index = first_frame, with_hand = 0;
-    double total_us = 0;
-    StageTimes sum;
-    size_t next_pending = 0;
-    std::array<cv::Mat, 2> pair;
-    const auto run_start = now();
-    while (a->max_frames < 0 || frame_index - first_frame < a->max_frames) {
-      if (a->realtime) {
-        std::this_thread::sleep_until(
-            run_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>((frame_index - first_frame) / fps)));
-      }
-      if (next_pending < pending.size()) {
-        pair = pending[next_pending++];
-      } else if (ended || !read_pair(&pair)) {
-        break;
-      }
-      FrameRecord record;
-      record.frame = frame_index;
-      record.time_s = frame_index / fps;
-      Estimate e;
-      if (pair[0].empty() || pair[1].empty()) {
-        record.note = "empty frame";
-      } else if (pair[0].size() != source0.size() || pair[1].size() != source0.size()) {
-        record.note = "frame size changed";
-      } else {
-        const auto t0 = now();
-        e = estimator.FromFrames(pair, background, record.time_s, a->threads == 2);
-        record.latency_us = std::chrono::duration<double, std::micro>(now() - t0).count();
-        total_us += record.latency_us;
-        sum.extraction_us += e.times.extraction_us;
-        sum.features_us += e.times.features_us;
-        sum.search_us += e.times.search_us;
-        sum.filter_us += e.times.filter_us;
-        if (e.hand) {
-          record.joints =
-              model.JointPositions(e.pose, left ? Handedness::kLeft : Handedness::kRight);
-          ++with_hand;
-        } else {
-          record.note = "no hand";
-        }
-      }
-      record.estimate = &e;
-      RobotFrame robot_frame;
-      if (robot.guard) {
-        robot_frame.frame = frame_index;
-        robot_frame.time_s = record.time_s;
-        robot_frame.hand = e.hand;
-        robot_frame.confidence = e.confidence;
-        robot_frame.pose = e.pose;
-        if (e.hand) robot_frame.mapped = robot.mapper->Map(e.pose, record.joints);
-        for (BarrettSerialLink* link : robot.links) {
-          MotorCounts actual;
-          if (link->TakeReconnected(&actual)) robot.guard->Reset(actual);
-        }
-        robot_frame.command =
-            robot.guard->Step(record.time_s, e.hand, e.confidence, robot_frame.mapped.counts);
-        robot_frame.wall_s =
-            std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-                .count();
-        for (auto& output : robot.outputs) output->Publish(robot_frame);
-        record.robot = &robot_frame;
-      }
-      writer.Write(record);
-      if (!a->masks.empty() && record.note != "empty frame" &&
-          record.note != "frame size changed") {
-        std::array<cv::Mat, 2> m;
-        estimator.Masks(pair, background, &m);
-        cv::Mat both;
-        cv::hconcat(m[0], m[1], both);
-        WriteImage(fmt::format("{}/mask_{:06d}.png", a->masks, frame_index), both);
-      }
-      if (a->show) {
-        cv::Mat view;
-        cv::hconcat(pair[0], pair[1], view);
-        cv::putText(view,
-                    e.hand ? fmt::format("frame {} camera {} conf {:.2f}", frame_index, e.camera,
-                                         e.confidence)
-                           : fmt::format("frame {} no hand", frame_index),
-                    {5, 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 255, 255}, 1);
-        cv::imshow("handmatch", view);
-        cv::waitKey(1);
-      }
-      ++frame_index;
-    }
-    const long long pairs = frame_index - first_frame;
-    const double n = std::max<long long>(pairs, 1);
-    std::fprintf(stderr,
-                 "handmatch: %lld frame pairs, hand found in %lld (%.1f%%); %.0f frame pairs/s "
-                 "(mean %.0f us: extraction %.0f, features %.0f, search %.0f, filter %.0f)\n",
-                 pairs, with_hand, 100.0 * with_hand / n, total_us > 0 ? 1e6 * n / total_us : 0.0,
-                 total_us / n, sum.extraction_us / n, sum.features_us / n, sum.search_us / n,
-                 sum.filter_us / n);
-    bool robots_ok = true;
-    for (const auto& output : robot.outputs) {
-      std::fprintf(stderr, "handmatch: %s\n", output->Summary().c_str());
-      robots_ok = robots_ok && output->ok();
-    }
-    // The estimate is complete, but a robot asked for was never reached.
-    return robots_ok ? 0 : 2;
-  };
+  return [a]() { return RunSession(*a).Run(); };
 }
 
 }  // namespace handpose::cli

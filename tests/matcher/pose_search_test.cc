@@ -31,7 +31,11 @@ class PoseSearchTest : public ::testing::Test {
     PoseDatabaseWriter writer(*path_, header, n);
     std::vector<DatabaseEntry> entries(n);
     for (int i = 0; i < n; ++i) {
-      for (int d = 0; d < kNumDofs; ++d) entries[i].angles[d] = static_cast<float>(i % 90);
+      for (int d = 0; d < kNumDofs; ++d) {
+        const DofInfo& info = DofTable()[d];
+        entries[i].angles[d] =
+            static_cast<float>(info.min_deg + (info.max_deg - info.min_deg) * (i % 90) / 90.0);
+      }
       entries[i].views = {RandomView(rng), RandomView(rng)};
     }
     writer.Append(entries);

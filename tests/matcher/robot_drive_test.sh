@@ -96,13 +96,13 @@ set -e
 [ $rc -eq 2 ] && [ "$(wc -l < "$dir/bad.err")" -eq 1 ] && grep -q "bad.yaml:4: fingers.F1.human" "$dir/bad.err" \
   || fail "bad mapping: rc $rc, $(cat "$dir/bad.err")"
 # A robot that is never reached: the estimate is still written, the run says so
-# and exits 2.
+# and exits 4 (robot unreachable).
 set +e
 "$handmatch" run --db "$dir/db.h5" --cam0 "$dir/open/cam0.avi" --cam1 "$dir/open/cam1.avi" \
   --out "$dir/x.jsonl" --robot "barrett:$dir/no-such-tty" --max-frames 20 2> "$dir/bad.err"
 rc=$?
 set -e
-[ $rc -eq 2 ] && [ "$(wc -l < "$dir/x.jsonl")" -eq 20 ] \
+[ $rc -eq 4 ] && [ "$(wc -l < "$dir/x.jsonl")" -eq 20 ] \
   && grep -q "no-such-tty: link down (.*cannot open: No such file or directory); retrying" "$dir/bad.err" \
   && grep -q "(not connected: " "$dir/bad.err" || fail "unreachable robot: rc $rc, $(cat "$dir/bad.err")"
 # The simulator's own bad input: one line, exit 2.

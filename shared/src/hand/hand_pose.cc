@@ -100,6 +100,11 @@ HandPose HandPose::Parse(std::string_view text, const std::string& source) {
     if (value.empty() || parse_end != value.c_str() + value.size()) {
       throw InputError(source, fmt::format("'{}' is not a number of degrees for {}", value, name));
     }
+    const DofInfo& info = DofTable()[index];
+    if (!(deg >= info.min_deg && deg <= info.max_deg)) {
+      throw InputError(source, fmt::format("{} = {} is outside its range [{}, {}]", info.name,
+                                           value, info.min_deg, info.max_deg));
+    }
     pose.deg[index] = deg;
   }
   return pose;

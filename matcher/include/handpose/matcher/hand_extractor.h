@@ -24,7 +24,8 @@ struct ExtractorOptions {
 // The background: the per-pixel mean of hand-free frames, kept in HSV.
 class BackgroundModel {
  public:
-  void Add(const cv::Mat& bgr);  // CV_8UC3 frames of one size
+  // A hand-free frame; InputError when it is not CV_8UC3 or not of the size of the first.
+  void Add(const cv::Mat& bgr);
   bool empty() const { return count_ == 0; }
   int frames() const { return count_; }
   cv::Size size() const { return sum_.size(); }
@@ -38,12 +39,20 @@ class BackgroundModel {
   mutable int planes_count_ = -1;
 };
 
+// What extraction saw besides the mask.
+struct ExtractionStats {
+  // Mean brightness of the frame over the background's, where the mask is not:
+  // about 1 while the lighting is as when the background was taken.
+  double brightness_ratio = 1;
+};
+
 class HandExtractor {
  public:
   explicit HandExtractor(const ExtractorOptions& options = {});
   // The foreground mask (CV_8UC1, 255 = hand) of a frame against the background.
-  // `mask` and the scratch buffers are reused between calls.
-  void Extract(const cv::Mat& bgr, const BackgroundModel& background, cv::Mat* mask);
+  // `mask` and the scratch buffers are reused between calls. A frame of another
+  // size or type than the background's is an InputError.
+  ExtractionStats Extract(const cv::Mat& bgr, const BackgroundModel& background, cv::Mat* mask);
   const ExtractorOptions& options() const { return options_; }
 
  private:

@@ -6,18 +6,27 @@
 #include <array>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "handpose/features/feature_extractor.h"
 #include "handpose/matcher/hand_extractor.h"
 #include "handpose/matcher/pose_search.h"
 #include "handpose/matcher/temporal_filter.h"
+#include "handpose/matcher/view_plausibility.h"
 
 namespace handpose {
 
 struct EstimatorOptions {
   ExtractorOptions extractor;
+  PlausibilityOptions plausibility;
   SearchOptions search;
   FilterOptions filter;
+  // Views that must show a plausible hand; with 2 a frame where one camera
+  // sees nothing usable is "no hand" (one view cannot tell depth).
+  int min_views = 2;
+  // Below this the estimate is "no hand": calibrated with bench_confidence so
+  // that garbage frames fall below it and frames of a hand above (docs/matcher.md).
+  double min_confidence = 0.2;
   // A distance-weighted mean (weights 1 / (1 + distance)) of the k best entries;
   // false: the best entry alone (the paper).
   bool blend = true;
@@ -34,8 +43,18 @@ struct StageTimes {
   double extraction_us = 0, features_us = 0, search_us = 0, filter_us = 0;
 };
 
+// What became of a frame pair.
+enum class Outcome : uint8_t {
+  kHand,           // an estimate
+  kRefusedViews,   // a view failed a plausibility gate, or too few views show a hand
+  kNoMatch,        // no database entry has the views
+  kLowConfidence,  // the best entry explains the views too badly
+  kNotFinite,      // the estimate held a non-finite value
+};
+
 struct Estimate {
-  bool hand = false;  // false: no hand in either view ("no hand" state)
+  Outcome outcome = Outcome::kRefusedViews;
+  bool hand = false;  // false: "no hand" (nothing, garbage, or too unsure); `note` says why
   HandPose pose;      // filtered
   HandPose raw;       // before the filter
   int camera = -1;    // the stage-1 camera
@@ -43,8 +62,12 @@ struct Estimate {
   int widenings = 0;
   bool exhaustive = false;
   float distance = 0;    // of the best entry, cell units
-  float confidence = 0;  // 1 - (rms cell difference / 0.5), clamped to [0, 1]
+  float confidence = 0;  // in [0, 1]: how well the best entry explains both views
+  float area_ratio = 0;  // query hand area / the best entry's (geometric mean over views)
   std::array<FeatureStatus, 2> status{FeatureStatus::kNoHand, FeatureStatus::kNoHand};
+  std::array<ViewCheck, 2> checks{ViewCheck::kNoHand, ViewCheck::kNoHand};
+  std::array<float, 2> brightness_ratio{1, 1};  // ExtractionStats, per camera
+  std::string note;  // when !hand: why, e.g. "camera 0: the mask covers too much ..."
   uint32_t best_entry = 0;
   StageTimes times;
 };
@@ -65,8 +88,12 @@ class PoseEstimator {
   // The hand masks of two frames (extraction only).
   void Masks(const std::array<cv::Mat, 2>& frames, const std::array<BackgroundModel, 2>& background,
              std::array<cv::Mat, 2>* masks);
-  // The query views of two masks (features only), e.g. to test placements.
-  QueryViews Views(const std::array<cv::Mat, 2>& masks, std::array<FeatureStatus, 2>* status);
+  // The masks the last FromFrames extracted (to write or show them).
+  const std::array<cv::Mat, 2>& last_masks() const { return masks_; }
+  // The query views of two masks (features and the plausibility gates), e.g. to
+  // test placements; a view that fails a gate is marked as without a hand.
+  QueryViews Views(const std::array<cv::Mat, 2>& masks, std::array<FeatureStatus, 2>* status,
+                   std::array<ViewCheck, 2>* checks = nullptr);
   const PoseSearch& search() const { return *search_; }
   const PoseDatabase& database() const { return db_; }
   const EstimatorOptions& options() const { return options_; }
@@ -75,7 +102,11 @@ class PoseEstimator {
 
  private:
   Estimate Finish(const QueryViews& views, double time_s, Estimate e);
-  StoredView ViewOf(const cv::Mat& mask, int cam, FeatureStatus* status);
+  StoredView ViewOf(const cv::Mat& mask, int cam, double brightness_ratio, FeatureStatus* status,
+                    ViewCheck* check);
+  // Why the views do not make an estimate, or "" when they do.
+  std::string RefuseViews(const Estimate& e) const;
+  float Confidence(const QueryViews& views, const Neighbor& best, float* area_ratio) const;
 
   const PoseDatabase& db_;
   EstimatorOptions options_;

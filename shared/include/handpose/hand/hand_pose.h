@@ -61,7 +61,8 @@ struct HandPose {
   HandPose Clamped() const;
 
   // Parses "name=deg,name=deg,..." over the rest pose; unnamed DOFs stay 0.
-  // Throws InputError naming `source` on an unknown name or a bad number.
+  // Throws InputError naming `source` on an unknown name, a bad number or an
+  // angle outside the DOF's range.
   static HandPose Parse(std::string_view text, const std::string& source = "pose");
   std::string ToString() const;  // the non-zero angles in Parse() syntax
 };
