@@ -5,10 +5,12 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git clang-format
+  python3                # test scripts that read JSON lines
   libassimp-dev          # glTF hand mesh loading
   libosmesa6-dev         # off-screen software rendering (llvmpipe)
   libeigen3-dev          # kinematics and skinning
   libopencv-dev          # image processing and video decoding
+  gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools # GStreamer camera pipelines
   libhdf5-dev hdf5-tools # the pose database (h5ls/h5dump to look inside)
   libxxhash-dev          # checksums of the database and the build journal
   libtbb-dev             # parallel database build

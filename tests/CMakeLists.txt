@@ -88,3 +88,22 @@ add_test(NAME robot_drive_end_to_end
           ${HANDPOSE_MODELS_DIR}/grids/small.yaml ${HANDPOSE_MODELS_DIR}/robots/bh8_direct.yaml)
 # Real time: the simulator and the paced clips must not share the cores with other tests.
 set_tests_properties(robot_drive_end_to_end PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# Test helper: clip frames as image sequences of other pixel types and sizes.
+add_executable(convert_frames tools/convert_frames.cc)
+target_link_libraries(convert_frames PRIVATE ${OpenCV_LIBS} CLI11::CLI11)
+add_test(NAME handmatch_bad_and_odd_input
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/handmatch_input_test.sh $<TARGET_FILE:handdb>
+          $<TARGET_FILE:handmatch> $<TARGET_FILE:convert_frames> ${HANDPOSE_MODELS_DIR}/grids/small.yaml)
+# Real time (the signal and pipe checks): not beside other tests' load.
+set_tests_properties(handmatch_bad_and_odd_input PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+add_test(NAME handmatch_camera_failures_never_close_the_robot
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/camera_failure_test.sh $<TARGET_FILE:handdb>
+          $<TARGET_FILE:handmatch> ${HANDPOSE_MODELS_DIR}/grids/small.yaml
+          ${HANDPOSE_MODELS_DIR}/robots/bh8_direct.yaml
+          ${CMAKE_CURRENT_SOURCE_DIR}/matcher/check_camera_failures.py)
+set_tests_properties(handmatch_camera_failures_never_close_the_robot PROPERTIES TIMEOUT 300)
+add_test(NAME handdb_bad_input_and_damage
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/builder/handdb_input_test.sh $<TARGET_FILE:handdb>
+          $<TARGET_FILE:handmatch> ${HANDPOSE_MODELS_DIR}/grids/small.yaml)
+set_tests_properties(handdb_bad_input_and_damage PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

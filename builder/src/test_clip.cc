@@ -139,15 +139,59 @@ void AddClutter(cv::Mat* bg, uint64_t seed, int cam) {
   }
 }
 
-// A scripted clip's key pose: the named gesture, or nullopt when the hand is away.
-std::optional<HandPose> ScriptPose(const std::vector<std::string>& script, int k) {
-  const std::string& name = script[std::min<size_t>(k, script.size() - 1)];
-  if (name == "away") return std::nullopt;
-  for (const auto& [gesture, pose] : Gestures()) {
-    if (name == gesture) return HandPose::Parse(pose, gesture);
+// Scripted camera failures: the operator's hand holds its last gesture while
+// one camera (or the scene's lighting) fails.
+struct CameraFailure {
+  const char* name;
+  int camera;     // -1: both (the lighting of the scene)
+  double gain;    // the frame times this (0: black; a lens cap)
+  bool noise;     // uniform noise instead of an image
+  bool saturate;  // a white frame (glare)
+};
+const std::vector<CameraFailure>& CameraFailures() {
+  static const std::vector<CameraFailure> f = {
+      {"cap0", 0, 0, false, false},   {"cap1", 1, 0, false, false},
+      {"glare0", 0, 1, false, true},  {"glare1", 1, 1, false, true},
+      {"noise0", 0, 1, true, false},  {"noise1", 1, 1, true, false},
+      {"dim", -1, 0.5, false, false}, {"bright", -1, 1.7, false, false},
+  };
+  return f;
+}
+const CameraFailure* FindFailure(const std::string& name) {
+  for (const CameraFailure& f : CameraFailures()) {
+    if (name == f.name) return &f;
   }
-  HANDPOSE_CHECK(false);  // ClipOptions::Check() rejects unknown names
-  return std::nullopt;
+  return nullptr;
+}
+
+// A scripted clip's key pose: the named gesture; the last gesture before it for
+// a camera failure; nullopt when the hand is away.
+std::optional<HandPose> ScriptPose(const std::vector<std::string>& script, int k) {
+  for (int i = std::min<int>(k, static_cast<int>(script.size()) - 1); i >= 0; --i) {
+    const std::string& name = script[i];
+    if (name == "away") return std::nullopt;
+    if (FindFailure(name) != nullptr) continue;
+    for (const auto& [gesture, pose] : Gestures()) {
+      if (name == gesture) return HandPose::Parse(pose, gesture);
+    }
+    HANDPOSE_CHECK(false);  // ClipOptions::Check() rejects unknown names
+  }
+  return HandPose::Parse(Gestures().front().second, "open");  // a failure first: an open hand
+}
+
+const CameraFailure* ScriptFailure(const std::vector<std::string>& script, int k) {
+  return FindFailure(script[std::min<size_t>(k, script.size() - 1)]);
+}
+
+void ApplyFailure(const CameraFailure& f, int cam, cv::RNG* rng, cv::Mat* frame) {
+  if (f.camera >= 0 && f.camera != cam) return;
+  if (f.noise) {
+    rng->fill(*frame, cv::RNG::UNIFORM, 0, 256);
+  } else if (f.saturate) {
+    frame->setTo(cv::Scalar::all(255));
+  } else {
+    frame->convertTo(*frame, -1, f.gain);
+  }
 }
 
 HandPose Interpolate(const HandPose& a, const HandPose& b, double t) {
@@ -177,110 +221,128 @@ void ClipOptions::Check() const {
   }
   shape.Check();
   for (const std::string& name : script) {
-    bool known = name == "away";
+    bool known = name == "away" || FindFailure(name) != nullptr;
     for (const auto& g : Gestures()) known = known || name == g.first;
     if (!known) throw InputError("--script", fmt::format("unknown gesture '{}'", name));
   }
 }
 
-void WriteTestClip(const ClipOptions& o) {
-  o.Check();
-  const HandModel model = HandModel::Load(o.mesh_path, o.shape);
-  CameraRig rig = CameraRig::Load(o.rig_path);
-  for (int cam = 0; cam < 2; ++cam)
-    rig.cameras[cam] = Perturbed(rig.cameras[cam], o.conditions, o.seed, cam);
-  const cv::Size size(rig.cameras[0].width, rig.cameras[0].height);
-  cv::RNG noise_rng(o.seed * 7 + 3);
-  const auto add_noise = [&](cv::Mat* frame) {
-    if (o.conditions.noise_sigma <= 0) return;
+namespace {
+
+// The clip being written: the scene, the two videos and the ground truth.
+class ClipWriter {
+ public:
+  explicit ClipWriter(const ClipOptions& o)
+      : o_(o),
+        model_(HandModel::Load(o.mesh_path, o.shape)),
+        rig_(CameraRig::Load(o.rig_path)),
+        size_(rig_.cameras[0].width, rig_.cameras[0].height),
+        renderer_(size_.width, size_.height),
+        noise_rng_(o.seed * 7 + 3) {
+    for (int cam = 0; cam < 2; ++cam) {
+      rig_.cameras[cam] = Perturbed(rig_.cameras[cam], o.conditions, o.seed, cam);
+      backgrounds_[cam] = MakeBackground(size_, o.seed, cam);
+      if (o.conditions.clutter) AddClutter(&backgrounds_[cam], o.seed, cam);
+      WriteImage(fmt::format("{}/background{}.png", o.out_dir, cam), backgrounds_[cam]);
+      const std::string path = fmt::format("{}/cam{}.avi", o.out_dir, cam);
+      videos_[cam].open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), o.fps,
+                        size_);
+      if (!videos_[cam].isOpened()) throw InputError(path, "cannot write an MJPG video");
+      videos_[cam].set(cv::VIDEOWRITER_PROP_QUALITY, 95);
+      // The hand-free frames first.
+      for (int i = 0; i < o.background_frames; ++i) {
+        cv::Mat frame = backgrounds_[cam].clone();
+        AddNoise(&frame);
+        videos_[cam].write(frame);
+      }
+    }
+    truth_.open(o.out_dir + "/ground_truth.jsonl");
+    if (!truth_) throw InputError(o.out_dir + "/ground_truth.jsonl", "cannot write");
+  }
+
+  const CameraRig& rig() const { return rig_; }
+
+  // Frame f of the motion: the hand at `pose`, or none; a camera failure or not.
+  void HandFrame(int f, const std::optional<HandPose>& pose, const CameraFailure* failure) {
+    if (pose) model_.Pose(*pose, o_.hand, &mesh_);
+    for (int cam = 0; cam < 2; ++cam) {
+      // The lighting changed since the background was recorded: the whole frame,
+      // background and hand, is brighter or darker.
+      backgrounds_[cam].convertTo(frame_, -1, o_.conditions.brightness);
+      if (pose) {
+        renderer_.RenderShaded(mesh_, rig_.cameras[cam], ShadingOptions{}, &shaded_);
+        renderer_.RenderMask(mesh_, rig_.cameras[cam], &mask_);
+        if (o_.conditions.brightness != 1.0) {
+          shaded_.convertTo(shaded_, -1, o_.conditions.brightness);
+        }
+        shaded_.copyTo(frame_, mask_);
+      }
+      AddNoise(&frame_);
+      if (failure != nullptr) ApplyFailure(*failure, cam, &noise_rng_, &frame_);
+      videos_[cam].write(frame_);
+    }
+    WriteTruth(o_.background_frames + f, pose, failure);
+  }
+
+ private:
+  void AddNoise(cv::Mat* frame) {
+    if (o_.conditions.noise_sigma <= 0) return;
     cv::Mat noise(frame->size(), CV_16SC3);
-    noise_rng.fill(noise, cv::RNG::NORMAL, 0, o.conditions.noise_sigma);
+    noise_rng_.fill(noise, cv::RNG::NORMAL, 0, o_.conditions.noise_sigma);
     cv::Mat wide;
     frame->convertTo(wide, CV_16SC3);
     wide += noise;
     wide.convertTo(*frame, CV_8UC3);
-  };
-  OffscreenRenderer renderer(size.width, size.height);
-  std::array<cv::Mat, 2> backgrounds;
-  std::array<cv::VideoWriter, 2> videos;
-  for (int cam = 0; cam < 2; ++cam) {
-    backgrounds[cam] = MakeBackground(size, o.seed, cam);
-    if (o.conditions.clutter) AddClutter(&backgrounds[cam], o.seed, cam);
-    WriteImage(fmt::format("{}/background{}.png", o.out_dir, cam), backgrounds[cam]);
-    const std::string path = fmt::format("{}/cam{}.avi", o.out_dir, cam);
-    videos[cam].open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), o.fps,
-                     size);
-    if (!videos[cam].isOpened()) throw InputError(path, "cannot write an MJPG video");
-    videos[cam].set(cv::VIDEOWRITER_PROP_QUALITY, 95);
-    for (int i = 0; i < o.background_frames; ++i) {
-      cv::Mat frame = backgrounds[cam].clone();
-      add_noise(&frame);
-      videos[cam].write(frame);
-    }
   }
-  std::ofstream truth(o.out_dir + "/ground_truth.jsonl");
-  if (!truth) throw InputError(o.out_dir + "/ground_truth.jsonl", "cannot write");
-  PosedMesh mesh;
-  cv::Mat shaded, mask, frame;
-  HandPose from = KeyPose(o.motion, o.seed, 0), to = KeyPose(o.motion, o.seed, 1);
-  for (int f = 0; f < o.frames; ++f) {
-    const int segment = f / o.frames_per_pose;
-    if (f % o.frames_per_pose == 0 && f > 0) {
-      from = to;
-      to = KeyPose(o.motion, o.seed, segment + 1);
-    }
-    HandPose pose =
-        Interpolate(from, to, static_cast<double>(f % o.frames_per_pose) / o.frames_per_pose);
-    bool away = false;
-    if (!o.script.empty()) {
-      // Scripted: move from the previous gesture to this one over the first
-      // half of its frames, then hold it.
-      const auto here = ScriptPose(o.script, segment);
-      const auto before = segment > 0 ? ScriptPose(o.script, segment - 1) : here;
-      away = !here.has_value();
-      if (here) {
-        const double t = std::min(1.0, 2.0 * (f % o.frames_per_pose) / o.frames_per_pose);
-        pose = Interpolate(before ? *before : *here, *here, t);
-      }
-    }
-    if (away) {
-      for (int cam = 0; cam < 2; ++cam) {
-        backgrounds[cam].convertTo(frame, -1, o.conditions.brightness);
-        add_noise(&frame);
-        videos[cam].write(frame);
-      }
-      nlohmann::ordered_json j;
-      j["frame"] = o.background_frames + f;
-      j["time"] = (o.background_frames + f) / o.fps;
-      j["hand"] = false;
-      truth << j.dump() << "\n";
-      continue;
-    }
-    model.Pose(pose, o.hand, &mesh);
-    for (int cam = 0; cam < 2; ++cam) {
-      renderer.RenderShaded(mesh, rig.cameras[cam], ShadingOptions{}, &shaded);
-      renderer.RenderMask(mesh, rig.cameras[cam], &mask);
-      // The lighting changed since the background was recorded: the whole frame,
-      // background and hand, is brighter or darker.
-      backgrounds[cam].convertTo(frame, -1, o.conditions.brightness);
-      if (o.conditions.brightness != 1.0) shaded.convertTo(shaded, -1, o.conditions.brightness);
-      shaded.copyTo(frame, mask);
-      add_noise(&frame);
-      videos[cam].write(frame);
-    }
+
+  void WriteTruth(int frame, const std::optional<HandPose>& pose, const CameraFailure* failure) {
     nlohmann::ordered_json j;
-    j["frame"] = o.background_frames + f;
-    j["time"] = (o.background_frames + f) / o.fps;
-    nlohmann::ordered_json angles, joints;
-    for (int d = 0; d < kNumDofs; ++d) angles[DofTable()[d].name] = pose.deg[d];
-    const auto positions = model.JointPositions(pose, o.hand);
-    for (int k = 0; k < kNumMeshJoints; ++k) {
-      joints[MeshJointNames()[k]] = {positions[k].x(), positions[k].y(), positions[k].z()};
+    j["frame"] = frame;
+    j["time"] = frame / o_.fps;
+    j["hand"] = pose.has_value();
+    if (failure != nullptr) j["camera_failure"] = failure->name;
+    if (pose) {
+      nlohmann::ordered_json angles, joints;
+      for (int d = 0; d < kNumDofs; ++d) angles[DofTable()[d].name] = pose->deg[d];
+      const auto positions = model_.JointPositions(*pose, o_.hand);
+      for (int k = 0; k < kNumMeshJoints; ++k) {
+        joints[MeshJointNames()[k]] = {positions[k].x(), positions[k].y(), positions[k].z()};
+      }
+      j["angles"] = angles;
+      j["joints"] = joints;
     }
-    j["angles"] = angles;
-    j["joints"] = joints;
-    truth << j.dump() << "\n";
+    truth_ << j.dump() << "\n";
   }
+
+  const ClipOptions& o_;
+  const HandModel model_;
+  CameraRig rig_;
+  const cv::Size size_;
+  OffscreenRenderer renderer_;
+  cv::RNG noise_rng_;
+  std::array<cv::Mat, 2> backgrounds_;
+  std::array<cv::VideoWriter, 2> videos_;
+  std::ofstream truth_;
+  PosedMesh mesh_;
+  cv::Mat shaded_, mask_, frame_;
+};
+
+// The pose of frame f: between key poses (natural or uniform motion), or the
+// script's gestures (moved to over the first half of a segment, then held).
+std::optional<HandPose> PoseAt(const ClipOptions& o, int f) {
+  const int segment = f / o.frames_per_pose;
+  const double t = static_cast<double>(f % o.frames_per_pose) / o.frames_per_pose;
+  if (o.script.empty()) {
+    return Interpolate(KeyPose(o.motion, o.seed, segment), KeyPose(o.motion, o.seed, segment + 1),
+                       t);
+  }
+  const auto here = ScriptPose(o.script, segment);
+  if (!here) return std::nullopt;
+  const auto before = segment > 0 ? ScriptPose(o.script, segment - 1) : here;
+  return Interpolate(before ? *before : *here, *here, std::min(1.0, 2.0 * t));
+}
+
+void WriteClipInfo(const ClipOptions& o, const CameraRig& rig) {
   nlohmann::ordered_json meta;
   meta["seed"] = o.seed;
   meta["frames"] = o.frames;
@@ -297,6 +359,19 @@ void WriteTestClip(const ClipOptions& o) {
   meta["hand_shape"] = nlohmann::json::parse(o.shape.ToJson());
   meta["rig"] = rig.ToYaml();  // as recorded, perturbations included
   std::ofstream(o.out_dir + "/clip.json") << meta.dump(2) << "\n";
+}
+
+}  // namespace
+
+void WriteTestClip(const ClipOptions& o) {
+  o.Check();
+  ClipWriter writer(o);
+  for (int f = 0; f < o.frames; ++f) {
+    const CameraFailure* failure =
+        o.script.empty() ? nullptr : ScriptFailure(o.script, f / o.frames_per_pose);
+    writer.HandFrame(f, PoseAt(o, f), failure);
+  }
+  WriteClipInfo(o, writer.rig());
 }
 
 }  // namespace handpose

@@ -33,7 +33,9 @@ Action AddClipCommand(CLI::App& app) {
   cmd->add_flag("--uniform", *uniform, "independent uniform joints instead of natural motion");
   cmd->add_option("--script", o->script,
                   "gestures in order instead (open,grasp,pinch,point,two,three,four,letter_y,"
-                  "letter_l; away = no hand), each held for --frames-per-pose")
+                  "letter_l; away = no hand; camera failures while the hand holds still: cap0, "
+                  "cap1 = a lens cap, glare0, glare1 = a white frame, noise0, noise1, dim, bright "
+                  "= the scene's lighting x0.5, x1.7), each held for --frames-per-pose")
       ->delimiter(',');
   ClipConditions& c = o->conditions;
   cmd->add_option("--orbit", c.orbit_deg, "move each camera up to this many degrees round the hand")

@@ -20,6 +20,7 @@ struct InspectArgs {
   std::string db;
   long long entry = -1;
   std::string picture;
+  bool layout = false;
   std::string mesh = DefaultMeshPath();
 };
 
@@ -166,11 +167,22 @@ Action AddInspectCommand(CLI::App& app) {
   cmd->add_option("--picture", args->picture, "PNG for --entry (default entry_K.png)");
   cmd->add_option("--mesh", args->mesh, "the mesh the database was built from")
       ->capture_default_str();
+  cmd->add_flag("--layout", args->layout,
+                "list where each dataset lies in the file (offset, bytes, checksum)");
   return [args]() {
     const PoseDatabase db = PoseDatabase::Open(args->db);
+    if (args->layout) {
+      std::printf("%-32s %12s %12s  %s\n", "dataset", "offset", "bytes", "checksum");
+      for (const DatasetInfo& d : db.Datasets()) {
+        std::printf("%-32s %12llu %12llu  %s\n", d.path.c_str(),
+                    static_cast<unsigned long long>(d.offset),
+                    static_cast<unsigned long long>(d.bytes), d.checksum.c_str());
+      }
+      return kExitOk;
+    }
     if (args->entry < 0) {
       PrintSummary(db);
-      return 0;
+      return kExitOk;
     }
     if (static_cast<uint64_t>(args->entry) >= db.size()) {
       throw InputError("--entry",
@@ -180,7 +192,7 @@ Action AddInspectCommand(CLI::App& app) {
     WriteEntryPicture(
         db, args->entry, args->mesh,
         args->picture.empty() ? fmt::format("entry_{}.png", args->entry) : args->picture);
-    return 0;
+    return kExitOk;
   };
 }
 

@@ -142,8 +142,9 @@ void ForEachLine(const std::string& path, F f) {
 std::map<long long, HandPose> ReadGroundTruth(const std::string& path) {
   std::map<long long, HandPose> truth;
   ForEachLine(path, [&](const nlohmann::json& j, long long line) {
-    // A scripted clip's hand-away frames have no pose to compare with.
-    if (!j.value("hand", true)) return;
+    // A scripted clip's hand-away frames have no pose to compare with, and in
+    // its camera-failure frames the right answer is "no hand".
+    if (!j.value("hand", true) || j.contains("camera_failure")) return;
     truth[j["frame"].get<long long>()] =
         AnglesOf(j.value("angles", nlohmann::json::object()), path, line);
   });

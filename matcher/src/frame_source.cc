@@ -1,5 +1,6 @@
 #include "handpose/matcher/frame_source.h"
 
+#include <dlfcn.h>
 #include <unistd.h>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
@@ -57,15 +58,47 @@ std::string OpenAndListen(cv::VideoCapture* capture, const std::string& spec, in
       std::string text(line);
       while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
         text.pop_back();
-      // "[ WARN:0@0.01] global cap_gstreamer.cpp:1127 open OpenCV | GStreamer warning: ..."
+      // OpenCV's lines say what failed ("[ WARN:0@0.01] global cap_gstreamer.cpp:1127 open
+      // OpenCV | GStreamer warning: Error opening bin: no element "x""); GLib's
+      // assertions around them say nothing to a user.
       const size_t bar = text.find("| ");
-      if (bar != std::string::npos) text = text.substr(bar + 2);
-      if (!text.empty() && said.find(text) == std::string::npos)
-        said += (said.empty() ? "" : "; ") + text;
+      if (bar == std::string::npos) continue;
+      text = text.substr(bar + 2);
+      if (said.find(text) == std::string::npos) said += (said.empty() ? "" : "; ") + text;
     }
   }
   if (log != nullptr) std::fclose(log);
   return said.substr(0, 300);
+}
+
+// What GStreamer itself says of a pipeline description that does not build
+// ("no element \"x\""): OpenCV's backend only says that it failed. GStreamer is
+// loaded here only for this, so the matcher does not link it.
+std::string GstreamerParseError(const std::string& pipeline) {
+  void* gst = dlopen("libgstreamer-1.0.so.0", RTLD_NOW | RTLD_LOCAL);
+  if (gst == nullptr) return "";
+  struct GError {
+    uint32_t domain;
+    int code;
+    char* message;
+  };
+  using Init = int (*)(int*, char***, GError**);
+  using Parse = void* (*)(const char*, GError**);
+  using Unref = void (*)(void*);
+  using Free = void (*)(GError*);
+  const auto init = reinterpret_cast<Init>(dlsym(gst, "gst_init_check"));
+  const auto parse = reinterpret_cast<Parse>(dlsym(gst, "gst_parse_launch"));
+  const auto unref = reinterpret_cast<Unref>(dlsym(gst, "gst_object_unref"));
+  const auto free_error = reinterpret_cast<Free>(dlsym(gst, "g_error_free"));
+  std::string said;
+  GError* error = nullptr;
+  if (init != nullptr && parse != nullptr && init(nullptr, nullptr, &error) != 0) {
+    void* element = parse(pipeline.c_str(), &error);
+    if (error != nullptr && error->message != nullptr) said = error->message;
+    if (element != nullptr && unref != nullptr) unref(element);
+  }
+  if (error != nullptr && free_error != nullptr) free_error(error);
+  return said;
 }
 
 }  // namespace
@@ -86,10 +119,18 @@ FrameSource::FrameSource(const std::string& spec, const FrameSourceOptions& opti
   std::string said;
   if (index || spec.rfind("/dev/video", 0) == 0) {
     live_ = true;
+    const std::string device = index ? "/dev/video" + spec : spec;
+    if (access(device.c_str(), F_OK) != 0) throw InputError(spec, "no such camera device");
+    if (access(device.c_str(), R_OK | W_OK) != 0) {
+      throw InputError(spec, "no permission to open the camera (is the user in group video?)");
+    }
     said = OpenAndListen(&capture_, spec, index ? std::stoi(spec) : -1, cv::CAP_V4L2);
   } else if (spec.find('!') != std::string::npos) {
     live_ = true;
     said = OpenAndListen(&capture_, spec, -1, cv::CAP_GSTREAMER);
+    if (!capture_.isOpened()) {
+      if (const std::string reason = GstreamerParseError(spec); !reason.empty()) said = reason;
+    }
   } else if (const auto pattern = internal::ParseSequencePattern(spec)) {
     sequence_ = std::make_unique<internal::ImageSequence>(spec, *pattern);
   } else {
@@ -120,12 +161,12 @@ FrameSource::FrameSource(const std::string& spec, const FrameSourceOptions& opti
     fps_source_ = "--fps";
   } else if (sequence_) {
     // OpenCV reports 1 fps for image sequences: a sequence has no rate of its own.
-    fps_source_ = "the default for image sequences (--fps sets it)";
+    fps_source_ = "the default for image sequences; --fps sets it";
   } else if (video_fps > 0 && video_fps < 10000) {
     fps_ = video_fps;
     fps_source_ = "the video";
   } else {
-    fps_source_ = "a default: the video states no rate (--fps sets it)";
+    fps_source_ = "a default: the video states no rate; --fps sets it";
   }
 }
 

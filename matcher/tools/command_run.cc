@@ -1,6 +1,7 @@
 // handmatch run --db DB.h5 --cam0 SRC --cam1 SRC [--background K | --bg0 IMG --bg1 IMG]
 //               [--out FILE.jsonl|FILE.csv] [--robot ...] [--show] ...
 #include <dlfcn.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <opencv2/highgui.hpp>
@@ -154,7 +155,7 @@ class RunSession {
 void RunSession::OpenDatabase() {
   // The structure is checked now; the checksums and values (a full read) on
   // another thread while the mesh loads and the background is taken, and
-  // waited for before the first result is written.
+  // waited for before anything is written or sent.
   db_ = std::make_unique<PoseDatabase>(
       PoseDatabase::Open(a_.db, PoseDatabase::Access::kMapOrRead, PoseDatabase::Content::kLater));
   if (!a_.no_verify) {
@@ -370,8 +371,6 @@ void RunSession::Loop(PoseEstimator* estimator, RobotDrive* robot, ResultWriter*
     }
     record.note = e.note;
     record.estimate = &e;
-    // Nothing leaves the process before the database is known to be sound.
-    if (content_check_.valid()) content_check_.get();
     if (frame % kUnchangedCheckFrames == 0 && !db_->Unchanged()) {
       throw InputError(a_.db,
                        "the database file was rewritten while in use; replace a database "
@@ -393,13 +392,16 @@ void RunSession::Loop(PoseEstimator* estimator, RobotDrive* robot, ResultWriter*
 
 int RunSession::Summary(const RobotDrive& robot) const {
   const double n = std::max<long long>(frames_, 1);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
   std::fprintf(stderr,
                "handmatch: %lld frame pairs%s, hand found in %lld (%.1f%%); %.0f frame pairs/s "
-               "(mean %.0f us: extraction %.0f, features %.0f, search %.0f, filter %.0f)\n",
+               "(mean %.0f us: extraction %.0f, features %.0f, search %.0f, filter %.0f); peak "
+               "memory %.0f MB\n",
                frames_, interrupted_ ? " (stopped by a signal)" : "", with_hand_,
                100.0 * with_hand_ / n, total_us_ > 0 ? 1e6 * n / total_us_ : 0.0, total_us_ / n,
-               sum_.extraction_us / n, sum_.features_us / n, sum_.search_us / n,
-               sum_.filter_us / n);
+               sum_.extraction_us / n, sum_.features_us / n, sum_.search_us / n, sum_.filter_us / n,
+               usage.ru_maxrss / 1024.0);
   bool robots_ok = true;
   for (const auto& output : robot.outputs) {
     std::fprintf(stderr, "handmatch: %s\n", output->Summary().c_str());
@@ -431,10 +433,12 @@ int RunSession::Run() {
   ResultWriter writer(a_.out);
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
+  // Nothing is said or sent before the database is known to be sound; the
+  // check ran beside the start-up above.
+  if (content_check_.valid()) content_check_.get();
   ReportSources();  // once everything is set up: a bad input is the only line
   FindPlacement(&estimator);
   Loop(&estimator, &robot, &writer);
-  if (content_check_.valid()) content_check_.get();  // a run of no frames still reports damage
   return Summary(robot);
 }
 

@@ -38,7 +38,11 @@ bool ParseInt(const std::string& s, int* out) {
   char* end = nullptr;
   errno = 0;
   const long v = std::strtol(s.c_str(), &end, 10);
-  if (end == s.c_str() || *end != '\0' || errno != 0 || v < -1000000 || v > 1000000) return false;
+  // The whole word: "100<NUL>junk" is not 100.
+  if (end == s.c_str() || end != s.c_str() + s.size() || errno != 0 || v < -1000000 ||
+      v > 1000000) {
+    return false;
+  }
   *out = static_cast<int>(v);
   return true;
 }
@@ -206,13 +210,16 @@ void BarrettSerialServer::Execute(const std::string& line) {
     }
     int value;
     if (cmd->args.size() != 2 || !ParseInt(cmd->args[1], &value)) return finish(kErrBadArgument);
-    if (prop == "DS") {
-      default_step_ = value;
-    } else if (prop == "DP") {
-      default_position_ = value;
-    } else {
+    if (prop != "DS" && prop != "DP") {
       return finish(prop == "P" ? kErrBadArgument : kErrUnknownProperty);
     }
+    // A step moves at least a count, a default position is one the motors reach.
+    for (int m = 0; m < kBarrettMotors; ++m) {
+      if (cmd->motors[m] && (value < (prop == "DS" ? 1 : 0) || value > sim_->spec().MaxCounts(m))) {
+        return finish(kErrOutOfRange);
+      }
+    }
+    (prop == "DS" ? default_step_ : default_position_) = value;
     return finish(kErrNone);
   }
   if (v == "T") {

@@ -358,6 +358,15 @@ void PoseDatabase::CheckContent() const {
 
 bool PoseDatabase::Unchanged() const { return storage_->file->Unchanged(); }
 
+std::vector<DatasetInfo> PoseDatabase::Datasets() const {
+  std::vector<DatasetInfo> out;
+  for (int d = 0; d < kNumDatasets; ++d) {
+    const DatasetLocation& loc = storage_->location[d];
+    out.push_back({DatasetSpecs()[d].path, loc.offset, loc.bytes, ChecksumString(loc.checksum)});
+  }
+  return out;
+}
+
 HandPose PoseDatabase::Pose(uint64_t i) const {
   HANDPOSE_CHECK(i < size_);
   HandPose pose;

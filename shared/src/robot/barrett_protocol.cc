@@ -51,6 +51,11 @@ std::optional<BarrettCommand> ParseBarrettCommand(std::string_view line, int* er
   std::vector<std::string> words;
   std::string word;
   for (const char c : line) {
+    // Line noise (control bytes, NUL, non-ASCII) is no command the firmware knows.
+    if ((c < 0x20 && c != '\t') || static_cast<unsigned char>(c) > 0x7e) {
+      *error = kErrUnknownCommand;
+      return std::nullopt;
+    }
     if (c == ' ' || c == '\t') {
       if (!word.empty()) words.push_back(word), word.clear();
     } else {

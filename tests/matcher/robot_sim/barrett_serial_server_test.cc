@@ -63,6 +63,12 @@ TEST(BarrettLinkSimTest, ProtocolEchoPromptAndErrors) {
   EXPECT_EQ(BarrettSerialLink::Exchange(&port, "XM 5", 2).error, kErrBadPrefix);
   EXPECT_EQ(BarrettSerialLink::Exchange(&port, "2M 99999", 2).error, kErrOutOfRange);
   EXPECT_EQ(BarrettSerialLink::Exchange(&port, "FGET Q", 2).error, kErrUnknownProperty);
+  // Line noise inside a number is no number; a step must move, a position be reachable.
+  EXPECT_EQ(BarrettSerialLink::Exchange(&port, std::string("1M 100\0junk", 11), 2).error,
+            kErrUnknownCommand);
+  EXPECT_EQ(BarrettSerialLink::Exchange(&port, "FSET DS -5", 2).error, kErrOutOfRange);
+  EXPECT_EQ(BarrettSerialLink::Exchange(&port, "FSET DS 0", 2).error, kErrOutOfRange);
+  EXPECT_EQ(BarrettSerialLink::Exchange(&port, "1FSET DP 99999", 2).error, kErrOutOfRange);
   EXPECT_EQ(BarrettSerialLink::Exchange(&port, "2M 5000", 5).error, kErrNone);
   EXPECT_EQ(BarrettSerialLink::Exchange(&port, "SIC 300", 5).error, kErrNone);
   const BarrettReply p = BarrettSerialLink::Exchange(&port, "FGET P", 2);

@@ -21,6 +21,14 @@ struct ProportionIndex {
   const uint32_t* bucket_start = nullptr;     // kIndexBuckets + 2 positions in order
 };
 
+// Where one dataset is in the file (to look inside with other tools).
+struct DatasetInfo {
+  std::string path;     // e.g. "/camera0/cells"
+  uint64_t offset = 0;  // of its first byte in the file
+  uint64_t bytes = 0;
+  std::string checksum;  // as stored, "xxh3_64:<hex>"
+};
+
 class PoseDatabase {
  public:
   enum class Access {
@@ -56,6 +64,8 @@ class PoseDatabase {
   // False when the file was written to or truncated since it was opened (a
   // database must be replaced by rename, never in place).
   bool Unchanged() const;
+
+  std::vector<DatasetInfo> Datasets() const;
 
   uint64_t size() const { return size_; }
   const DatabaseHeader& header() const { return header_; }
