@@ -51,6 +51,8 @@ set_tests_properties(handdb_grid_counts PROPERTIES
   PASS_REGULAR_EXPRESSION "basic.*376320.*additional.*395136.*total +771456")
 
 add_executable(matcher_tests
+  matcher/frame_source_test.cc
+  matcher/view_plausibility_test.cc
   matcher/hand_extractor_test.cc
   matcher/pose_search_test.cc
   matcher/temporal_filter_test.cc
@@ -58,7 +60,8 @@ add_executable(matcher_tests
   matcher/safety_guard_test.cc
   matcher/udp_joint_stream_test.cc
 )
-target_include_directories(matcher_tests PRIVATE . shared/features)
+# frame_source_test reads the pattern parser, internal to the matcher.
+target_include_directories(matcher_tests PRIVATE . shared/features ../matcher/src)
 target_link_libraries(matcher_tests PRIVATE handpose_matcher nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(matcher_tests DISCOVERY_TIMEOUT 60)
 
@@ -107,3 +110,8 @@ add_test(NAME handdb_bad_input_and_damage
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/builder/handdb_input_test.sh $<TARGET_FILE:handdb>
           $<TARGET_FILE:handmatch> ${HANDPOSE_MODELS_DIR}/grids/small.yaml)
 set_tests_properties(handdb_bad_input_and_damage PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+# Damaged databases through inspect, verify and run: refused or reported, never served.
+add_test(NAME handdb_fuzz_damaged_databases
+  COMMAND sh -c "${HANDDB} build --grid ${HANDPOSE_MODELS_DIR}/grids/small.yaml --out fuzz.h5 --quiet > /dev/null && ${HANDDB} clip --out fuzz_clip --frames 10 > /dev/null && python3 ${CMAKE_CURRENT_SOURCE_DIR}/builder/fuzz_database.py ${HANDDB} $<TARGET_FILE:handmatch> fuzz.h5 fuzz_clip --copies 30"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(handdb_fuzz_damaged_databases PROPERTIES TIMEOUT 300)

@@ -86,12 +86,18 @@ int main(int argc, char** argv) {
   try {
     omp_set_num_threads(1);
     const auto t_open = Clock::now();
-    const PoseDatabase db = PoseDatabase::Open(
-        db_path, load ? PoseDatabase::Access::kRead : PoseDatabase::Access::kMap);
+    const PoseDatabase db =
+        PoseDatabase::Open(db_path, load ? PoseDatabase::Access::kRead : PoseDatabase::Access::kMap,
+                           PoseDatabase::Content::kLater);
     const double open_ms = 1e3 * Seconds(t_open);
-    std::printf("database %s: %llu entries, %s (index checked) in %.1f ms\n", db_path.c_str(),
-                static_cast<unsigned long long>(db.size()), load ? "read into memory" : "mapped",
-                open_ms);
+    const auto t_check = Clock::now();
+    db.CheckContent();
+    const double check_ms = 1e3 * Seconds(t_check);
+    std::printf(
+        "database %s: %llu entries, %s (structure and index bounds checked) in %.1f ms; "
+        "checksums and values checked in %.1f ms more\n",
+        db_path.c_str(), static_cast<unsigned long long>(db.size()),
+        load ? "read into memory" : "mapped", open_ms, check_ms);
 
     BuildContext context = ContextFromHeader(db.header(), mesh, db_path);
     EntryRenderer renderer(*context.model, context.rig, context.extractor, context.hand);

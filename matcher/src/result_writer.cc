@@ -68,6 +68,7 @@ void ResultWriter::Write(const FrameRecord& r) {
       if (e.exhaustive) j["exhaustive"] = true;
       j["distance"] = std::round(e.distance * 100) / 100;
       j["confidence"] = std::round(e.confidence * 1000) / 1000;
+      j["area_ratio"] = std::round(e.area_ratio * 1000) / 1000;
     } else {
       j["angles"] = nullptr;
       j["joints"] = nullptr;

@@ -21,20 +21,10 @@ cleanup() {
   rm -rf "$dir"
 }
 trap cleanup EXIT
-fail() { echo "handdb_input_test: $*"; exit 1; }
+test_name=handdb_input_test
+source "$(dirname "$0")/../test_lib.sh"
 export SOURCE_DATE_EPOCH=1700000000
 
-expect() {  # exit-code expected-message command...
-  local code=$1 want=$2
-  shift 2
-  set +e
-  "$@" > "$dir/out.txt" 2> "$dir/e.txt"
-  local rc=$?
-  set -e
-  [ "$rc" -eq "$code" ] || fail "exit $rc, not $code, for: $* ($(cat "$dir/e.txt"))"
-  [ "$(wc -l < "$dir/e.txt")" -eq 1 ] || fail "not one line for $*: $(cat "$dir/e.txt")"
-  grep -q -- "$want" "$dir/e.txt" || fail "no '$want' in: $(cat "$dir/e.txt")"
-}
 flip() {  # file offset: flips the lowest bit of one byte in place
   python3 -c "
 import sys

@@ -95,6 +95,39 @@ double Correlation(bool natural, Dof a, Dof b) {
   return (sab / n - (sa / n) * (sb / n)) / std::sqrt(ca * cb);
 }
 
+TEST(PoseGrid, SizesAreCheckedNeverWrapped) {
+  const auto error = [](const std::string& text, uint64_t max_poses = kDefaultMaxGridPoses) {
+    try {
+      PoseGrid::Parse(text, "g.yaml", max_poses);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // 2 x (2^63 - 1) + 3 poses once wrapped round to 1.
+  EXPECT_NE(error("patterns:\n"
+                  "  - {name: a, sample: natural, count: 9223372036854775807}\n"
+                  "  - {name: b, sample: natural, count: 9223372036854775807}\n"
+                  "  - {name: c, sample: natural, count: 3}\n")
+                .find("g.yaml: line 2: pattern 'a' has more than 100000000 poses"),
+            std::string::npos);
+  const std::string four_axes =
+      "patterns:\n  - name: p\n    axes:\n"
+      "      - {index_pip_flexion: {from: 0, to: 90, stages: 100000}}\n"
+      "      - {middle_pip_flexion: {from: 0, to: 90, stages: 100000}}\n"
+      "      - {ring_pip_flexion: {from: 0, to: 90, stages: 100000}}\n"
+      "      - {little_pip_flexion: {from: 0, to: 90, stages: 100000}}\n";
+  EXPECT_NE(error(four_axes).find("line 5: pattern 'p' yields more than"), std::string::npos);
+  EXPECT_NE(error(four_axes, (1ull << 32) - 1).find("yields more than 4294967295"),
+            std::string::npos);  // 10^20 is more than any limit, never a wrapped count
+  EXPECT_NE(error("patterns:\n  - axes:\n      - {index_pip_flexion: "
+                  "{from: 0, to: 90, stages: 2000000000}}\n")
+                .find("2000000000 stages are more than"),
+            std::string::npos);
+  EXPECT_EQ(error("patterns:\n  - {sample: natural, count: 100}\n", 100), "");
+  EXPECT_NE(error("patterns:\n  - {sample: natural, count: 101}\n", 100), "");
+}
+
 TEST(NaturalPosePrior, NeighbouringFingersMoveTogetherAndStayInRange) {
   EXPECT_GT(Correlation(true, Dof::kRingMcpFlexion, Dof::kLittleMcpFlexion), 0.6);
   EXPECT_GT(Correlation(true, Dof::kIndexPipFlexion, Dof::kMiddlePipFlexion), 0.4);

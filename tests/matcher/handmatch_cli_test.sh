@@ -11,7 +11,8 @@ handmatch=$2
 grid=$3
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-fail() { echo "handmatch_cli_test: $*"; exit 1; }
+test_name=handmatch_cli_test
+source "$(dirname "$0")/../test_lib.sh"
 
 "$handdb" build --grid "$grid" --out "$dir/db.h5" --quiet > /dev/null
 "$handdb" clip --out "$dir/clip" --frames 30 --background-frames 10 --seed 3 > /dev/null
@@ -39,30 +40,19 @@ grep -q "placement from .* frames: camera 0 as the database (palm), camera 1 as 
 [ "$(wc -l < "$dir/out.csv")" -eq 31 ] || fail "CSV: expected a header and 30 rows"
 head -1 "$dir/out.csv" | grep -q "^frame,time,hand,camera,candidates" || fail "CSV header"
 
-expect_error() {  # expected-message command...
-  local want=$1
-  shift
-  set +e
-  "$@" > /dev/null 2> "$dir/e.txt"
-  local rc=$?
-  set -e
-  [ "$rc" -eq 2 ] || fail "exit $rc, not 2, for: $*"
-  [ "$(wc -l < "$dir/e.txt")" -eq 1 ] || fail "not one line: $(cat "$dir/e.txt")"
-  grep -q "$want" "$dir/e.txt" || fail "no '$want' in: $(cat "$dir/e.txt")"
-}
-expect_error "no such video file" \
+expect 2 "no such video file" \
   "$handmatch" run --db "$dir/db.h5" --cam0 "$dir/none.avi" --cam1 "$dir/clip/cam1.avi"
 head -c 100000 "$dir/db.h5" > "$dir/cut.h5"
-expect_error "cut.h5: corrupt or truncated" \
+expect 2 "cut.h5: corrupt or truncated" \
   "$handmatch" run --db "$dir/cut.h5" --cam0 "$dir/clip/cam0.avi" --cam1 "$dir/clip/cam1.avi"
 head -c 3000 "$dir/clip/cam0.avi" > "$dir/broken.avi"
-expect_error "broken.avi: " \
+expect 2 "broken.avi: " \
   "$handmatch" run --db "$dir/db.h5" --cam0 "$dir/broken.avi" --cam1 "$dir/clip/cam1.avi"
 sed -e 's/width: 320/width: 160/' -e 's/height: 240/height: 120/' \
   -e 's/cx: 159.5/cx: 79.5/' -e 's/cy: 119.5/cy: 59.5/' -e 's/fx: 600/fx: 300/' -e 's/fy: 600/fy: 300/' \
   "$(dirname "$grid")/../rigs/default.yaml" > "$dir/small_rig.yaml"
 "$handdb" clip --out "$dir/small" --frames 5 --rig "$dir/small_rig.yaml" > /dev/null
-expect_error "cam1.avi: frames are 160x120, camera 0's are 320x240" \
+expect 2 "cam1.avi: frames are 160x120, camera 0's are 320x240" \
   "$handmatch" run --db "$dir/db.h5" --cam0 "$dir/clip/cam0.avi" --cam1 "$dir/small/cam1.avi"
 
 # Streams of different lengths: the shorter one ends the run, with a message.

@@ -18,23 +18,13 @@ convert=$3
 grid=$4
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-fail() { echo "handmatch_input_test: $*"; exit 1; }
+test_name=handmatch_input_test
+source "$(dirname "$0")/../test_lib.sh"
 
 "$handdb" build --grid "$grid" --out "$dir/db.h5" --quiet > /dev/null
 "$handdb" clip --out "$dir/clip" --frames 30 --background-frames 10 --seed 3 > /dev/null
 run() { "$handmatch" run --db "$dir/db.h5" "$@"; }
 
-expect() {  # exit-code expected-message command...
-  local code=$1 want=$2
-  shift 2
-  set +e
-  "$@" > "$dir/out.txt" 2> "$dir/e.txt"
-  local rc=$?
-  set -e
-  [ "$rc" -eq "$code" ] || fail "exit $rc, not $code, for: $* ($(cat "$dir/e.txt"))"
-  [ "$(wc -l < "$dir/e.txt")" -eq 1 ] || fail "not one line for $*: $(cat "$dir/e.txt")"
-  grep -q -- "$want" "$dir/e.txt" || fail "no '$want' in: $(cat "$dir/e.txt")"
-}
 
 # Image patterns: one %d or %0Nd, nothing else.
 mkdir "$dir/p"

@@ -280,10 +280,8 @@ void PoseDatabase::CheckIndexBounds() const {
   }
 }
 
-namespace {
-
 // Collects problems up to a limit; Full() stops the scans early.
-struct Problems {
+struct PoseDatabase::Problems {
   size_t max;
   std::vector<std::string> lines;
   bool Full() const { return lines.size() >= max; }
@@ -293,7 +291,23 @@ struct Problems {
   }
 };
 
-bool InUnitRange(float v) { return std::isfinite(v) && v >= 0.0f && v <= 1.0f; }
+namespace {
+
+// One (entry, proportions) pair as a 64-bit value whose sum over a set does
+// not depend on the order: the index's rows and the entries must give the
+// same sum, read in sequence on both sides (no random access).
+uint64_t PairMix(uint32_t entry, const float* proportions) {
+  uint32_t bits[kNumProportions];
+  std::memcpy(bits, proportions, sizeof bits);
+  uint64_t x = entry;
+  for (uint32_t b : bits) x = x * 0x9E3779B97F4A7C15ull + b;
+  // splitmix64's finaliser
+  x ^= x >> 30;
+  x *= 0xBF58476D1CE4E5B9ull;
+  x ^= x >> 27;
+  x *= 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
 
 }  // namespace
 
@@ -307,48 +321,74 @@ std::vector<std::string> PoseDatabase::ContentProblems(size_t max_problems) cons
             DatasetSpecs()[d].path, ChecksumString(sum), ChecksumString(s.location[d].checksum));
     }
   }
-  for (uint64_t i = 0; i < size_ && !p.Full(); ++i) {
-    for (int d = 0; d < kNumDofs; ++d) {
-      const float v = angles_[i * kNumDofs + d];
-      const DofInfo& info = DofTable()[d];
-      // Stored as float: allow the rounding of a range end.
-      if (!(std::isfinite(v) && v >= info.min_deg - 1e-3 && v <= info.max_deg + 1e-3)) {
-        p.Add("dataset /angles entry {}: {} = {} is outside its range [{}, {}]", i, info.name, v,
-              info.min_deg, info.max_deg);
-      }
-    }
-  }
-  const uint64_t pixels = static_cast<uint64_t>(header_.image_width) * header_.image_height;
+  CheckAngles(&p);
   for (int cam = 0; cam < 2; ++cam) {
-    for (uint64_t i = 0; i < size_ && !p.Full(); ++i) {
-      const uint8_t status = status_[cam][i];
-      const float* r = proportions_[cam] + i * kNumProportions;
-      if (status > static_cast<uint8_t>(FeatureStatus::kTooSmall)) {
-        p.Add("dataset /camera{}/status entry {}: unknown status {}", cam, i, status);
-      } else if (!InUnitRange(r[0]) || !InUnitRange(r[1]) || !InUnitRange(r[2])) {
-        p.Add("dataset /camera{}/proportions entry {}: {} {} {} not in [0, 1]", cam, i, r[0], r[1],
-              r[2]);
-      } else if (area_[cam][i] > pixels) {
-        p.Add("dataset /camera{}/hand_area entry {}: {} pixels, more than the image's {}", cam, i,
-              area_[cam][i], pixels);
-      }
-    }
-    // The index must be a permutation whose proportions are the entries'.
-    std::vector<bool> seen(size_);
-    const ProportionIndex& index = index_[cam];
-    for (uint64_t k = 0; k < size_ && !p.Full(); ++k) {
-      const uint32_t e = index.order[k];
-      if (seen[e]) p.Add("dataset /index/camera{}/order: entry {} is listed twice", cam, e);
-      seen[e] = true;
-      if (std::memcmp(index.sorted_proportions + k * kNumProportions,
-                      proportions_[cam] + static_cast<uint64_t>(e) * kNumProportions,
-                      sizeof(float) * kNumProportions) != 0) {
-        p.Add("dataset /index/camera{}/sorted_proportions row {}: not the proportions of entry {}",
-              cam, k, e);
-      }
-    }
+    CheckViews(cam, &p);
+    CheckIndexContent(cam, &p);
   }
   return p.lines;
+}
+
+// Scans without branching on the values (a NaN fails every comparison) and
+// looks closer only at entries that fail: a few ms for 771k entries.
+void PoseDatabase::CheckAngles(Problems* p) const {
+  std::array<float, kNumDofs> lo, hi;
+  for (int d = 0; d < kNumDofs; ++d) {
+    // Stored as float: allow the rounding of a range end.
+    lo[d] = static_cast<float>(DofTable()[d].min_deg - 1e-3);
+    hi[d] = static_cast<float>(DofTable()[d].max_deg + 1e-3);
+  }
+  for (uint64_t i = 0; i < size_ && !p->Full(); ++i) {
+    const float* a = angles_ + i * kNumDofs;
+    bool ok = true;
+    for (int d = 0; d < kNumDofs; ++d) ok &= a[d] >= lo[d] && a[d] <= hi[d];
+    if (ok) continue;
+    for (int d = 0; d < kNumDofs; ++d) {
+      if (a[d] >= lo[d] && a[d] <= hi[d]) continue;
+      const DofInfo& info = DofTable()[d];
+      p->Add("dataset /angles entry {}: {} = {} is outside its range [{}, {}]", i, info.name, a[d],
+             info.min_deg, info.max_deg);
+    }
+  }
+}
+
+void PoseDatabase::CheckViews(int cam, Problems* p) const {
+  const uint64_t pixels = static_cast<uint64_t>(header_.image_width) * header_.image_height;
+  const auto unit = [](float v) { return v >= 0.0f && v <= 1.0f; };
+  for (uint64_t i = 0; i < size_ && !p->Full(); ++i) {
+    const uint8_t status = status_[cam][i];
+    const float* r = proportions_[cam] + i * kNumProportions;
+    if (status > static_cast<uint8_t>(FeatureStatus::kTooSmall)) {
+      p->Add("dataset /camera{}/status entry {}: unknown status {}", cam, i, status);
+    } else if (!(unit(r[0]) && unit(r[1]) && unit(r[2]))) {
+      p->Add("dataset /camera{}/proportions entry {}: {} {} {} not in [0, 1]", cam, i, r[0], r[1],
+             r[2]);
+    } else if (area_[cam][i] > pixels) {
+      p->Add("dataset /camera{}/hand_area entry {}: {} pixels, more than the image's {}", cam, i,
+             area_[cam][i], pixels);
+    }
+  }
+}
+
+// The index must list every entry once, with that entry's proportions.
+void PoseDatabase::CheckIndexContent(int cam, Problems* p) const {
+  const ProportionIndex& index = index_[cam];
+  std::vector<bool> seen(size_);
+  uint64_t listed = 0, entries = 0;
+  for (uint64_t k = 0; k < size_; ++k) {
+    const uint32_t e = index.order[k];  // below size_: CheckIndexBounds
+    if (seen[e]) {
+      p->Add("dataset /index/camera{}/order: entry {} is listed twice", cam, e);
+      return;
+    }
+    seen[e] = true;
+    listed += PairMix(e, index.sorted_proportions + k * kNumProportions);
+    entries += PairMix(static_cast<uint32_t>(k), proportions_[cam] + k * kNumProportions);
+  }
+  if (listed != entries) {
+    p->Add("dataset /index/camera{}/sorted_proportions: not the proportions of the entries listed",
+           cam);
+  }
 }
 
 void PoseDatabase::CheckContent() const {

@@ -1,5 +1,5 @@
 // The matcher's output, one record per frame pair: a JSON line (.jsonl, or "-"
-// for standard output) or a CSV row (.csv). docs/matcher-output.md lists the fields.
+// for standard output) or a CSV row (.csv). docs/matcher.md lists the fields.
 #pragma once
 
 #include <Eigen/Core>
@@ -19,7 +19,7 @@ struct FrameRecord {
   const Estimate* estimate = nullptr;
   std::array<Eigen::Vector3d, kNumMeshJoints> joints;  // valid when estimate->hand
   double latency_us = 0;
-  std::string note;                   // e.g. "empty frame"; empty when there is nothing to say
+  std::string note;                   // why there is no estimate; empty when there is one
   const RobotFrame* robot = nullptr;  // with --robot: what was sent (JSON lines only)
 };
 

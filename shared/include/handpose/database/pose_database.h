@@ -87,6 +87,10 @@ class PoseDatabase {
   PoseDatabase() = default;
   void PointAtDatasets();
   void CheckIndexBounds() const;
+  struct Problems;
+  void CheckAngles(Problems* p) const;
+  void CheckViews(int cam, Problems* p) const;
+  void CheckIndexContent(int cam, Problems* p) const;
   struct Storage;
   std::string path_;
   DatabaseHeader header_;

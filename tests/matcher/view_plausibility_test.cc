@@ -1,0 +1,54 @@
+#include "handpose/matcher/view_plausibility.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "handpose/features/feature_extractor.h"
+#include "synthetic_masks.h"
+
+namespace handpose {
+namespace {
+
+ViewCheck Check(const cv::Mat& mask, double brightness = 1.0) {
+  return CheckView(FeatureExtractor().Extract(mask), brightness, PlausibilityOptions{});
+}
+
+TEST(ViewPlausibility, AHandWithItsForearmPasses) {
+  EXPECT_EQ(Check(test::SyntheticHand(0)), ViewCheck::kPlausible);
+  EXPECT_EQ(Check(test::SyntheticHand(35)), ViewCheck::kPlausible);  // from a corner
+}
+
+TEST(ViewPlausibility, WhatAFailedCameraMakesIsRefused) {
+  const cv::Mat full(240, 320, CV_8UC1, cv::Scalar(255));  // lens cap, glare: all foreground
+  EXPECT_EQ(Check(full), ViewCheck::kTooLarge);
+  cv::Mat frame = cv::Mat::zeros(240, 320, CV_8UC1);  // a thin frame round the image
+  cv::rectangle(frame, {0, 0}, {319, 239}, 255, 6);
+  EXPECT_EQ(Check(frame), ViewCheck::kFramesImage);
+  EXPECT_EQ(Check(test::SyntheticHand(0), 0.5), ViewCheck::kLightingChanged);
+  EXPECT_EQ(Check(test::SyntheticHand(0), 1.6), ViewCheck::kLightingChanged);
+  EXPECT_EQ(Check(test::SyntheticHand(0), 0.8), ViewCheck::kPlausible);  // within 1.3
+}
+
+TEST(ViewPlausibility, ShapesThatAreNoArmAreRefused) {
+  cv::Mat floating = cv::Mat::zeros(240, 320, CV_8UC1);
+  cv::ellipse(floating, {160, 110}, {40, 55}, 0, 0, 360, 255, cv::FILLED);
+  EXPECT_EQ(Check(floating), ViewCheck::kNoBorder);
+  cv::Mat across = cv::Mat::zeros(240, 320, CV_8UC1);  // a bar from left to right and down
+  cv::rectangle(across, {0, 100}, {319, 130}, 255, cv::FILLED);
+  cv::rectangle(across, {150, 100}, {170, 239}, 255, cv::FILLED);
+  EXPECT_EQ(Check(across), ViewCheck::kTooManyBorders);
+  cv::Mat speck = cv::Mat::zeros(240, 320, CV_8UC1);
+  cv::rectangle(speck, {0, 225}, {10, 239}, 255, cv::FILLED);  // 0.2% of the image
+  EXPECT_EQ(Check(speck), ViewCheck::kTooSmall);
+  EXPECT_EQ(Check(cv::Mat::zeros(240, 320, CV_8UC1)), ViewCheck::kNoHand);
+}
+
+TEST(ViewPlausibility, DisabledGatesPassAnyComponent) {
+  PlausibilityOptions off;
+  off.enabled = false;
+  const cv::Mat full(240, 320, CV_8UC1, cv::Scalar(255));
+  EXPECT_EQ(CheckView(FeatureExtractor().Extract(full), 0.2, off), ViewCheck::kPlausible);
+}
+
+}  // namespace
+}  // namespace handpose
