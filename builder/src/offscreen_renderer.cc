@@ -29,7 +29,7 @@ void OffscreenRenderer::Begin(const PinholeCamera& c) {
   HANDPOSE_CHECK(c.width == width_ && c.height == height_);
   const bool ok = OSMesaMakeCurrent(static_cast<OSMesaContext>(context_), buffer_.data(),
                                     GL_UNSIGNED_BYTE, width_, height_);
-  HANDPOSE_CHECK(ok);
+  if (!ok) throw EnvironmentError("OSMesa", "cannot make the off-screen GL context current");
   OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 of the buffer is the top of the image
   glViewport(0, 0, width_, height_);
 
