@@ -1,8 +1,9 @@
 cmake_minimum_required(VERSION 3.22)
-project(handpose VERSION 0.1.0 LANGUAGES C CXX)
+project(handpose VERSION 0.2.0 LANGUAGES C CXX
+        DESCRIPTION "Two-camera hand pose estimation that drives a robot hand")
 
 # Release by default: the builder renders ~770k poses and the matcher runs at
-# hundreds of frames per second; a Debug default would mislead every figure.
+# hundreds of frame pairs per second; a Debug default would mislead every figure.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -12,63 +13,117 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+# Shared libraries, so that an installed package's users link only what its
+# public headers need; calls within a library still inline
+# (-fno-semantic-interposition), and the tools find their libraries relative to
+# themselves once installed.
+option(BUILD_SHARED_LIBS "Build shared libraries" ON)
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-semantic-interposition>)
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
-add_compile_options(-Wall -Wextra)
+# What to build. The core (shared/) needs only its own dependencies; the rest
+# is optional, each part with the packages it needs.
+option(HANDPOSE_BUILD_BUILDER "The builder and handdb (OSMesa, TBB)" ON)
+option(HANDPOSE_BUILD_MATCHER "The matcher, robot drive, evaluation and handmatch" ON)
+option(HANDPOSE_BUILD_SIMULATOR "handrobot-sim, the MuJoCo Barrett hand" ON)
+option(HANDPOSE_BUILD_TESTS "The tests (GoogleTest)" ON)
+option(HANDPOSE_BUILD_BENCHMARKS "The benchmarks (Google Benchmark)" OFF)
+option(HANDPOSE_WITH_FAISS "FAISS and hnswlib as peers in bench_search" OFF)
+option(HANDPOSE_WERROR "Treat warnings as errors (CI)" OFF)
+
+set(HANDPOSE_INSTALL_MODELS_DIR ${CMAKE_INSTALL_DATADIR}/handpose/models)
+set(HANDPOSE_INSTALL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/handpose)
+
+# Warnings for our own code, one place (linked PRIVATE by every target).
+add_library(handpose_warnings INTERFACE)
+target_compile_options(handpose_warnings INTERFACE -Wall -Wextra -Wshadow -Wnon-virtual-dtor
+                       -Wcast-align -Wunused -Woverloaded-virtual -Wimplicit-fallthrough
+                       $<$<BOOL:${HANDPOSE_WERROR}>:-Werror>)
+install(TARGETS handpose_warnings EXPORT handposeTargets)
+
+# The version and commit every tool prints (--version), rewritten when they change.
+set(HANDPOSE_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(handpose_version_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${HANDPOSE_GENERATED_DIR}/handpose/version.h -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${HANDPOSE_GENERATED_DIR}/handpose/version.h
+  COMMENT "handpose/version.h")
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(HandposeTargets)
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui)
 find_package(HDF5 REQUIRED COMPONENTS C)
-find_package(TBB REQUIRED)
 find_package(assimp REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
-# MuJoCo by hand: Debian's mujocoConfig.cmake (2.2.2-3) names an include folder,
-# /usr/include/libqhull_r/, that no package installs, so its imported target fails.
-find_library(MUJOCO_LIBRARY mujoco REQUIRED)
-find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
-add_library(handpose_mujoco INTERFACE)
-target_link_libraries(handpose_mujoco INTERFACE ${MUJOCO_LIBRARY})
-target_include_directories(handpose_mujoco SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(TBB REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+if(HANDPOSE_BUILD_BUILDER OR HANDPOSE_BUILD_SIMULATOR)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+endif()
+if(HANDPOSE_BUILD_SIMULATOR)
+  # MuJoCo by hand: Debian's mujocoConfig.cmake (2.2.2-3) names an include folder,
+  # /usr/include/libqhull_r/, that no package installs, so its imported target fails.
+  find_library(MUJOCO_LIBRARY mujoco)
+  find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+  if(NOT MUJOCO_LIBRARY OR NOT MUJOCO_INCLUDE_DIR)
+    message(WARNING "MuJoCo not found: handrobot-sim is not built (install libmujoco-dev)")
+    set(HANDPOSE_BUILD_SIMULATOR OFF)
+  else()
+    add_library(handpose_mujoco INTERFACE)
+    target_link_libraries(handpose_mujoco INTERFACE ${MUJOCO_LIBRARY})
+    target_include_directories(handpose_mujoco SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
+  endif()
+endif()
+if(HANDPOSE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
 
-# The source tree's models/ folder is the default place for the mesh, rigs and
-# grids; installed or relocated binaries take --mesh/--rig/--grid instead.
+# The source tree's models/ folder, for binaries run from the build tree;
+# installed binaries find theirs under the prefix (shared/src/core/default_paths.cc).
 set(HANDPOSE_MODELS_DIR "${CMAKE_SOURCE_DIR}/models")
 
 add_subdirectory(shared)
-add_subdirectory(builder)
-add_subdirectory(matcher)
-
-option(HANDPOSE_BUILD_BENCHMARKS "Build the benchmarks" ON)
-if(HANDPOSE_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-  # Benchmarks live beside the code they measure (shared/bench, ...).
-  add_executable(bench_features shared/bench/features_bench.cc)
-  # The masks it measures on are rendered with the builder (an executable may use both).
-  target_link_libraries(bench_features PRIVATE handpose_builder benchmark::benchmark)
-  # The search against FAISS and hnswlib; the pipeline end to end. They render their
-  # queries and frames with the builder.
-  find_package(faiss REQUIRED)
-  find_package(OpenMP REQUIRED)
-  add_executable(bench_search matcher/bench/search_bench.cc)
-  target_link_libraries(bench_search PRIVATE handpose_matcher handpose_builder faiss OpenMP::OpenMP_CXX
-    CLI11::CLI11)
-  add_executable(bench_pipeline matcher/bench/pipeline_bench.cc)
-  target_link_libraries(bench_pipeline PRIVATE handpose_matcher handpose_builder CLI11::CLI11)
-  # Good frames against garbage: where the minimum confidence and the gates sit.
-  add_executable(bench_confidence matcher/bench/confidence_bench.cc)
-  target_link_libraries(bench_confidence PRIVATE handpose_matcher CLI11::CLI11 nlohmann_json::nlohmann_json)
-  # The robot side: mappings, safety guard, and the serial line to the simulator.
-  add_executable(bench_robot matcher/bench/robot_bench.cc)
-  target_link_libraries(bench_robot PRIVATE handpose_matcher handpose_robot_sim benchmark::benchmark)
+if(HANDPOSE_BUILD_BUILDER)
+  add_subdirectory(builder)
 endif()
-
-option(HANDPOSE_BUILD_TESTS "Build the tests" ON)
+if(HANDPOSE_BUILD_MATCHER OR HANDPOSE_BUILD_SIMULATOR)
+  add_subdirectory(matcher)
+endif()
 if(HANDPOSE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Installation: tools, libraries, headers, the CMake package and the models.
+install(DIRECTORY shared/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${HANDPOSE_GENERATED_DIR}/handpose DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY models/ DESTINATION ${HANDPOSE_INSTALL_MODELS_DIR})
+install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(EXPORT handposeTargets NAMESPACE handpose:: DESTINATION ${HANDPOSE_INSTALL_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/handposeConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/handposeConfig.cmake
+  INSTALL_DESTINATION ${HANDPOSE_INSTALL_CMAKE_DIR}
+  PATH_VARS HANDPOSE_INSTALL_MODELS_DIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/handposeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/handposeConfig.cmake ${CMAKE_BINARY_DIR}/handposeConfigVersion.cmake
+  DESTINATION ${HANDPOSE_INSTALL_CMAKE_DIR})
+
+# A Debian package of the installed tree: cpack -G DEB in the build folder.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME handpose)
+set(CPACK_PACKAGE_CONTACT "handpose developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_SOURCE_DIR}/LICENSE)
+include(CPack)

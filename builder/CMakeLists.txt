@@ -1,31 +1,23 @@
-# handpose_builder: renders the posed hand off-screen and builds pose databases.
-add_library(handpose_builder
-  src/build_journal.cc
-  src/database_builder.cc
-  src/entry_renderer.cc
-  src/natural_pose_prior.cc
-  src/offscreen_renderer.cc
-  src/pose_grid.cc
-  src/progress_bar.cc
-  src/test_clip.cc
-  src/test_set.cc
-)
-target_include_directories(handpose_builder PUBLIC include)
-target_link_libraries(handpose_builder PUBLIC handpose_shared
-  PRIVATE PkgConfig::OSMESA TBB::tbb yaml-cpp nlohmann_json::nlohmann_json)
+# handpose_builder: renders the posed hand off-screen (OSMesa) and builds pose
+# databases, test clips and test sets; handdb is its tool.
+handpose_library(NAME builder INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  SOURCES src/build_journal.cc src/database_builder.cc src/entry_renderer.cc
+          src/natural_pose_prior.cc src/offscreen_renderer.cc src/pose_grid.cc src/progress_bar.cc
+          src/test_clip.cc src/test_set.cc
+  PUBLIC handpose_database handpose_hand handpose_rig handpose_features
+  PRIVATE fmt::fmt PkgConfig::OSMESA TBB::tbb yaml-cpp nlohmann_json::nlohmann_json
+          opencv_videoio)
 
-# handdb: the database tool (features, render, and what the builder issue adds).
-add_executable(handdb
-  tools/handdb.cc
-  tools/command_build.cc
-  tools/command_clip.cc
-  tools/command_diff.cc
-  tools/command_grid.cc
-  tools/command_inspect.cc
-  tools/command_merge.cc
-  tools/command_verify.cc
-  tools/command_features.cc
-  tools/command_render.cc
-  tools/command_testset.cc
-)
-target_link_libraries(handdb PRIVATE handpose_builder CLI11::CLI11 nlohmann_json::nlohmann_json)
+handpose_tool(handdb
+  SOURCES tools/handdb.cc tools/command_build.cc tools/command_clip.cc tools/command_diff.cc
+          tools/command_grid.cc tools/command_inspect.cc tools/command_merge.cc
+          tools/command_verify.cc tools/command_features.cc tools/command_render.cc
+          tools/command_testset.cc
+  LIBS handpose_builder fmt::fmt nlohmann_json::nlohmann_json)
+
+if(HANDPOSE_BUILD_BENCHMARKS)
+  # The feature step on rendered masks (the builder renders them).
+  add_executable(bench_features bench/features_bench.cc)
+  target_link_libraries(bench_features PRIVATE handpose_builder benchmark::benchmark
+                        handpose_warnings)
+endif()

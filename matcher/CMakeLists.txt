@@ -1,48 +1,48 @@
-# handpose_matcher: the runtime estimator — hand extraction from camera frames,
-# the two-stage search over a memory-mapped database, blending and filtering.
-add_library(handpose_matcher
-  src/error_report.cc
-  src/evaluation.cc
-  src/frame_source.cc
-  src/hand_extractor.cc
-  src/image_sequence.cc
-  src/placement.cc
-  src/plots.cc
-  src/pose_estimator.cc
-  src/pose_search.cc
-  src/result_writer.cc
-  src/temporal_filter.cc
-  src/barrett_mapping.cc
-  src/hand_to_barrett.cc
-  src/safety_guard.cc
-  src/serial_port.cc
-  src/barrett_serial_link.cc
-  src/udp_joint_stream.cc
-  src/view_plausibility.cc
-)
-target_include_directories(handpose_matcher PUBLIC include)
-target_link_libraries(handpose_matcher PUBLIC handpose_shared TBB::tbb
-  PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+# The runtime side: the estimator (this folder), the robot drive (robot/), the
+# simulated Barrett hand (robot_sim/), the evaluation (eval/) and handmatch (tools/).
+if(HANDPOSE_BUILD_MATCHER)
+  add_subdirectory(robot)
 
-add_executable(handmatch
-  tools/handmatch.cc
-  tools/command_eval.cc
-  tools/command_eval_file.cc
-  tools/command_run.cc
-)
-target_link_libraries(handmatch PRIVATE handpose_matcher CLI11::CLI11 ${OpenCV_LIBS})
+  # handpose_matcher: camera streams to joint angles — sources, hand extraction,
+  # the plausibility gates, features, search, estimator, placement, filter, and
+  # the one frame loop (Pipeline) with its sinks.
+  handpose_library(NAME matcher INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+    SOURCES src/frame_source.cc src/image_sequence.cc src/hand_extractor.cc
+            src/view_plausibility.cc src/placement.cc src/pose_estimator.cc src/pose_search.cc
+            src/result_writer.cc src/temporal_filter.cc
+    PUBLIC handpose_database handpose_features handpose_hand handpose_robot opencv_videoio
+    PRIVATE fmt::fmt TBB::tbb nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
-# handpose_robot_sim: the simulated Barrett hand (MuJoCo) behind a pseudo-terminal.
-# It shares only the core (the BH8's kinematics and protocol) with the matcher, so
-# the driver and the simulator cannot agree by accident.
-add_library(handpose_robot_sim
-  src/robot_sim/barrett_sim.cc
-  src/robot_sim/barrett_serial_server.cc
-  src/robot_sim/sim_report.cc
-)
-target_include_directories(handpose_robot_sim PUBLIC include)
-target_link_libraries(handpose_robot_sim PUBLIC handpose_shared
-  PRIVATE handpose_mujoco PkgConfig::OSMESA nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  add_subdirectory(eval)
+  handpose_tool(handmatch
+    SOURCES tools/handmatch.cc tools/command_eval.cc tools/command_eval_file.cc
+            tools/command_run.cc
+    LIBS handpose_matcher handpose_eval handpose_robot fmt::fmt opencv_highgui ${CMAKE_DL_LIBS})
 
-add_executable(handrobot-sim tools/handrobot_sim.cc)
-target_link_libraries(handrobot-sim PRIVATE handpose_robot_sim CLI11::CLI11 ${OpenCV_LIBS})
+  if(HANDPOSE_BUILD_BENCHMARKS)
+    # The pipeline end to end; good frames against garbage (the gates and the
+    # minimum confidence); the search against FAISS and hnswlib (they render
+    # their queries with the builder).
+    add_executable(bench_pipeline bench/pipeline_bench.cc)
+    target_link_libraries(bench_pipeline PRIVATE handpose_matcher CLI11::CLI11 fmt::fmt
+                          handpose_warnings)
+    add_executable(bench_confidence bench/confidence_bench.cc)
+    target_link_libraries(bench_confidence PRIVATE handpose_matcher CLI11::CLI11
+                          nlohmann_json::nlohmann_json handpose_warnings)
+    if(HANDPOSE_BUILD_BUILDER)
+      add_executable(bench_search bench/search_bench.cc)
+      target_link_libraries(bench_search PRIVATE handpose_matcher handpose_builder CLI11::CLI11
+                            handpose_warnings)
+      if(HANDPOSE_WITH_FAISS)
+        find_package(faiss REQUIRED)
+        find_package(OpenMP REQUIRED)
+        target_link_libraries(bench_search PRIVATE faiss OpenMP::OpenMP_CXX)
+        target_compile_definitions(bench_search PRIVATE HANDPOSE_WITH_FAISS)
+      endif()
+    endif()
+  endif()
+endif()
+
+if(HANDPOSE_BUILD_SIMULATOR)
+  add_subdirectory(robot_sim)
+endif()

@@ -1,33 +1,50 @@
-# handpose_shared: the core both the builder and the matcher use — the hand model,
-# the camera rig, the silhouette features, the pose database format and the
-# Barrett hand's kinematics and serial protocol (the driver and the simulator agree
-# through it).
-add_library(handpose_shared
-  src/core/checksum.cc
-  src/core/default_paths.cc
-  src/core/error.cc
-  src/core/image_io.cc
-  src/core/text_file.cc
-  src/hand/hand_pose.cc
-  src/hand/hand_model.cc
-  src/rig/camera_rig.cc
-  src/features/hand_region.cc
-  src/features/forearm.cc
-  src/features/reference_point.cc
-  src/features/feature_extractor.cc
-  src/database/database_format.cc
-  src/database/hdf5_schema.cc
-  src/database/mapped_file.cc
-  src/database/pose_database.cc
-  src/database/pose_database_writer.cc
-  src/robot/barrett_hand.cc
-  src/robot/barrett_protocol.cc
-)
-target_include_directories(handpose_shared PUBLIC include PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(handpose_shared
-  PUBLIC Eigen3::Eigen ${OpenCV_LIBS} fmt::fmt
-  PRIVATE assimp::assimp yaml-cpp nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES}
-  PkgConfig::XXHASH)
-target_compile_definitions(handpose_shared PUBLIC
-  HANDPOSE_MODELS_DIR="${HANDPOSE_MODELS_DIR}"
-  HANDPOSE_VERSION="${PROJECT_VERSION}")
+# The core both the builder and the matcher use, a library per concern. It needs
+# only its own dependencies (no OSMesa, MuJoCo, TBB or CLI11).
+set(inc ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# Errors and exit codes, the log, paths of the bundled models, image and text files, checksums.
+handpose_library(NAME core INCLUDE ${inc}
+  SOURCES src/core/checksum.cc src/core/default_paths.cc src/core/error.cc src/core/image_io.cc
+          src/core/log.cc src/core/text_file.cc
+  # fmt: log.h formats its messages in the caller.
+  PUBLIC opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt
+  PRIVATE PkgConfig::XXHASH)
+target_include_directories(handpose_core PUBLIC $<BUILD_INTERFACE:${HANDPOSE_GENERATED_DIR}>)
+add_dependencies(handpose_core handpose_version_header)
+target_compile_definitions(handpose_core PRIVATE
+  HANDPOSE_SOURCE_MODELS_DIR="${HANDPOSE_MODELS_DIR}"
+  HANDPOSE_INSTALL_MODELS_DIR="${HANDPOSE_INSTALL_MODELS_DIR}")
+
+# The hand: the 21-DOF pose, the rigged mesh (glTF through assimp), forward kinematics.
+handpose_library(NAME hand INCLUDE ${inc}
+  SOURCES src/hand/hand_pose.cc src/hand/hand_model.cc
+  PUBLIC handpose_core Eigen3::Eigen
+  PRIVATE fmt::fmt assimp::assimp nlohmann_json::nlohmann_json)
+
+# The two-camera rig, as data.
+handpose_library(NAME rig INCLUDE ${inc}
+  SOURCES src/rig/camera_rig.cc
+  PUBLIC handpose_core Eigen3::Eigen
+  PRIVATE fmt::fmt yaml-cpp)
+
+# The silhouette features: one code path for renders and camera frames.
+handpose_library(NAME features INCLUDE ${inc}
+  SOURCES src/features/hand_region.cc src/features/forearm.cc src/features/reference_point.cc
+          src/features/feature_extractor.cc
+  PUBLIC handpose_core
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+
+# The pose database file format: the writer, the checked memory-mapped reader.
+handpose_library(NAME database INCLUDE ${inc}
+  SOURCES src/database/database_format.cc src/database/hdf5_schema.cc src/database/mapped_file.cc
+          src/database/pose_database.cc src/database/pose_database_writer.cc
+  PUBLIC handpose_features handpose_hand handpose_rig
+  PRIVATE fmt::fmt PkgConfig::XXHASH ${HDF5_C_LIBRARIES})
+target_include_directories(handpose_database SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+
+# The Barrett BH8: kinematics (paper 2, eq. 16-19) and the serial protocol, which
+# the driver and the simulator share.
+handpose_library(NAME barrett INCLUDE ${inc}
+  SOURCES src/barrett/barrett_hand.cc src/barrett/barrett_protocol.cc
+  PUBLIC handpose_core Eigen3::Eigen
+  PRIVATE fmt::fmt)

@@ -22,6 +22,7 @@
 #include "handpose/database/pose_database_writer.h"
 #include "handpose/features/feature_extractor.h"
 #include "handpose/rig/camera_rig.h"
+#include "handpose/version.h"
 
 namespace handpose {
 namespace {

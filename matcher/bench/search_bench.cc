@@ -5,9 +5,11 @@
 // cameras of the database's rig. Prints queries per second, the ratio to the
 // linear scan of the same rule, agreement, and the mean absolute finger-angle
 // error of the best entry (which stage-2 cells give better angles).
+#ifdef HANDPOSE_WITH_FAISS
 #include <faiss/IndexFlat.h>
 #include <hnswlib/hnswlib.h>
 #include <omp.h>
+#endif
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -64,6 +66,75 @@ void Print(const std::vector<Row>& rows, double baseline_qps) {
 
 }  // namespace
 
+#ifdef HANDPOSE_WITH_FAISS
+// The peers search the same 128 cells (both cameras) of the entries with both views.
+template <typename Agree>
+void RunPeers(const PoseDatabase& db, const std::vector<Query>& queries,
+              const std::vector<uint32_t>& exact_best, Agree agree, std::vector<Row>* out) {
+  std::vector<Row>& rows = *out;
+  std::vector<uint32_t> ids;
+  std::vector<float> data;
+  for (uint32_t e = 0; e < db.size(); ++e) {
+    if (db.status(0)[e] != 0 || db.status(1)[e] != 0) continue;
+    ids.push_back(e);
+    for (int cam = 0; cam < 2; ++cam) {
+      for (int k = 0; k < kNumCells; ++k) data.push_back(db.cells(cam)[e * kNumCells + k]);
+    }
+  }
+  std::vector<float> qdata;
+  for (const Query& q : queries) {
+    for (int cam = 0; cam < 2; ++cam) {
+      for (int k = 0; k < kNumCells; ++k) qdata.push_back(q.views[cam].cells[k]);
+    }
+  }
+  const int dim = 2 * kNumCells;
+  faiss::IndexFlatL2 flat(dim);
+  flat.add(ids.size(), data.data());
+  std::vector<float> dist(1);
+  std::vector<faiss::Index::idx_t> label(1);
+  std::vector<uint32_t> faiss_best(queries.size());
+  auto t0 = Clock::now();
+  for (size_t q = 0; q < queries.size(); ++q) {
+    flat.search(1, qdata.data() + q * dim, 1, dist.data(), label.data());
+    faiss_best[q] = ids[label[0]];
+  }
+  double mae = 0;
+  for (size_t q = 0; q < queries.size(); ++q)
+    mae += FingerError(db, faiss_best[q], queries[q].truth);
+  rows.push_back({"FAISS IndexFlatL2, 128 cells, 1 query at a time", queries.size() / Seconds(t0),
+                  agree(faiss_best, exact_best), mae / queries.size(),
+                  "agreement with the exact scan"});
+
+  hnswlib::L2Space space(dim);
+  t0 = Clock::now();
+  hnswlib::HierarchicalNSW<float> hnsw(&space, ids.size(), 16, 200, 1);
+  for (size_t i = 0; i < ids.size(); ++i) hnsw.addPoint(data.data() + i * dim, i);
+  const double build_s = Seconds(t0);
+  // The smallest ef (of a doubling series) that reaches 0.99 recall of the exact best.
+  int ef = 16;
+  std::vector<uint32_t> hnsw_best(queries.size());
+  double recall = 0, qps = 0;
+  for (; ef <= 4096; ef *= 2) {
+    hnsw.setEf(ef);
+    t0 = Clock::now();
+    for (size_t q = 0; q < queries.size(); ++q) {
+      auto top = hnsw.searchKnn(qdata.data() + q * dim, 1);
+      hnsw_best[q] = ids[top.top().second];
+    }
+    qps = queries.size() / Seconds(t0);
+    recall = agree(hnsw_best, exact_best);
+    if (recall >= 0.99) break;
+  }
+  mae = 0;
+  for (size_t q = 0; q < queries.size(); ++q)
+    mae += FingerError(db, hnsw_best[q], queries[q].truth);
+  rows.push_back({fmt::format("hnswlib M=16 ef={}, 128 cells", ef), qps, recall,
+                  mae / queries.size(),
+                  fmt::format("recall of the exact best; index built in {:.0f} s, {:.0f} MB",
+                              build_s, ids.size() * (dim * 4.0 + 16 * 2 * 4 + 8) / 1e6)});
+}
+#endif
+
 int main(int argc, char** argv) {
   CLI::App app{"bench_search: the two-stage search against its peers"};
   std::string db_path, mesh = DefaultMeshPath();
@@ -84,7 +155,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
+#ifdef HANDPOSE_WITH_FAISS
     omp_set_num_threads(1);
+#endif
     const auto t_open = Clock::now();
     const PoseDatabase db =
         PoseDatabase::Open(db_path, load ? PoseDatabase::Access::kRead : PoseDatabase::Access::kMap,
@@ -158,67 +231,11 @@ int main(int argc, char** argv) {
     run("exact scan, 128 cells, no stage 1", ExhaustiveSearch(db, both), &exact_best, 0);
 
     if (peers) {
-      // The peers search the same 128 cells (both cameras) of the entries with both views.
-      std::vector<uint32_t> ids;
-      std::vector<float> data;
-      for (uint32_t e = 0; e < db.size(); ++e) {
-        if (db.status(0)[e] != 0 || db.status(1)[e] != 0) continue;
-        ids.push_back(e);
-        for (int cam = 0; cam < 2; ++cam) {
-          for (int k = 0; k < kNumCells; ++k) data.push_back(db.cells(cam)[e * kNumCells + k]);
-        }
-      }
-      std::vector<float> qdata;
-      for (const Query& q : queries) {
-        for (int cam = 0; cam < 2; ++cam) {
-          for (int k = 0; k < kNumCells; ++k) qdata.push_back(q.views[cam].cells[k]);
-        }
-      }
-      const int dim = 2 * kNumCells;
-      faiss::IndexFlatL2 flat(dim);
-      flat.add(ids.size(), data.data());
-      std::vector<float> dist(1);
-      std::vector<faiss::Index::idx_t> label(1);
-      std::vector<uint32_t> faiss_best(queries.size());
-      auto t0 = Clock::now();
-      for (size_t q = 0; q < queries.size(); ++q) {
-        flat.search(1, qdata.data() + q * dim, 1, dist.data(), label.data());
-        faiss_best[q] = ids[label[0]];
-      }
-      double mae = 0;
-      for (size_t q = 0; q < queries.size(); ++q)
-        mae += FingerError(db, faiss_best[q], queries[q].truth);
-      rows.push_back({"FAISS IndexFlatL2, 128 cells, 1 query at a time",
-                      queries.size() / Seconds(t0), agree(faiss_best, exact_best),
-                      mae / queries.size(), "agreement with the exact scan"});
-
-      hnswlib::L2Space space(dim);
-      t0 = Clock::now();
-      hnswlib::HierarchicalNSW<float> hnsw(&space, ids.size(), 16, 200, 1);
-      for (size_t i = 0; i < ids.size(); ++i) hnsw.addPoint(data.data() + i * dim, i);
-      const double build_s = Seconds(t0);
-      // The smallest ef (of a doubling series) that reaches 0.99 recall of the exact best.
-      int ef = 16;
-      std::vector<uint32_t> hnsw_best(queries.size());
-      double recall = 0, qps = 0;
-      for (; ef <= 4096; ef *= 2) {
-        hnsw.setEf(ef);
-        t0 = Clock::now();
-        for (size_t q = 0; q < queries.size(); ++q) {
-          auto top = hnsw.searchKnn(qdata.data() + q * dim, 1);
-          hnsw_best[q] = ids[top.top().second];
-        }
-        qps = queries.size() / Seconds(t0);
-        recall = agree(hnsw_best, exact_best);
-        if (recall >= 0.99) break;
-      }
-      mae = 0;
-      for (size_t q = 0; q < queries.size(); ++q)
-        mae += FingerError(db, hnsw_best[q], queries[q].truth);
-      rows.push_back({fmt::format("hnswlib M=16 ef={}, 128 cells", ef), qps, recall,
-                      mae / queries.size(),
-                      fmt::format("recall of the exact best; index built in {:.0f} s, {:.0f} MB",
-                                  build_s, ids.size() * (dim * 4.0 + 16 * 2 * 4 + 8) / 1e6)});
+#ifdef HANDPOSE_WITH_FAISS
+      RunPeers(db, queries, exact_best, agree, &rows);
+#else
+      std::printf("(FAISS and hnswlib not built in: configure with -DHANDPOSE_WITH_FAISS=ON)\n");
+#endif
     }
     Print(rows, baseline);
   } catch (const InputError& e) {

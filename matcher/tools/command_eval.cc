@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "handpose/matcher/evaluation.h"
+#include "handpose/eval/evaluation.h"
 
 namespace handpose::cli {
 

@@ -3,7 +3,7 @@
 
 #include "commands.h"
 #include "handpose/core/error.h"
-#include "handpose/matcher/error_report.h"
+#include "handpose/eval/error_report.h"
 
 namespace handpose::cli {
 

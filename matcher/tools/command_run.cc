@@ -22,11 +22,11 @@
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
-#include "handpose/matcher/barrett_serial_link.h"
 #include "handpose/matcher/frame_source.h"
 #include "handpose/matcher/placement.h"
 #include "handpose/matcher/result_writer.h"
-#include "handpose/matcher/udp_joint_stream.h"
+#include "handpose/robot/barrett_serial_link.h"
+#include "handpose/robot/udp_joint_stream.h"
 
 namespace handpose::cli {
 namespace {

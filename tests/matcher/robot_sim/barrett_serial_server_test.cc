@@ -8,7 +8,7 @@
 #include <random>
 #include <thread>
 
-#include "handpose/matcher/barrett_serial_link.h"
+#include "handpose/robot/barrett_serial_link.h"
 #include "handpose/robot_sim/barrett_serial_server.h"
 #include "test_paths.h"
 

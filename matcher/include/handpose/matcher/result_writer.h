@@ -9,7 +9,7 @@
 
 #include "handpose/hand/hand_model.h"
 #include "handpose/matcher/pose_estimator.h"
-#include "handpose/matcher/robot_output.h"
+#include "handpose/robot/robot_output.h"
 
 namespace handpose {
 

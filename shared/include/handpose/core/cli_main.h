@@ -14,6 +14,8 @@
 #include <new>
 
 #include "handpose/core/error.h"
+#include "handpose/core/log.h"
+#include "handpose/version.h"
 
 namespace handpose::cli {
 
@@ -27,7 +29,12 @@ inline int RunTool(const char* name, const char* description,
                    std::initializer_list<AddCommand> commands, int argc, char** argv,
                    AddCommand top_level = nullptr) {
   CLI::App app{description, name};
-  app.set_version_flag("--version", std::string(name) + " " + HANDPOSE_VERSION);
+  app.set_version_flag(
+      "--version", fmt::format("{} {} (commit {})", name, HANDPOSE_VERSION, HANDPOSE_GIT_COMMIT));
+  // What the libraries have to say comes out under this tool's name.
+  SetLogSink([name](LogLevel, std::string_view message) {
+    std::fprintf(stderr, "%s: %.*s\n", name, static_cast<int>(message.size()), message.data());
+  });
   // Errors are reported once, as one line naming the file; OpenCV's own log would repeat them.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   std::map<CLI::App*, Action> actions;

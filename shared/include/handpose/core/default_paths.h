@@ -1,5 +1,7 @@
-// Where the bundled mesh and rig are. The source tree's models/ folder, or the
-// folder named by HANDPOSE_MODELS when that is set (for relocated binaries).
+// Where the bundled models are (mesh, rigs, grids, robots, the demo clip), in
+// this order: the folder named by HANDPOSE_MODELS; the installed models beside
+// the running program (<prefix>/share/handpose/models when it runs from
+// <prefix>/bin); the source tree's models/ folder it was built from.
 #pragma once
 
 #include <string>
@@ -7,7 +9,8 @@
 namespace handpose {
 
 std::string ModelsDir();
-std::string DefaultMeshPath();  // <models>/webxr-generic-hand/right.glb
-std::string DefaultRigPath();   // <models>/rigs/default.yaml
+std::string DefaultMeshPath();     // <models>/webxr-generic-hand/right.glb
+std::string DefaultRigPath();      // <models>/rigs/default.yaml
+std::string DefaultMappingPath();  // <models>/robots/bh8_fingertip.yaml
 
 }  // namespace handpose
