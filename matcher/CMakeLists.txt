@@ -9,7 +9,8 @@ if(HANDPOSE_BUILD_MATCHER)
   handpose_library(NAME matcher INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
     SOURCES src/frame_source.cc src/image_sequence.cc src/hand_extractor.cc
             src/view_plausibility.cc src/placement.cc src/pose_estimator.cc src/pose_search.cc
-            src/result_writer.cc src/temporal_filter.cc
+            src/result_writer.cc src/temporal_filter.cc src/stereo_source.cc src/pipeline.cc
+            src/robot_sink.cc
     PUBLIC handpose_database handpose_features handpose_hand handpose_robot opencv_videoio
     PRIVATE fmt::fmt TBB::tbb nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 

@@ -113,9 +113,10 @@ int main(int argc, char** argv) {
       std::array<BackgroundModel, 2> bg;
       for (int i = 0; i < k; ++i) bg[0].Add(frames[i][0]), bg[1].Add(frames[i][1]);
       PoseEstimator estimator(db, options);
+      estimator.SetBackground(bg);
       const auto run = [&](const std::string& kind, const Pair& pair) {
         Kind& r = kinds[kind];
-        const Estimate e = estimator.FromFrames(pair, bg, 0);
+        const Estimate e = estimator.FromFrames(pair, 0);
         ++r.frames;
         r.brightness.push_back(e.brightness_ratio[0]);
         r.brightness.push_back(e.brightness_ratio[1]);

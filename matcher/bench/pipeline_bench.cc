@@ -10,10 +10,11 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
 #include "handpose/matcher/frame_source.h"
-#include "handpose/matcher/pose_estimator.h"
+#include "handpose/matcher/pipeline.h"
 
 using namespace handpose;
 
@@ -31,8 +32,8 @@ int main(int argc, char** argv) {
     std::vector<std::array<cv::Mat, 2>> frames;
     {
       FrameSource s0(clip + "/cam0.avi"), s1(clip + "/cam1.avi");
-      background[0].Add(ReadImage(clip + "/background0.png", cv::IMREAD_COLOR));
-      background[1].Add(ReadImage(clip + "/background1.png", cv::IMREAD_COLOR));
+      background[0].Add(ReadBgrImage(clip + "/background0.png"));
+      background[1].Add(ReadBgrImage(clip + "/background1.png"));
       std::array<cv::Mat, 2> pair;
       while (s0.Read(&pair[0]) && s1.Read(&pair[1]))
         frames.push_back({pair[0].clone(), pair[1].clone()});
@@ -40,24 +41,21 @@ int main(int argc, char** argv) {
     std::printf("%zu frame pairs of %dx%d, database %llu entries\n", frames.size(),
                 frames[0][0].cols, frames[0][0].rows, static_cast<unsigned long long>(db.size()));
     cv::setNumThreads(1);
+    const HandModel model =
+        HandModel::Load(DefaultMeshPath(), HandShape::FromJson(db.header().hand_shape, db_path));
     double single_fps = 0;
     for (const bool parallel : {false, true}) {
+      // The same loop as handmatch run, on frames already decoded, with no sinks.
+      MemoryStereoSource source(frames, background, 30.0, repeat);
       PoseEstimator estimator(db, EstimatorOptions{});
-      StageTimes sum;
+      PipelineOptions o;
+      o.parallel = parallel;
+      Pipeline pipeline(&source, &estimator, model, o);
       const auto t0 = std::chrono::steady_clock::now();
-      size_t n = 0;
-      for (int r = 0; r < repeat; ++r) {
-        estimator.Reset();
-        for (size_t i = 0; i < frames.size(); ++i, ++n) {
-          const Estimate e = estimator.FromFrames(frames[i], background, i / 30.0, parallel);
-          sum.extraction_us += e.times.extraction_us;
-          sum.features_us += e.times.features_us;
-          sum.search_us += e.times.search_us;
-          sum.filter_us += e.times.filter_us;
-        }
-      }
+      const PipelineSummary s = pipeline.Run();
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double n = static_cast<double>(s.frames);
       const double fps = n / seconds;
       if (!parallel) single_fps = fps;
       std::printf("%-34s %7.0f frame pairs/s (%6.0f us each)%s\n",
@@ -66,7 +64,8 @@ int main(int argc, char** argv) {
       std::printf(
           "   extraction %.0f us, features %.0f us, search %.0f us, filter %.0f us "
           "(per pair; with two threads the camera stages overlap)\n",
-          sum.extraction_us / n, sum.features_us / n, sum.search_us / n, sum.filter_us / n);
+          s.stages.extraction_us / n, s.stages.features_us / n, s.stages.search_us / n,
+          s.stages.filter_us / n);
     }
   } catch (const InputError& e) {
     std::fprintf(stderr, "bench_pipeline: %s\n", e.what());

@@ -1,10 +1,11 @@
 #include "handpose/matcher/placement.h"
 
+#include <fmt/format.h>
 #include <limits>
 
 namespace handpose {
 
-Placement DetectPlacement(PoseEstimator* estimator,
+Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& options,
                           const std::vector<std::array<cv::Mat, 2>>& masks) {
   Placement best;
   double best_distance = std::numeric_limits<double>::infinity();
@@ -12,18 +13,18 @@ Placement DetectPlacement(PoseEstimator* estimator,
   // The whole database, no stage-1 screening: a wrong flip must not be helped or
   // hurt by where its proportions happen to fall (a one-time cost of a few
   // seconds at most on a 770k database).
-  SearchOptions options = estimator->options().search;
-  options.k = 1;
-  const ExhaustiveSearch search(estimator->database(), options);
+  SearchOptions search_options = options.search;
+  search_options.k = 1;
+  const ExhaustiveSearch search(db, search_options);
   for (int combo = 0; combo < 4; ++combo) {
-    const std::array<bool, 2> mirror{(combo & 1) != 0, (combo & 2) != 0};
-    estimator->set_mirror(mirror);
+    EstimatorOptions o = options;
+    o.mirror = {(combo & 1) != 0, (combo & 2) != 0};
+    PoseEstimator estimator(db, o);
     double sum = 0;
     int frames = 0;
     for (const auto& pair : masks) {
       std::array<FeatureStatus, 2> status;
-      const QueryViews views = estimator->Views(pair, &status);
-      search.Search(views, &result);
+      search.Search(estimator.Views(pair, &status), &result);
       if (!result.hand || result.neighbors.empty()) continue;
       sum += result.neighbors.front().distance;
       ++frames;
@@ -32,18 +33,40 @@ Placement DetectPlacement(PoseEstimator* estimator,
     best.mean_distance[combo] = mean;
     if (mean < best_distance) {
       best_distance = mean;
-      best.mirror = mirror;
+      best.mirror = o.mirror;
       best.frames = frames;
     }
   }
-  estimator->set_mirror(best.mirror);
   return best;
+}
+
+Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& options,
+                          const std::vector<StereoFrame>& frames,
+                          const std::array<BackgroundModel, 2>& background) {
+  PoseEstimator extractor(db, options);
+  extractor.SetBackground(background);
+  std::vector<std::array<cv::Mat, 2>> masks;
+  for (const StereoFrame& f : frames) {
+    if (!f.usable) continue;
+    std::array<cv::Mat, 2> m;
+    extractor.Masks(f.images, &m);
+    masks.push_back(m);
+  }
+  return DetectPlacement(db, options, masks);
 }
 
 std::string DescribePlacement(const std::array<bool, 2>& mirror) {
   return std::string("camera 0 ") +
          (mirror[0] ? "mirrored (back of the hand)" : "as the database (palm)") + ", camera 1 " +
          (mirror[1] ? "mirrored (thumb side)" : "as the database (little-finger side)");
+}
+
+std::string DescribeDetectedPlacement(const Placement& p) {
+  return fmt::format(
+      "placement from {} frames: {} (mean match distance {:.1f}; others {:.1f} "
+      "{:.1f} {:.1f} {:.1f})",
+      p.frames, DescribePlacement(p.mirror), p.mean_distance[p.mirror[0] + 2 * p.mirror[1]],
+      p.mean_distance[0], p.mean_distance[1], p.mean_distance[2], p.mean_distance[3]);
 }
 
 }  // namespace handpose

@@ -38,6 +38,10 @@ PoseEstimator::PoseEstimator(const PoseDatabase& db, const EstimatorOptions& opt
       extractors_{HandExtractor(options.extractor), HandExtractor(options.extractor)},
       filter_(options.filter) {
   options_.Check();
+  if (db.header().feature_params != features_.options().ToJson()) {
+    throw InputError(db.path(),
+                     "built with other feature parameters than this program's; rebuild it");
+  }
   SearchOptions search = options_.search;
   if (options_.prior_weight > 0) search.k = std::max(search.k, options_.prior_pool);
   search_ = std::make_unique<TwoStageSearch>(db, search);
@@ -75,11 +79,14 @@ QueryViews PoseEstimator::Views(const std::array<cv::Mat, 2>& masks,
           ViewOf(masks[1], 1, 1.0, &(*status)[1], &c[1])};
 }
 
-void PoseEstimator::Masks(const std::array<cv::Mat, 2>& frames,
-                          const std::array<BackgroundModel, 2>& background,
-                          std::array<cv::Mat, 2>* masks) {
-  for (int cam = 0; cam < 2; ++cam)
-    extractors_[cam].Extract(frames[cam], background[cam], &(*masks)[cam]);
+void PoseEstimator::SetBackground(const std::array<BackgroundModel, 2>& background) {
+  background_ = background;
+}
+
+void PoseEstimator::Masks(const std::array<cv::Mat, 2>& frames, std::array<cv::Mat, 2>* masks) {
+  for (int cam = 0; cam < 2; ++cam) {
+    extractors_[cam].Extract(frames[cam], background_[cam], &(*masks)[cam]);
+  }
 }
 
 Estimate PoseEstimator::FromMasks(const std::array<cv::Mat, 2>& masks, double time_s) {
@@ -90,8 +97,7 @@ Estimate PoseEstimator::FromMasks(const std::array<cv::Mat, 2>& masks, double ti
   return Finish(views, time_s, e);
 }
 
-Estimate PoseEstimator::FromFrames(const std::array<cv::Mat, 2>& frames,
-                                   const std::array<BackgroundModel, 2>& background, double time_s,
+Estimate PoseEstimator::FromFrames(const std::array<cv::Mat, 2>& frames, double time_s,
                                    bool parallel) {
   Estimate e;
   QueryViews views;
@@ -99,7 +105,7 @@ Estimate PoseEstimator::FromFrames(const std::array<cv::Mat, 2>& frames,
   const auto one = [&](int cam) {
     const auto t0 = std::chrono::steady_clock::now();
     const ExtractionStats stats =
-        extractors_[cam].Extract(frames[cam], background[cam], &masks_[cam]);
+        extractors_[cam].Extract(frames[cam], background_[cam], &masks_[cam]);
     e.brightness_ratio[cam] = static_cast<float>(stats.brightness_ratio);
     extract_us[cam] = MicrosSince(t0);
     const auto t1 = std::chrono::steady_clock::now();

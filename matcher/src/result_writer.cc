@@ -1,14 +1,35 @@
 #include "handpose/matcher/result_writer.h"
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include <fmt/format.h>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
+#include <filesystem>
 
 #include "handpose/core/error.h"
+#include "handpose/core/image_io.h"
 
 namespace handpose {
+namespace {
+
+// v to 1/per_unit, e.g. Round(v, 100) to hundredths, in v's own precision.
+template <typename T>
+T Round(T v, T per_unit) {
+  return std::round(v * per_unit) / per_unit;
+}
+
+// A CSV field: quoted when it holds a comma or a quote.
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
 
 ResultWriter::ResultWriter(const std::string& path) : path_(path) {
   csv_ = path.size() > 4 && path.substr(path.size() - 4) == ".csv";
@@ -32,58 +53,58 @@ ResultWriter::~ResultWriter() {
     std::fflush(stdout);
 }
 
-void ResultWriter::Write(const FrameRecord& r) {
-  const Estimate& e = *r.estimate;
-  if (csv_) {
-    std::string line =
-        fmt::format("{},{:.6f},{},{},{},{},{:.2f},{:.3f},{:.0f}", r.frame, r.time_s, e.hand ? 1 : 0,
-                    e.camera, e.candidates, e.widenings, e.distance, e.confidence, r.latency_us);
-    for (int d = 0; d < kNumDofs; ++d) line += e.hand ? fmt::format(",{:.2f}", e.pose.deg[d]) : ",";
-    for (int j = 0; j < kNumMeshJoints; ++j) {
-      line += e.hand ? fmt::format(",{:.5f},{:.5f},{:.5f}", r.joints[j].x(), r.joints[j].y(),
-                                   r.joints[j].z())
-                     : ",,,";
-    }
-    line += "," + r.note;
-    std::fprintf(out_, "%s\n", line.c_str());
-  } else {
-    nlohmann::ordered_json j;
-    j["frame"] = r.frame;
-    j["time"] = std::round(r.time_s * 1e6) / 1e6;
-    j["hand"] = e.hand;
-    if (e.hand) {
-      nlohmann::ordered_json angles, joints;
-      for (int d = 0; d < kNumDofs; ++d)
-        angles[DofTable()[d].name] = std::round(e.pose.deg[d] * 100) / 100;
-      for (int k = 0; k < kNumMeshJoints; ++k) {
-        joints[MeshJointNames()[k]] = {std::round(r.joints[k].x() * 1e5) / 1e5,
-                                       std::round(r.joints[k].y() * 1e5) / 1e5,
-                                       std::round(r.joints[k].z() * 1e5) / 1e5};
-      }
-      j["angles"] = angles;
-      j["joints"] = joints;
-      j["camera"] = e.camera;
-      j["candidates"] = e.candidates;
-      j["widenings"] = e.widenings;
-      if (e.exhaustive) j["exhaustive"] = true;
-      j["distance"] = std::round(e.distance * 100) / 100;
-      j["confidence"] = std::round(e.confidence * 1000) / 1000;
-      j["area_ratio"] = std::round(e.area_ratio * 1000) / 1000;
-    } else {
-      j["angles"] = nullptr;
-      j["joints"] = nullptr;
-    }
-    j["latency_us"] = std::round(r.latency_us);
-    if (!r.note.empty()) j["note"] = r.note;
-    if (r.robot != nullptr) {
-      j["robot"] = {{"wall", std::round(r.robot->wall_s * 1e4) / 1e4},
-                    {"state", SafetyStateName(r.robot->command.state)},
-                    {"counts", r.robot->command.counts},
-                    {"mapped", r.robot->mapped.counts}};
-    }
-    std::fprintf(out_, "%s\n",
-                 j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+std::string ResultWriter::CsvRow(const FrameResult& r) const {
+  const Estimate& e = r.estimate;
+  std::string line = fmt::format("{},{:.6f},{},{},{},{},{:.2f},{:.3f},{:.0f}", r.input->index,
+                                 r.input->time_s, e.hand ? 1 : 0, e.camera, e.candidates,
+                                 e.widenings, e.distance, e.confidence, r.latency_us);
+  for (int d = 0; d < kNumDofs; ++d) line += e.hand ? fmt::format(",{:.2f}", e.pose.deg[d]) : ",";
+  for (const Eigen::Vector3d& j : r.joints) {
+    line += e.hand ? fmt::format(",{:.5f},{:.5f},{:.5f}", j.x(), j.y(), j.z()) : ",,,";
   }
+  return line + "," + CsvField(e.note);
+}
+
+std::string ResultWriter::JsonLine(const FrameResult& r) const {
+  const Estimate& e = r.estimate;
+  nlohmann::ordered_json j;
+  j["frame"] = r.input->index;
+  j["time"] = Round(r.input->time_s, 1e6);
+  j["hand"] = e.hand;
+  if (e.hand) {
+    nlohmann::ordered_json angles, joints;
+    for (int d = 0; d < kNumDofs; ++d) angles[DofTable()[d].name] = Round(e.pose.deg[d], 100.0);
+    for (int k = 0; k < kNumMeshJoints; ++k) {
+      const Eigen::Vector3d& p = r.joints[k];
+      joints[MeshJointNames()[k]] = {Round(p.x(), 1e5), Round(p.y(), 1e5), Round(p.z(), 1e5)};
+    }
+    j["angles"] = angles;
+    j["joints"] = joints;
+    j["camera"] = e.camera;
+    j["candidates"] = e.candidates;
+    j["widenings"] = e.widenings;
+    if (e.exhaustive) j["exhaustive"] = true;
+    j["distance"] = Round(e.distance, 100.0f);
+    j["confidence"] = Round(e.confidence, 1e3f);
+    j["area_ratio"] = Round(e.area_ratio, 1e3f);
+  } else {
+    j["angles"] = nullptr;
+    j["joints"] = nullptr;
+  }
+  j["latency_us"] = std::round(r.latency_us);
+  if (!e.note.empty()) j["note"] = e.note;
+  if (r.robot) {
+    j["robot"] = {{"wall", Round(r.robot->wall_s, 1e4)},
+                  {"state", SafetyStateName(r.robot->command.state)},
+                  {"counts", r.robot->command.counts},
+                  {"mapped", r.robot->mapped.counts}};
+  }
+  // File names in notes need not be UTF-8.
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+void ResultWriter::Consume(FrameResult* r) {
+  std::fprintf(out_, "%s\n", (csv_ ? CsvRow(*r) : JsonLine(*r)).c_str());
   // Each line as it is made: a reader on a pipe sees every frame at once, and a
   // stopped run leaves no half line.
   errno = 0;
@@ -92,6 +113,19 @@ void ResultWriter::Write(const FrameRecord& r) {
         path_, fmt::format("cannot write the results: {}",
                            errno == ENOSPC ? "the disk is full" : std::strerror(errno)));
   }
+}
+
+MaskWriter::MaskWriter(const std::string& dir) : dir_(dir) {
+  if (!std::filesystem::is_directory(dir)) {
+    throw InputError(dir, "the --masks folder does not exist");
+  }
+}
+
+void MaskWriter::Consume(FrameResult* r) {
+  if (r->masks == nullptr) return;
+  cv::Mat both;
+  cv::hconcat((*r->masks)[0], (*r->masks)[1], both);
+  WriteImage(fmt::format("{}/mask_{:06d}.png", dir_, r->input->index), both);
 }
 
 }  // namespace handpose

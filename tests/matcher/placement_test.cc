@@ -63,12 +63,10 @@ TEST_F(PlacementTest, DetectsWhichCamerasAreMirrored) {
         s[1] = pair[1];
       seen.push_back(s);
     }
-    PoseEstimator estimator(*db_, EstimatorOptions{});
-    const Placement p = DetectPlacement(&estimator, seen);
+    const Placement p = DetectPlacement(*db_, EstimatorOptions{}, seen);
     EXPECT_EQ(p.mirror[0], flip0) << "combination " << combo;
     EXPECT_EQ(p.mirror[1], flip1) << "combination " << combo;
     EXPECT_EQ(p.frames, 12);
-    EXPECT_EQ(estimator.options().mirror, p.mirror);
   }
 }
 

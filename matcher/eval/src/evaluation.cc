@@ -8,40 +8,40 @@
 #include <filesystem>
 #include <fstream>
 
+#include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
 #include "handpose/eval/plots.h"
-#include "handpose/matcher/frame_source.h"
+#include "handpose/matcher/pipeline.h"
 
 namespace handpose {
 namespace {
 
+// Collects the pose of every frame pair with a hand.
+class PoseCollector : public FrameSink {
+ public:
+  void Consume(FrameResult* r) override {
+    if (r->estimate.hand) poses[r->input->index] = r->estimate.pose;
+  }
+  std::map<long long, HandPose> poses;
+};
+
 // Runs the pipeline over one clip: the background from its first hand-free
 // frames, then every frame pair. Returns frame -> estimate (frames with a hand).
-std::map<long long, HandPose> RunClip(const PoseDatabase& db, const EstimatorOptions& options,
-                                      const std::string& dir, int background_frames,
-                                      double* seconds, int* pairs) {
-  FrameSource s0(dir + "/cam0.avi"), s1(dir + "/cam1.avi");
-  std::array<BackgroundModel, 2> background;
-  std::array<cv::Mat, 2> pair;
-  long long frame = 0;
-  for (; frame < background_frames && s0.Read(&pair[0]) && s1.Read(&pair[1]); ++frame) {
-    background[0].Add(pair[0]);
-    background[1].Add(pair[1]);
-  }
-  if (background[0].empty()) throw InputError(dir, "no background frames");
+std::map<long long, HandPose> RunClip(const PoseDatabase& db, const HandModel& model,
+                                      const EstimatorOptions& options, const std::string& dir,
+                                      int background_frames, double* seconds, int* pairs) {
+  CameraSourceOptions source_options;
+  source_options.background_frames = background_frames;
+  CameraStereoSource source(dir + "/cam0.avi", dir + "/cam1.avi", source_options);
   PoseEstimator estimator(db, options);
-  std::map<long long, HandPose> out;
-  *seconds = 0;
-  *pairs = 0;
-  for (; s0.Read(&pair[0]) && s1.Read(&pair[1]); ++frame) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const Estimate e = estimator.FromFrames(pair, background, frame / s0.fps());
-    *seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++*pairs;
-    if (e.hand) out[frame] = e.pose;
-  }
-  return out;
+  Pipeline pipeline(&source, &estimator, model, PipelineOptions{});
+  PoseCollector collector;
+  pipeline.AddSink(&collector);
+  const PipelineSummary summary = pipeline.Run();
+  *seconds = summary.latency_us * 1e-6;
+  *pairs = static_cast<int>(summary.frames);
+  return collector.poses;
 }
 
 void Merge(const ClipEvaluation& clip, ClipEvaluation* into) {
@@ -79,6 +79,9 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
   if (index.value("format", "") != "handpose-testset" || !index.contains("clips")) {
     throw InputError(index_path, "not a handpose test set index");
   }
+  // The pipeline passes on the joints of each estimate; the angles are what is judged.
+  const HandModel model =
+      HandModel::Load(DefaultMeshPath(), HandShape::FromJson(db.header().hand_shape, db_path));
   Evaluation ev;
   ev.db_path = db_path;
   ev.testset_dir = testset_dir;
@@ -102,10 +105,10 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
     const std::string dir = testset_dir + "/" + clip.dir;
     const int k = c.value("background_frames", 10);
     const auto truth = ReadGroundTruth(dir + "/ground_truth.jsonl");
-    const auto ours = RunClip(db, options, dir, k, &clip.seconds, &clip.pairs);
+    const auto ours = RunClip(db, model, options, dir, k, &clip.seconds, &clip.pairs);
     double unused_s;
     int unused_n;
-    const auto theirs = RunClip(db, paper, dir, k, &unused_s, &unused_n);
+    const auto theirs = RunClip(db, model, paper, dir, k, &unused_s, &unused_n);
     for (const auto& [frame, pose] : truth) {
       const auto a = ours.find(frame), b = theirs.find(frame);
       clip.ours.Add(pose, a == ours.end() ? nullptr : &a->second);

@@ -3,7 +3,8 @@
 // side (the back of the hand, the thumb side) sees nearly the mirror image of
 // that, and so does a camera of a left hand: flipping that camera's mask
 // left-right makes it match. Which flips are needed can be told from the frames:
-// the right ones match the database much better.
+// the right ones match the database much better. The result is a value the
+// estimator is then built with (EstimatorOptions::mirror).
 #pragma once
 
 #include <array>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "handpose/matcher/pose_estimator.h"
+#include "handpose/matcher/stereo_source.h"
 
 namespace handpose {
 
@@ -22,11 +24,16 @@ struct Placement {
 };
 
 // Tries the four combinations of flips on the mask pairs and keeps the one whose
-// best database matches are closest on average. Leaves the estimator's mirror
-// setting at the choice.
-Placement DetectPlacement(PoseEstimator* estimator,
+// best database matches (over the whole database) are closest on average.
+Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& options,
                           const std::vector<std::array<cv::Mat, 2>>& masks);
+// The same from frame pairs, extracted against the background first.
+Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& options,
+                          const std::vector<StereoFrame>& frames,
+                          const std::array<BackgroundModel, 2>& background);
 
 std::string DescribePlacement(const std::array<bool, 2>& mirror);
+// "placement from N frames: ... (mean match distance d; others a b c d)"
+std::string DescribeDetectedPlacement(const Placement& p);
 
 }  // namespace handpose

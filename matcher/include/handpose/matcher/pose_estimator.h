@@ -74,20 +74,22 @@ struct Estimate {
 
 class PoseEstimator {
  public:
-  // `db` must outlive the estimator.
+  // `db` must outlive the estimator. Throws InputError when the options are bad
+  // or the database was built with other feature parameters than this program's.
   PoseEstimator(const PoseDatabase& db, const EstimatorOptions& options);
   ~PoseEstimator();
 
+  // The hand-free view of each camera that extraction subtracts (FromFrames, Masks).
+  void SetBackground(const std::array<BackgroundModel, 2>& background);
+
   // From the two hand masks (CV_8UC1).
   Estimate FromMasks(const std::array<cv::Mat, 2>& masks, double time_s);
-  // From the two camera frames (CV_8UC3): extraction, then as FromMasks. With
-  // `parallel`, the cameras are extracted and featured on two threads.
-  Estimate FromFrames(const std::array<cv::Mat, 2>& frames,
-                      const std::array<BackgroundModel, 2>& background, double time_s,
-                      bool parallel = false);
+  // From the two camera frames (CV_8UC3): extraction against the background,
+  // then as FromMasks. With `parallel`, the cameras are extracted and featured
+  // on two threads.
+  Estimate FromFrames(const std::array<cv::Mat, 2>& frames, double time_s, bool parallel = false);
   // The hand masks of two frames (extraction only).
-  void Masks(const std::array<cv::Mat, 2>& frames, const std::array<BackgroundModel, 2>& background,
-             std::array<cv::Mat, 2>* masks);
+  void Masks(const std::array<cv::Mat, 2>& frames, std::array<cv::Mat, 2>* masks);
   // The masks the last FromFrames extracted (to write or show them).
   const std::array<cv::Mat, 2>& last_masks() const { return masks_; }
   // The query views of two masks (features and the plausibility gates), e.g. to
@@ -97,7 +99,6 @@ class PoseEstimator {
   const PoseSearch& search() const { return *search_; }
   const PoseDatabase& database() const { return db_; }
   const EstimatorOptions& options() const { return options_; }
-  void set_mirror(const std::array<bool, 2>& mirror) { options_.mirror = mirror; }
   void Reset();  // forget the previous pose (a new clip)
 
  private:
@@ -113,6 +114,7 @@ class PoseEstimator {
   FeatureExtractor features_;
   std::unique_ptr<PoseSearch> search_;
   std::array<HandExtractor, 2> extractors_;
+  std::array<BackgroundModel, 2> background_;
   PoseFilter filter_;
   bool have_previous_ = false;
   HandPose previous_;

@@ -1,38 +1,42 @@
 // The matcher's output, one record per frame pair: a JSON line (.jsonl, or "-"
-// for standard output) or a CSV row (.csv). docs/matcher.md lists the fields.
+// for standard output) or a CSV row (.csv); docs/matcher.md lists the fields.
+// A pipeline sink: add it after a robot sink, so that it records what was sent.
 #pragma once
 
-#include <Eigen/Core>
-#include <array>
 #include <cstdio>
 #include <string>
 
-#include "handpose/hand/hand_model.h"
-#include "handpose/matcher/pose_estimator.h"
-#include "handpose/robot/robot_output.h"
+#include "handpose/matcher/pipeline.h"
 
 namespace handpose {
 
-struct FrameRecord {
-  long long frame = 0;
-  double time_s = 0;
-  const Estimate* estimate = nullptr;
-  std::array<Eigen::Vector3d, kNumMeshJoints> joints;  // valid when estimate->hand
-  double latency_us = 0;
-  std::string note;                   // why there is no estimate; empty when there is one
-  const RobotFrame* robot = nullptr;  // with --robot: what was sent (JSON lines only)
-};
-
-class ResultWriter {
+class ResultWriter : public FrameSink {
  public:
   explicit ResultWriter(const std::string& path);  // throws InputError
-  ~ResultWriter();
-  void Write(const FrameRecord& r);
+  ~ResultWriter() override;
+  ResultWriter(const ResultWriter&) = delete;
+  ResultWriter& operator=(const ResultWriter&) = delete;
+  // Writes and flushes the line (a reader on a pipe gets every frame as it is
+  // made). EnvironmentError when it cannot be written (a full disk).
+  void Consume(FrameResult* result) override;
 
  private:
+  std::string CsvRow(const FrameResult& r) const;
+  std::string JsonLine(const FrameResult& r) const;
+
   std::string path_;
   std::FILE* out_ = nullptr;
   bool csv_ = false;
+};
+
+// Writes each usable pair's two hand masks side by side as DIR/mask_FRAME.png.
+class MaskWriter : public FrameSink {
+ public:
+  explicit MaskWriter(const std::string& dir);  // throws InputError when it does not exist
+  void Consume(FrameResult* result) override;
+
+ private:
+  std::string dir_;
 };
 
 }  // namespace handpose

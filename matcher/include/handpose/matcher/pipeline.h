@@ -1,0 +1,76 @@
+// The one frame loop: a stereo source -> the estimator -> a frame result ->
+// the sinks registered on it (the results writer, the robot, a masks folder, a
+// viewer; later ROS). `handmatch run`, `handmatch eval` and bench_pipeline all
+// run this loop.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <atomic>
+#include <optional>
+#include <vector>
+
+#include "handpose/hand/hand_model.h"
+#include "handpose/matcher/pose_estimator.h"
+#include "handpose/matcher/stereo_source.h"
+#include "handpose/robot/robot_output.h"
+
+namespace handpose {
+
+// What the pipeline made of one frame pair, handed to every sink in turn.
+struct FrameResult {
+  const StereoFrame* input = nullptr;
+  Estimate estimate;                                     // estimate.hand false: see estimate.note
+  std::array<Eigen::Vector3d, kNumMeshJoints> joints{};  // when estimate.hand: metres, hand frame
+  double latency_us = 0;                          // extraction to the filtered pose, wall time
+  const std::array<cv::Mat, 2>* masks = nullptr;  // the hand masks, when input->usable
+  std::optional<RobotFrame> robot;                // what was sent, once a robot sink has run
+};
+
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  // Every frame pair, in the order the sinks were added (a robot sink before
+  // the writer, so that the writer records what was sent). May throw: the run
+  // then ends with that error.
+  virtual void Consume(FrameResult* result) = 0;
+};
+
+struct PipelineOptions {
+  long long max_frames = -1;  // stop after this many pairs (-1: the whole stream)
+  bool parallel = false;      // both cameras' extraction and features on two threads
+  Handedness hand = Handedness::kRight;
+  // How often the database file is checked for having been rewritten under the run.
+  long long database_check_frames = 30;
+};
+
+struct PipelineSummary {
+  long long frames = 0, with_hand = 0;
+  double latency_us = 0;  // summed over the frames
+  StageTimes stages;      // summed over the frames
+  bool interrupted = false;
+  double pairs_per_second() const { return latency_us > 0 ? 1e6 * frames / latency_us : 0; }
+};
+
+class Pipeline {
+ public:
+  // The source, estimator and model must outlive the pipeline; the estimator
+  // takes the source's background.
+  Pipeline(StereoSource* source, PoseEstimator* estimator, const HandModel& model,
+           const PipelineOptions& options);
+  void AddSink(FrameSink* sink);
+  // Runs until the source ends, max_frames, or *stop becomes non-zero (checked
+  // between pairs: the pair in hand is finished and reaches every sink).
+  PipelineSummary Run(const std::atomic<int>* stop = nullptr);
+
+ private:
+  void Process(const StereoFrame& input, FrameResult* result);
+
+  StereoSource* source_;
+  PoseEstimator* estimator_;
+  const HandModel& model_;
+  PipelineOptions options_;
+  std::vector<FrameSink*> sinks_;
+};
+
+}  // namespace handpose

@@ -1,0 +1,71 @@
+#include "handpose/matcher/pipeline.h"
+
+#include <chrono>
+
+#include "handpose/core/error.h"
+
+namespace handpose {
+
+Pipeline::Pipeline(StereoSource* source, PoseEstimator* estimator, const HandModel& model,
+                   const PipelineOptions& options)
+    : source_(source), estimator_(estimator), model_(model), options_(options) {
+  estimator_->SetBackground(source_->background());
+}
+
+void Pipeline::AddSink(FrameSink* sink) { sinks_.push_back(sink); }
+
+void Pipeline::Process(const StereoFrame& input, FrameResult* r) {
+  r->input = &input;
+  if (!input.usable) {
+    r->estimate.note = input.problem;
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  r->estimate = estimator_->FromFrames(input.images, input.time_s, options_.parallel);
+  r->latency_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  r->masks = &estimator_->last_masks();
+  Estimate& e = r->estimate;
+  if (!e.hand) return;
+  r->joints = model_.JointPositions(e.pose, options_.hand);
+  for (const Eigen::Vector3d& j : r->joints) {
+    if (j.allFinite()) continue;
+    // Never to a sink: a non-finite joint is no estimate.
+    e.hand = false;
+    e.outcome = Outcome::kNotFinite;
+    e.note = "the joint positions are not finite";
+    return;
+  }
+}
+
+PipelineSummary Pipeline::Run(const std::atomic<int>* stop) {
+  PipelineSummary summary;
+  StereoFrame input;
+  const PoseDatabase& db = estimator_->database();
+  while (options_.max_frames < 0 || summary.frames < options_.max_frames) {
+    if (stop != nullptr && stop->load() != 0) {
+      summary.interrupted = true;
+      break;
+    }
+    if (!source_->Next(&input)) break;
+    if (summary.frames % options_.database_check_frames == 0 && !db.Unchanged()) {
+      throw InputError(db.path(),
+                       "the database file was rewritten while in use; replace a "
+                       "database by renaming a new file over it, never in place");
+    }
+    FrameResult result;
+    Process(input, &result);
+    const StageTimes& t = result.estimate.times;
+    summary.stages.extraction_us += t.extraction_us;
+    summary.stages.features_us += t.features_us;
+    summary.stages.search_us += t.search_us;
+    summary.stages.filter_us += t.filter_us;
+    summary.latency_us += result.latency_us;
+    summary.with_hand += result.estimate.hand;
+    ++summary.frames;
+    for (FrameSink* sink : sinks_) sink->Consume(&result);
+  }
+  return summary;
+}
+
+}  // namespace handpose

@@ -1,0 +1,160 @@
+#include "handpose/matcher/stereo_source.h"
+
+#include <fmt/format.h>
+#include <chrono>
+#include <thread>
+
+#include "handpose/core/error.h"
+#include "handpose/core/image_io.h"
+#include "handpose/core/log.h"
+
+namespace handpose {
+namespace {
+
+int64_t NowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+void CameraSourceOptions::Check() const {
+  frames.Check();
+  if (bg0.empty() != bg1.empty()) throw InputError("--bg0/--bg1", "give both or neither");
+  if (bg0.empty() && (background_frames < 1 || background_frames > 10000)) {
+    throw InputError("--background", "must be 1 to 10000 frames");
+  }
+}
+
+CameraStereoSource::CameraStereoSource(const std::string& cam0, const std::string& cam1,
+                                       const CameraSourceOptions& options)
+    : options_(options),
+      streams_{FrameSource(cam0, options.frames), FrameSource(cam1, options.frames)} {
+  options_.Check();
+  const FrameSource &s0 = streams_[0], &s1 = streams_[1];
+  if (s0.size() != s1.size()) {
+    throw InputError(cam1, fmt::format("frames are {}x{}, camera 0's are {}x{}",
+                                       s1.native_size().width, s1.native_size().height,
+                                       s0.native_size().width, s0.native_size().height));
+  }
+  TakeBackground();
+  next_index_ = s0.frames_read();
+}
+
+void CameraStereoSource::TakeBackground() {
+  if (!options_.bg0.empty()) {
+    const std::string paths[2] = {options_.bg0, options_.bg1};
+    for (int cam = 0; cam < 2; ++cam) {
+      cv::Mat bg = ReadBgrImage(paths[cam]);
+      FitWithin(size(), &bg);
+      if (bg.size() != size()) {
+        throw InputError(paths[cam], fmt::format("the background is {}x{}, the camera frames {}x{}",
+                                                 bg.cols, bg.rows, size().width, size().height));
+      }
+      background_[cam].Add(bg);
+    }
+    return;
+  }
+  const int k = options_.background_frames;
+  for (int cam = 0; cam < 2; ++cam) {
+    FrameSource& s = streams_[cam];
+    cv::Mat frame;
+    for (int i = 0; i < k; ++i) {
+      if (!s.Read(&frame)) {
+        throw InputError(s.spec(), fmt::format("the stream has only {} frames: --background {} "
+                                               "leaves none to estimate",
+                                               s.frames_read(), k));
+      }
+      if (!frame.empty() && frame.size() == s.size()) background_[cam].Add(frame);
+    }
+    if (background_[cam].empty()) {
+      throw InputError(s.spec(), "no readable frame for the background model");
+    }
+  }
+}
+
+std::string CameraStereoSource::Describe(int cam) const {
+  const FrameSource& s = streams_[cam];
+  return fmt::format(
+      "{}: {}x{}{}, {} at {:.4g} fps ({})", s.spec(), s.native_size().width, s.native_size().height,
+      s.size() != s.native_size() ? fmt::format(" scaled to {}x{}", s.size().width, s.size().height)
+                                  : "",
+      s.live() ? "live" : "timed", s.fps(), s.fps_source());
+}
+
+bool CameraStereoSource::Read(StereoFrame* f) {
+  if (ended_) return false;
+  double t1 = 0;
+  const bool ok0 = streams_[0].Read(&f->images[0], &f->time_s);
+  const bool ok1 = streams_[1].Read(&f->images[1], &t1);
+  if (!ok0 || !ok1) {
+    ended_ = true;
+    for (int cam = 0; cam < 2; ++cam) {
+      const FrameSource& s = streams_[cam];
+      if (!(cam == 0 ? ok0 : ok1) && !s.end_reason().empty()) {
+        LogWarning("{}: {}", s.spec(), s.end_reason());
+      }
+    }
+    if (ok0 != ok1) {
+      const FrameSource& done = streams_[ok0 ? 1 : 0];
+      LogWarning("{} ended after {} frames, {} goes on; stopping", done.spec(), done.frames_read(),
+                 streams_[ok0 ? 0 : 1].spec());
+    }
+    return false;
+  }
+  f->index = next_index_++;
+  const bool decoded = !f->images[0].empty() && !f->images[1].empty();
+  f->usable = decoded && f->images[0].size() == size() && f->images[1].size() == size();
+  f->problem = f->usable ? "" : decoded ? "the frame size changed" : "a frame could not be decoded";
+  return true;
+}
+
+const std::vector<StereoFrame>& CameraStereoSource::Peek(int count) {
+  while (static_cast<int>(ahead_.size() - next_ahead_) < count) {
+    StereoFrame f;
+    if (!Read(&f)) break;
+    ahead_.push_back(std::move(f));
+  }
+  return ahead_;
+}
+
+bool CameraStereoSource::Next(StereoFrame* frame) {
+  if (next_ahead_ < ahead_.size()) {
+    *frame = ahead_[next_ahead_++];
+    if (next_ahead_ == ahead_.size()) ahead_.clear(), next_ahead_ = 0;
+  } else if (!Read(frame)) {
+    return false;
+  }
+  if (options_.realtime && !streams_[0].live()) {
+    // Deliver each frame when a camera would have: at its time after the first.
+    if (!started_) {
+      started_ = true;
+      first_time_ = frame->time_s;
+      start_ns_ = NowNs();
+    }
+    const auto due = std::chrono::nanoseconds(
+        start_ns_ + static_cast<int64_t>((frame->time_s - first_time_) * 1e9) - NowNs());
+    if (due.count() > 0) std::this_thread::sleep_for(due);
+  }
+  return true;
+}
+
+MemoryStereoSource::MemoryStereoSource(std::vector<std::array<cv::Mat, 2>> frames,
+                                       std::array<BackgroundModel, 2> background, double fps,
+                                       int repeat)
+    : frames_(std::move(frames)), background_(std::move(background)), fps_(fps), repeat_(repeat) {}
+
+bool MemoryStereoSource::Next(StereoFrame* f) {
+  if (frames_.empty() || served_ >= frames_.size() * repeat_) return false;
+  const size_t i = served_ % frames_.size();
+  f->index = static_cast<long long>(served_);
+  f->time_s = served_ / fps_;
+  f->images = frames_[i];
+  f->usable = true;
+  f->problem.clear();
+  ++served_;
+  return true;
+}
+
+}  // namespace handpose
