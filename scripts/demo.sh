@@ -29,6 +29,7 @@ trap - EXIT
 cat "$out/sim.log"
 build/bin/handrobot-sim report --log "$out/sim.jsonl" --estimate "$out/estimate.jsonl" \
   --cam0 "$clip/cam0.avi" --cam1 "$clip/cam1.avi" --frames "$out/sim_frames" \
-  --truth "$clip/ground_truth.jsonl" --out "$out/robot_strip.png"
+  --truth "$clip/ground_truth.jsonl" --mapping models/robots/bh8_direct.yaml \
+  --out "$out/robot_strip.png"
 build/bin/handmatch eval-file --estimate "$out/estimate.jsonl" --truth "$clip/ground_truth.jsonl"
 echo "demo: estimate in $out/estimate.jsonl, simulated hand in $out/sim.jsonl and $out/robot_strip.png"

@@ -10,6 +10,7 @@
 
 #include "handpose/builder/test_clip.h"
 #include "handpose/core/error.h"
+#include "handpose/core/log.h"
 
 namespace handpose {
 namespace {
@@ -113,7 +114,7 @@ int WriteTestSet(const TestSetOptions& o) {
                                   {"clutter", clip.conditions.clutter},
                                   {"frames", o.frames},
                                   {"background_frames", o.background_frames}});
-        std::fprintf(stderr, "testset: %s (%d frame pairs)\n", clip.out_dir.c_str(), o.frames);
+        LogInfo("testset: {} ({} frame pairs)", clip.out_dir, o.frames);
       }
     }
   }

@@ -169,6 +169,34 @@ float PoseEstimator::Confidence(const QueryViews& views, const Neighbor& best,
   return static_cast<float>(shape * size);
 }
 
+void PoseEstimator::RerankTowardsPrevious(std::vector<Neighbor>* best) const {
+  std::vector<std::pair<double, size_t>> score;
+  for (size_t i = 0; i < best->size(); ++i) {
+    double diff = 0;
+    const float* a = db_.angles() + static_cast<size_t>((*best)[i].entry) * kNumDofs;
+    for (int d = 0; d < kNumFingerDofs; ++d) diff += std::abs(a[d] - previous_.deg[d]);
+    score.push_back({(*best)[i].distance + options_.prior_weight * diff / kNumFingerDofs, i});
+  }
+  std::sort(score.begin(), score.end());
+  std::vector<Neighbor> reranked;
+  for (const auto& [s, i] : score) reranked.push_back((*best)[i]);
+  *best = std::move(reranked);
+}
+
+HandPose PoseEstimator::Blend(const std::vector<Neighbor>& best) const {
+  HandPose pose;
+  const size_t used = options_.blend ? best.size() : 1;
+  double total = 0;
+  for (size_t i = 0; i < used; ++i) {
+    const double w = 1.0 / (1.0 + best[i].distance);
+    const float* a = db_.angles() + static_cast<size_t>(best[i].entry) * kNumDofs;
+    for (int d = 0; d < kNumDofs; ++d) pose.deg[d] += w * a[d];
+    total += w;
+  }
+  for (double& a : pose.deg) a /= total;
+  return pose;
+}
+
 Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, Estimate e) {
   const auto t0 = std::chrono::steady_clock::now();
   e.note = RefuseViews(e);
@@ -187,20 +215,7 @@ Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, Estimate 
   e.widenings = result_.widenings;
   e.exhaustive = result_.exhaustive;
   std::vector<Neighbor> best = result_.neighbors;
-  if (options_.prior_weight > 0 && have_previous_) {
-    // Re-rank towards the previous estimate, then keep k.
-    std::vector<std::pair<double, size_t>> score;
-    for (size_t i = 0; i < best.size(); ++i) {
-      double diff = 0;
-      const float* a = db_.angles() + static_cast<size_t>(best[i].entry) * kNumDofs;
-      for (int d = 0; d < kNumFingerDofs; ++d) diff += std::abs(a[d] - previous_.deg[d]);
-      score.push_back({best[i].distance + options_.prior_weight * diff / kNumFingerDofs, i});
-    }
-    std::sort(score.begin(), score.end());
-    std::vector<Neighbor> reranked;
-    for (const auto& [s, i] : score) reranked.push_back(best[i]);
-    best = std::move(reranked);
-  }
+  if (options_.prior_weight > 0 && have_previous_) RerankTowardsPrevious(&best);
   best.resize(std::min<size_t>(best.size(), options_.search.k));
   e.best_entry = best.front().entry;
   e.distance = best.front().distance;
@@ -212,15 +227,7 @@ Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, Estimate 
     e.times.filter_us = MicrosSince(t1);
     return e;
   }
-  const size_t used = options_.blend ? best.size() : 1;
-  double total = 0;
-  for (size_t i = 0; i < used; ++i) {
-    const double w = 1.0 / (1.0 + best[i].distance);
-    const float* a = db_.angles() + static_cast<size_t>(best[i].entry) * kNumDofs;
-    for (int d = 0; d < kNumDofs; ++d) e.raw.deg[d] += w * a[d];
-    total += w;
-  }
-  for (double& a : e.raw.deg) a /= total;
+  e.raw = Blend(best);
   e.pose = filter_.Filter(e.raw, time_s);
   // A non-finite angle (from a database that was not checked, or a filter fed
   // a bad time) must never reach the outputs or the robot.

@@ -107,6 +107,29 @@ EstimatorOptions EstimatorOptionsOf(const RunArgs& a) {
   return o;
 }
 
+// The database's hand: its mesh (which must be the one the database names) and shape.
+HandModel ModelOf(const PoseDatabase& db, const std::string& mesh) {
+  HandModel model = HandModel::Load(mesh, HandShape::FromJson(db.header().hand_shape, db.path()));
+  if (model.mesh_digest() != db.header().mesh_digest) {
+    throw InputError(db.path(), fmt::format("built from mesh {}, but {} is {}; pass --mesh",
+                                            db.header().mesh_digest, mesh, model.mesh_digest()));
+  }
+  return model;
+}
+
+CameraSourceOptions SourceOptionsOf(const RunArgs& a, const PoseDatabase& db) {
+  CameraSourceOptions o;
+  o.frames.fps = a.fps;
+  // Work at the database's image size at most: bounded time and memory per
+  // frame, and the features at the scale the database was rendered at.
+  o.frames.max_size = {db.header().image_width, db.header().image_height};
+  o.background_frames = a.background > 0 ? a.background : kDefaultBackgroundFrames;
+  o.bg0 = a.bg0;
+  o.bg1 = a.bg1;
+  o.realtime = a.realtime;
+  return o;
+}
+
 int Run(const RunArgs& a) {
   EstimatorOptions options = EstimatorOptionsOf(a);
   options.Check();
@@ -119,22 +142,8 @@ int Run(const RunArgs& a) {
       PoseDatabase::Open(a.db, PoseDatabase::Access::kMapOrRead, PoseDatabase::Content::kLater);
   std::future<void> content_check;
   if (!a.no_verify) content_check = std::async(std::launch::async, [&db] { db.CheckContent(); });
-  const HandModel model =
-      HandModel::Load(a.mesh, HandShape::FromJson(db.header().hand_shape, a.db));
-  if (model.mesh_digest() != db.header().mesh_digest) {
-    throw InputError(a.db, fmt::format("built from mesh {}, but {} is {}; pass --mesh",
-                                       db.header().mesh_digest, a.mesh, model.mesh_digest()));
-  }
-  CameraSourceOptions source_options;
-  source_options.frames.fps = a.fps;
-  // Work at the database's image size at most: bounded time and memory per
-  // frame, and the features at the scale the database was rendered at.
-  source_options.frames.max_size = {db.header().image_width, db.header().image_height};
-  source_options.background_frames = a.background > 0 ? a.background : kDefaultBackgroundFrames;
-  source_options.bg0 = a.bg0;
-  source_options.bg1 = a.bg1;
-  source_options.realtime = a.realtime;
-  CameraStereoSource source(a.cam0, a.cam1, source_options);
+  const HandModel model = ModelOf(db, a.mesh);
+  CameraStereoSource source(a.cam0, a.cam1, SourceOptionsOf(a, db));
   std::unique_ptr<RobotSink> robot;
   if (!a.robots.empty())
     robot = std::make_unique<RobotSink>(RobotSinkOptions{a.robots, a.mapping, a.baud}, model, hand);

@@ -11,6 +11,7 @@
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
+#include "handpose/core/log.h"
 #include "handpose/eval/plots.h"
 #include "handpose/matcher/pipeline.h"
 
@@ -115,11 +116,9 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
       clip.paper.Add(pose, b == theirs.end() ? nullptr : &b->second);
       clip.mean_pose.Add(pose, &mean_pose);
     }
-    std::fprintf(
-        stderr,
-        "eval: %-28s finger MAE %5.2f (paper setting %5.2f, mean pose %5.2f), hand %zu/%zu\n",
-        clip.dir.c_str(), clip.ours.FingerMae(), clip.paper.FingerMae(), clip.mean_pose.FingerMae(),
-        clip.ours.found(), clip.ours.frames());
+    LogInfo("eval {:<28} finger MAE {:5.2f} (paper setting {:5.2f}, mean pose {:5.2f}), hand {}/{}",
+            clip.dir, clip.ours.FingerMae(), clip.paper.FingerMae(), clip.mean_pose.FingerMae(),
+            clip.ours.found(), clip.ours.frames());
     for (const std::string& group : {clip.set, clip.set + "/subject=" + clip.subject,
                                      clip.set + "/condition=" + clip.condition}) {
       ClipEvaluation& g = ev.groups[group];

@@ -49,22 +49,14 @@ CountRange ParseRange(const YAML::Node& node, const std::string& source, const s
   return {Get<int>(node[0], source, key), Get<int>(node[1], source, key)};
 }
 
-HumanFinger ParseHumanFinger(const YAML::Node& node, const std::string& source,
-                             const std::string& key) {
+Finger ParseFinger(const YAML::Node& node, const std::string& source, const std::string& key) {
   const std::string name = Get<std::string>(node, source, key);
-  for (int f = 0; f < 5; ++f) {
-    if (name == HumanFingerName(static_cast<HumanFinger>(f))) return static_cast<HumanFinger>(f);
-  }
+  if (const auto f = FingerByName(name)) return *f;
   throw InputError(Where(source, node, key),
                    fmt::format("'{}' is not thumb, index, middle, ring or little", name));
 }
 
 }  // namespace
-
-const char* HumanFingerName(HumanFinger f) {
-  static const char* kNames[] = {"thumb", "index", "middle", "ring", "little"};
-  return kNames[static_cast<int>(f)];
-}
 
 void SafetyOptions::Check(const std::string& source) const {
   if (!(max_finger_speed > 0) || !(max_spread_speed > 0)) {
@@ -85,7 +77,7 @@ void BarrettMapping::Check(const std::string& source) const {
     const std::string key = fmt::format("fingers.{}", kFingerKeys[f]);
     if (!used.insert(static_cast<int>(m.human)).second) {
       throw InputError(source, fmt::format("{}: the {} already drives another robot finger", key,
-                                           HumanFingerName(m.human)));
+                                           FingerName(m.human)));
     }
     if (!(m.scale > 0) || m.scale > 10) {
       throw InputError(source, key + ".scale must be in (0, 10]");
@@ -149,7 +141,7 @@ BarrettMapping BarrettMapping::Parse(const std::string& text, const std::string&
       if (!n) continue;
       const std::string key = fmt::format("fingers.{}", kFingerKeys[f]);
       CheckKeys(n, {"human", "scale", "counts"}, source, key);
-      if (n["human"]) m.fingers[f].human = ParseHumanFinger(n["human"], source, key + ".human");
+      if (n["human"]) m.fingers[f].human = ParseFinger(n["human"], source, key + ".human");
       if (n["scale"]) m.fingers[f].scale = Get<double>(n["scale"], source, key + ".scale");
       if (n["counts"]) m.fingers[f].counts = ParseRange(n["counts"], source, key + ".counts");
     }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "handpose/core/error.h"
+#include "handpose/core/log.h"
 
 namespace handpose {
 namespace {
@@ -97,7 +98,7 @@ bool BarrettSerialLink::TakeReconnected(MotorCounts* actual) {
 }
 
 void BarrettSerialLink::Report(const std::string& line) {
-  std::fprintf(stderr, "handmatch: robot %s: %s\n", options_.device.c_str(), line.c_str());
+  LogInfo("robot {}: {}", options_.device, line);
 }
 
 void BarrettSerialLink::Send(const std::string& command) {

@@ -2,30 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <span>
 
 namespace handpose {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// Mesh joints (MeshJointNames order): the thumb's metacarpal base, the other
-// fingers' MCPs, and each tip. The thumb's chain starts at its CMC joint because
-// opposition moves the whole metacarpal.
-constexpr int kBase[5] = {1, 6, 11, 16, 21};
-constexpr int kTip[5] = {4, 9, 14, 19, 24};
-
-// The DOFs whose flexion closes a finger, for the direct mapping.
-std::span<const Dof> FlexionDofs(HumanFinger f) {
-  static constexpr Dof kThumb[] = {Dof::kThumbCmFlexion, Dof::kThumbMcpFlexion,
-                                   Dof::kThumbIpFlexion};
-  static constexpr Dof kFingers[4][2] = {{Dof::kIndexMcpFlexion, Dof::kIndexPipFlexion},
-                                         {Dof::kMiddleMcpFlexion, Dof::kMiddlePipFlexion},
-                                         {Dof::kRingMcpFlexion, Dof::kRingPipFlexion},
-                                         {Dof::kLittleMcpFlexion, Dof::kLittlePipFlexion}};
-  if (f == HumanFinger::kThumb) return kThumb;
-  return kFingers[static_cast<int>(f) - 1];
-}
 
 int Clamp(double counts, const CountRange& r) {
   return static_cast<int>(std::lround(std::clamp(counts, double(r.min), double(r.max))));
@@ -43,8 +24,8 @@ HandToBarrett::HandToBarrett(const BarrettMapping& mapping, const HandModel& mod
   const auto rest = model.JointPositions(HandPose{}, Handedness::kRight);
   for (int f = 0; f < 5; ++f) {
     HumanFingerFrame& fr = frames_[f];
-    fr.base = kBase[f];
-    fr.tip = kTip[f];
+    fr.base = BaseJoint(static_cast<Finger>(f));
+    fr.tip = TipJoint(static_cast<Finger>(f));
     const Eigen::Vector3d d = rest[fr.tip] - rest[fr.base];
     fr.length_m = d.norm();
     fr.radial = Eigen::Vector3d(d.x(), d.y(), 0).normalized();
@@ -72,7 +53,7 @@ BarrettTarget HandToBarrett::Map(const HandPose& pose,
       // then place it beyond the robot's spread-axis-to-knuckle link.
       const double s = fm.scale * (spec.l2_mm + spec.l3_mm) / (fr.length_m * 1000.0);
       Eigen::Vector3d local = Local(fr, joints) * 1000.0 * s;
-      if (fm.human == HumanFinger::kThumb) {
+      if (fm.human == Finger::kThumb) {
         // The thumb curls across the palm as much as out of it: both are its
         // closing, the height of the robot finger's curl.
         local = {local.x(), 0.0, std::hypot(local.y(), local.z())};

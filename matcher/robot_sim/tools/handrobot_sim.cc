@@ -76,6 +76,10 @@ Action AddReportCommand(CLI::App& app) {
   rep->add_option("--truth", report->truth_path,
                   "the clip's ground_truth.jsonl, to compare with the operator's true angles");
   rep->add_option("--out", report->strip_path, "the PNG strip")->required();
+  report->mapping_path = DefaultMappingPath();
+  rep->add_option("--mapping", report->mapping_path,
+                  "the run's mapping (which human finger drives F1, F2, F3)")
+      ->capture_default_str();
   rep->add_option("--columns", report->columns, "moments shown")->capture_default_str();
   return [report]() {
     std::printf("%s", WriteSimReport(*report).c_str());

@@ -33,9 +33,11 @@ std::array<uint8_t, kNumCells> HandFeatures::QuantizedCells() const {
 
 void FeatureOptions::Check() const {
   forearm.Check();
-  HANDPOSE_CHECK(min_correction_deg >= 0);
-  HANDPOSE_CHECK(min_component_area >= 1);
-  HANDPOSE_CHECK(min_cutout_size >= kCellGrid);
+  if (!(min_correction_deg >= 0) || min_component_area < 1 || min_cutout_size < kCellGrid) {
+    throw InputError("feature options",
+                     "need a correction >= 0, an area >= 1 and a cutout of at "
+                     "least the cell grid");
+  }
 }
 
 std::string FeatureOptions::ToJson() const {

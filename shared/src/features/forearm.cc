@@ -57,8 +57,11 @@ cv::Point2d Unit(cv::Point2d v) {
 }  // namespace
 
 void ForearmOptions::Check() const {
-  HANDPOSE_CHECK(slope_step >= 1 && slope_window >= 1);
-  HANDPOSE_CHECK(slope_std_threshold_deg > 0 && min_edge_points >= 2);
+  if (slope_step < 1 || slope_window < 1 || !(slope_std_threshold_deg > 0) || min_edge_points < 2) {
+    throw InputError("forearm options",
+                     "need steps and windows >= 1, a threshold > 0 and at "
+                     "least 2 edge points");
+  }
 }
 
 ForearmInclination EstimateForearmInclination(const HandRegion& region,

@@ -128,28 +128,31 @@ HandShape HandShape::FromJson(const std::string& json, const std::string& source
   return s;
 }
 
-HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) {
-  shape.Check();
-  {
-    std::ifstream probe(mesh_path, std::ios::binary);
-    if (!probe) throw InputError(mesh_path, "cannot open the mesh file");
-  }
-  const aiScene* scene = aiImportFile(mesh_path.c_str(), aiProcess_Triangulate);
-  if (scene == nullptr) {
-    throw InputError(mesh_path, fmt::format("not a readable mesh ({})", aiGetErrorString()));
-  }
-  // Release the scene on every path out of here.
-  std::unique_ptr<const aiScene, void (*)(const aiScene*)> guard(scene, aiReleaseImport);
-  const aiMesh* mesh = FindSkinnedMesh(scene);
-  if (mesh == nullptr) throw InputError(mesh_path, "the file has no skinned mesh");
-
-  HandModel model;
-  model.shape_ = shape;
-  model.mesh_digest_ = Fnv1aHex(mesh_path);
-
-  // Joint nodes and their rest transforms in the scene frame.
-  std::array<Eigen::Isometry3d, kNumMeshJoints> scene_global;
+// The steps of HandModel::Load, in order, and what they share.
+struct HandModel::Builder {
+  const std::string& mesh_path;
+  const HandShape& shape;
+  const aiScene* scene;
+  const aiMesh* mesh;
+  HandModel* model;
+  std::array<Eigen::Isometry3d, kNumMeshJoints> scene_global;  // rest joints, scene frame
   std::map<std::string, int> joint_index;
+  Eigen::Isometry3d hand_from_scene;
+  std::vector<Eigen::Isometry3d> rest;     // rest bones in the hand frame; 25 is the forearm
+  std::vector<Eigen::Vector3d> positions;  // the hand's rest vertices, hand frame
+  std::array<Eigen::Vector3d, kNumMeshJoints + 1> bone_dir;  // hand frame, along each bone
+
+  void ReadSkeleton();
+  void FindHandFrame();
+  void SkinVertices();
+  void AddForearm();
+  void MatchWinding();
+  void MakeBones();
+  void AddDrives();
+};
+
+void HandModel::Builder::ReadSkeleton() {
+  // Joint nodes and their rest transforms in the scene frame.
   for (int j = 0; j < kNumMeshJoints; ++j) {
     const aiNode* node = scene->mRootNode->FindNode(kJointNames[j]);
     if (node == nullptr) {
@@ -158,7 +161,9 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
     scene_global[j] = NodeGlobal(node);
     joint_index[kJointNames[j]] = j;
   }
+}
 
+void HandModel::Builder::FindHandFrame() {
   // The hand frame from the rest skeleton.
   const Eigen::Vector3d wrist = scene_global[0].translation();
   const Eigen::Vector3d middle_mcp = scene_global[11].translation();
@@ -166,22 +171,24 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
   const Eigen::Vector3d y = (middle_mcp - wrist).normalized();
   const Eigen::Vector3d x = (radial - radial.dot(y) * y).normalized();
   const Eigen::Vector3d z = x.cross(y);
-  Eigen::Isometry3d hand_from_scene = Eigen::Isometry3d::Identity();
+  hand_from_scene = Eigen::Isometry3d::Identity();
   hand_from_scene.linear().row(0) = x;
   hand_from_scene.linear().row(1) = y;
   hand_from_scene.linear().row(2) = z;
   hand_from_scene.translation() = -(hand_from_scene.linear() * wrist);
 
   // Rest skeleton in the hand frame; bone 25 is the forearm, straight down -Y.
-  std::vector<Eigen::Isometry3d> rest(kNumMeshJoints + 1);
+  rest.resize(kNumMeshJoints + 1);
   for (int j = 0; j < kNumMeshJoints; ++j) rest[j] = hand_from_scene * scene_global[j];
   rest[kForearmBone] = Eigen::Isometry3d(Eigen::Translation3d(0, -kForearmLength, 0));
+}
 
+void HandModel::Builder::SkinVertices() {
   // Skin: rest-pose vertices (skinned with the file's inverse bind matrices, which
   // is how glTF defines them) and up to 4 influences per vertex.
   const size_t nv = mesh->mNumVertices;
   std::vector<std::vector<std::pair<float, int>>> influences(nv);
-  std::vector<Eigen::Vector3d> positions(nv, Eigen::Vector3d::Zero());
+  positions.assign(nv, Eigen::Vector3d::Zero());
   std::vector<Eigen::Vector3d> normals(nv, Eigen::Vector3d::Zero());
   for (unsigned b = 0; b < mesh->mNumBones; ++b) {
     const aiBone* bone = mesh->mBones[b];
@@ -220,18 +227,20 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
       ids[k] = static_cast<uint8_t>(inf[k].second);
       ws[k] = inf[k].first / kept;
     }
-    model.bind_positions_.push_back(positions[v].cast<float>());
-    model.bind_normals_.push_back(normals[v].cast<float>());
-    model.influence_bones_.push_back(ids);
-    model.influence_weights_.push_back(ws);
+    model->bind_positions_.push_back(positions[v].cast<float>());
+    model->bind_normals_.push_back(normals[v].cast<float>());
+    model->influence_bones_.push_back(ids);
+    model->influence_weights_.push_back(ws);
   }
   for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
     if (mesh->mFaces[f].mNumIndices != 3) continue;
-    for (int k = 0; k < 3; ++k) model.indices_.push_back(mesh->mFaces[f].mIndices[k]);
+    for (int k = 0; k < 3; ++k) model->indices_.push_back(mesh->mFaces[f].mIndices[k]);
   }
 
-  model.hand_index_count_ = model.indices_.size();
+  model->hand_index_count_ = model->indices_.size();
+}
 
+void HandModel::Builder::AddForearm() {
   // The forearm: an elliptic tube tapering from the mesh's wrist opening to an
   // elbow end about 1.45 times as wide (a real forearm: ~17 cm round at the wrist,
   // ~26 cm below the elbow), skinned to the forearm bone and blended into the
@@ -250,7 +259,7 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
     const double y_top = y_end + 0.012;  // starts inside the hand mesh: no visible seam
     const double y_bottom = -kForearmLength;
     constexpr int kRings = 14, kSegments = 24;
-    const uint32_t first = static_cast<uint32_t>(model.bind_positions_.size());
+    const uint32_t first = static_cast<uint32_t>(model->bind_positions_.size());
     for (int r = 0; r < kRings; ++r) {
       const double t = static_cast<double>(r) / (kRings - 1);  // 0 at the wrist
       const double yy = y_top + t * (y_bottom - y_top);
@@ -259,12 +268,12 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
       for (int s = 0; s < kSegments; ++s) {
         const double a = 2 * kPi * s / kSegments;
         const Eigen::Vector3d n(std::cos(a) / half.x(), 0, std::sin(a) / half.y());
-        model.bind_positions_.push_back(
+        model->bind_positions_.push_back(
             Eigen::Vector3f(centre.x() + grow * half.x() * std::cos(a), yy,
                             centre.y() + grow * half.y() * std::sin(a)));
-        model.bind_normals_.push_back(n.normalized().cast<float>());
-        model.influence_bones_.push_back({0, static_cast<uint8_t>(kForearmBone), 0, 0});
-        model.influence_weights_.push_back(
+        model->bind_normals_.push_back(n.normalized().cast<float>());
+        model->influence_bones_.push_back({0, static_cast<uint8_t>(kForearmBone), 0, 0});
+        model->influence_weights_.push_back(
             {static_cast<float>(wrist_weight), static_cast<float>(1 - wrist_weight), 0, 0});
       }
     }
@@ -274,21 +283,24 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
         const uint32_t a = first + r * kSegments + s;
         const uint32_t b = first + r * kSegments + (s + 1) % kSegments;
         const uint32_t c = a + kSegments, d = b + kSegments;
-        model.indices_.insert(model.indices_.end(), {a, b, c, b, d, c});
+        model->indices_.insert(model->indices_.end(), {a, b, c, b, d, c});
       }
     }
     // Elbow cap (a fan round the centre), so the tube is closed for back-face culling.
-    const uint32_t cap = static_cast<uint32_t>(model.bind_positions_.size());
-    model.bind_positions_.push_back(Eigen::Vector3f(centre.x(), y_bottom, centre.y()));
-    model.bind_normals_.push_back(Eigen::Vector3f(0, -1, 0));
-    model.influence_bones_.push_back({static_cast<uint8_t>(kForearmBone), 0, 0, 0});
-    model.influence_weights_.push_back({1, 0, 0, 0});
+    const uint32_t cap = static_cast<uint32_t>(model->bind_positions_.size());
+    model->bind_positions_.push_back(Eigen::Vector3f(centre.x(), y_bottom, centre.y()));
+    model->bind_normals_.push_back(Eigen::Vector3f(0, -1, 0));
+    model->influence_bones_.push_back({static_cast<uint8_t>(kForearmBone), 0, 0, 0});
+    model->influence_weights_.push_back({1, 0, 0, 0});
     const uint32_t last_ring = first + (kRings - 1) * kSegments;
     for (int s = 0; s < kSegments; ++s) {
       const uint32_t a = last_ring + s, b = last_ring + (s + 1) % kSegments;
-      model.indices_.insert(model.indices_.end(), {cap, a, b});
+      model->indices_.insert(model->indices_.end(), {cap, a, b});
     }
   }
+}
+
+void HandModel::Builder::MatchWinding() {
   // Make the winding of the whole mesh agree with the tube's: counter-clockwise
   // seen from outside. The glTF mesh is consistent in itself, so one triangle's
   // normal against its vertex normals tells whether it must be flipped.
@@ -296,22 +308,23 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
     double agreement = 0;
     const size_t hand_triangles = mesh->mNumFaces;
     for (size_t t = 0; t < hand_triangles; ++t) {
-      const auto& p = model.bind_positions_;
-      const uint32_t* i = &model.indices_[3 * t];
+      const auto& p = model->bind_positions_;
+      const uint32_t* i = &model->indices_[3 * t];
       const Eigen::Vector3f n = (p[i[1]] - p[i[0]]).cross(p[i[2]] - p[i[0]]);
-      agreement +=
-          n.dot(model.bind_normals_[i[0]] + model.bind_normals_[i[1]] + model.bind_normals_[i[2]]);
+      agreement += n.dot(model->bind_normals_[i[0]] + model->bind_normals_[i[1]] +
+                         model->bind_normals_[i[2]]);
     }
     if (agreement < 0) {
       for (size_t t = 0; t < hand_triangles; ++t)
-        std::swap(model.indices_[3 * t + 1], model.indices_[3 * t + 2]);
+        std::swap(model->indices_[3 * t + 1], model->indices_[3 * t + 2]);
     }
   }
+}
 
+void HandModel::Builder::MakeBones() {
   // Bones: rest transforms, shape scaling and drives.
-  model.bones_.resize(kNumMeshJoints + 1);
+  model->bones_.resize(kNumMeshJoints + 1);
   const Eigen::Vector3d hand_x(1, 0, 0), hand_z(0, 0, 1);
-  std::array<Eigen::Vector3d, kNumMeshJoints + 1> bone_dir;  // hand frame, along the bone
   for (int j = 0; j < kNumMeshJoints; ++j) {
     // A bone points at its child; a tip continues its parent's direction.
     const bool tip = std::string(kJointNames[j]).ends_with("-tip");
@@ -322,7 +335,7 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
   }
   bone_dir[kForearmBone] = Eigen::Vector3d(0, 1, 0);
   for (int j = 0; j <= kNumMeshJoints; ++j) {
-    Bone& bone = model.bones_[j];
+    Bone& bone = model->bones_[j];
     bone.parent = j < kNumMeshJoints ? kParents[j] : -1;
     bone.inverse_bind = rest[j].inverse();
     const Eigen::Matrix3d rot = rest[j].linear();
@@ -341,14 +354,17 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
     }
   }
   for (int j = 0; j <= kNumMeshJoints; ++j) {
-    Bone& bone = model.bones_[j];
+    Bone& bone = model->bones_[j];
     bone.local_bind = bone.parent < 0 ? rest[j] : rest[bone.parent].inverse() * rest[j];
     if (bone.parent >= 0) {
       bone.local_bind.translation() =
-          model.bones_[bone.parent].shape_scale * bone.local_bind.translation();
+          model->bones_[bone.parent].shape_scale * bone.local_bind.translation();
     }
   }
+}
 
+void HandModel::Builder::AddDrives() {
+  const Eigen::Vector3d hand_x(1, 0, 0), hand_z(0, 0, 1);
   // Drives. A mesh axis (local X for flexion, local Y for abduction, as the WebXR
   // rig is built) gets the sign that moves the bone the way DofTable() says.
   const auto add = [&](int joint, Dof dof, const Eigen::Vector3d& local_axis, Target target,
@@ -359,7 +375,7 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
                                  : target == Target::kRadial ? hand_x
                                                              : Eigen::Vector3d(-hand_x);
     const double sign = motion.dot(want) >= 0 ? 1.0 : -1.0;
-    model.bones_[joint].drives.push_back({static_cast<int>(dof), sign * local_axis, factor});
+    model->bones_[joint].drives.push_back({static_cast<int>(dof), sign * local_axis, factor});
   };
   const Eigen::Vector3d lx(1, 0, 0), ly(0, 1, 0);
   // Thumb: the CM joint (thumb-metacarpal) has three DOFs, abduction first.
@@ -370,11 +386,11 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
   {
     // Opposition: the metacarpal turns about its own axis so that the thumb's pad
     // (the side its MCP flexes towards) turns towards the palm normal.
-    const Drive& mcp_flex = model.bones_[2].drives.back();
+    const Drive& mcp_flex = model->bones_[2].drives.back();
     const Eigen::Vector3d pad = (rest[2].linear() * mcp_flex.axis).cross(bone_dir[2]);
     const double sign = bone_dir[1].cross(pad).dot(hand_z) >= 0 ? 1.0 : -1.0;
     const Eigen::Vector3d axis = rest[1].linear().transpose() * bone_dir[1];
-    model.bones_[1].drives.push_back({static_cast<int>(Dof::kThumbOpposition), sign * axis, 1.0});
+    model->bones_[1].drives.push_back({static_cast<int>(Dof::kThumbOpposition), sign * axis, 1.0});
   }
   // Fingers: spread then flexion at the MCP, flexion at the PIP, DIP = 2/3 PIP.
   const std::array<Dof, 4> mcp = {Dof::kIndexMcpFlexion, Dof::kMiddleMcpFlexion,
@@ -397,17 +413,45 @@ HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) 
   add(15, Dof::kPalmArch, lx, Target::kPalmar, 0.5);
   // Wrist: deviation then flexion, about the hand frame's Z and X axes.
   const Eigen::Matrix3d wrist_rot = rest[0].linear();
-  model.bones_[0].drives.push_back(
+  model->bones_[0].drives.push_back(
       {static_cast<int>(Dof::kWristDeviation), wrist_rot.transpose() * hand_z, 1.0});
-  model.bones_[0].drives.push_back(
+  model->bones_[0].drives.push_back(
       {static_cast<int>(Dof::kWristFlexion), wrist_rot.transpose() * hand_x, 1.0});
   // Forearm rotation about the forearm's long axis, positive turning the palm
   // (+Z) towards the little-finger side (-X): a rotation about -Y.
-  model.bones_[kForearmBone].drives.push_back(
+  model->bones_[kForearmBone].drives.push_back(
       {static_cast<int>(Dof::kForearmRotation), Eigen::Vector3d(0, -1, 0), 1.0});
 
-  model.order_.push_back(kForearmBone);
-  for (int j = 0; j < kNumMeshJoints; ++j) model.order_.push_back(j);
+  model->order_.push_back(kForearmBone);
+  for (int j = 0; j < kNumMeshJoints; ++j) model->order_.push_back(j);
+}
+
+HandModel HandModel::Load(const std::string& mesh_path, const HandShape& shape) {
+  shape.Check();
+  {
+    std::ifstream probe(mesh_path, std::ios::binary);
+    if (!probe) throw InputError(mesh_path, "cannot open the mesh file");
+  }
+  const aiScene* scene = aiImportFile(mesh_path.c_str(), aiProcess_Triangulate);
+  if (scene == nullptr) {
+    throw InputError(mesh_path, fmt::format("not a readable mesh ({})", aiGetErrorString()));
+  }
+  // Release the scene on every path out of here.
+  std::unique_ptr<const aiScene, void (*)(const aiScene*)> guard(scene, aiReleaseImport);
+  const aiMesh* mesh = FindSkinnedMesh(scene);
+  if (mesh == nullptr) throw InputError(mesh_path, "the file has no skinned mesh");
+
+  HandModel model;
+  model.shape_ = shape;
+  model.mesh_digest_ = Fnv1aHex(mesh_path);
+  Builder build{mesh_path, shape, scene, mesh, &model, {}, {}, {}, {}, {}, {}};
+  build.ReadSkeleton();
+  build.FindHandFrame();
+  build.SkinVertices();
+  build.AddForearm();
+  build.MatchWinding();
+  build.MakeBones();
+  build.AddDrives();
   return model;
 }
 

@@ -25,7 +25,7 @@ TEST(BarrettMappingTest, BundledMappingsLoad) {
             MappingMode::kFingertip);
   const BarrettMapping d = BarrettMapping::Load(ModelsDir() + "/robots/bh8_direct.yaml");
   EXPECT_EQ(d.mode, MappingMode::kDirect);
-  EXPECT_EQ(d.fingers[kF3].human, HumanFinger::kThumb);
+  EXPECT_EQ(d.fingers[kF3].human, Finger::kThumb);
 }
 
 TEST(BarrettMappingTest, BadFilesNameTheKey) {

@@ -61,11 +61,13 @@ final=$(tail -1 "$dir/grasp.jsonl" | sed 's/.*"counts":\(\[[0-9,]*\]\).*/\1/')
 # The report: the follow figures and a PNG strip of the cameras above the simulated hand.
 "$sim" report --log "$dir/grasp.sim.jsonl" --estimate "$dir/grasp.jsonl" \
   --cam0 "$dir/grasp/cam0.avi" --cam1 "$dir/grasp/cam1.avi" --frames "$dir/grasp_frames" \
-  --truth "$dir/grasp/ground_truth.jsonl" --out "$dir/strip.png" > "$dir/report.txt"
+  --truth "$dir/grasp/ground_truth.jsonl" --mapping "$mapping" --out "$dir/strip.png" \
+  > "$dir/report.txt"
 cat "$dir/report.txt"
 grep -q "the simulated hand follows .* s behind" "$dir/report.txt" || fail "report: no lag"
 [ "$(grep -c "inner joint: target" "$dir/report.txt")" -eq 3 ] || fail "report: not every finger"
-grep -q "operator (ground truth) vs simulated" "$dir/report.txt" || fail "report: no operator line"
+grep -q "operator (ground truth) vs simulated inner joints, correlation: index-F1 .* middle-F2 .* thumb-F3" \
+  "$dir/report.txt" || fail "report: no operator line"
 [ "$(head -c 4 "$dir/strip.png" | od -An -c | tr -d ' ')" = "211PNG" ] || fail "report: no PNG strip"
 
 # 2: a grasp, then an open hand.

@@ -108,6 +108,10 @@ class PoseEstimator {
   // Why the views do not make an estimate, or "" when they do.
   std::string RefuseViews(const Estimate& e) const;
   float Confidence(const QueryViews& views, const Neighbor& best, float* area_ratio) const;
+  // Candidates re-ranked by distance + prior_weight x their finger-angle difference.
+  void RerankTowardsPrevious(std::vector<Neighbor>* best) const;
+  // The distance-weighted mean of the best entries (or the best alone).
+  HandPose Blend(const std::vector<Neighbor>& best) const;
 
   const PoseDatabase& db_;
   EstimatorOptions options_;

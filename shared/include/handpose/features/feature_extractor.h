@@ -19,7 +19,7 @@ struct FeatureOptions {
   int min_component_area = 150;  // pixels; smaller: kTooSmall
   int min_cutout_size = 8;       // pixels per side; the 8x8 grid needs at least 8
 
-  void Check() const;
+  void Check() const;          // throws InputError
   std::string ToJson() const;  // saved into databases
 };
 

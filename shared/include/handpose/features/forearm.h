@@ -26,7 +26,7 @@ struct ForearmOptions {
   int slope_window = 6;                 // points either side for the slope deviation
   double slope_std_threshold_deg = 10;  // deviation that ends a straight forearm edge
   int min_edge_points = 8;              // fewer outline points a side: use the border normal
-  void Check() const;
+  void Check() const;                   // throws InputError
 };
 
 struct ForearmInclination {

@@ -83,6 +83,8 @@ class HandModel {
     std::vector<Drive> drives;       // applied in order: R = R(d0) * R(d1) * ...
   };
   static constexpr int kForearmBone = kNumMeshJoints;  // bones_[0..24] are mesh joints
+  struct Builder;                                      // the steps of Load (hand_model.cc)
+  friend struct Builder;
 
   std::vector<Eigen::Isometry3d> PosedGlobals(const HandPose& pose) const;
 

@@ -12,8 +12,9 @@ struct ReportOptions {
   std::string estimate_path;  // handmatch run --out (.jsonl, with its "robot" fields)
   std::string cam0, cam1;     // the input videos
   std::string frames_dir;     // handrobot-sim --frames
-  std::string truth_path;  // optional: the clip's ground_truth.jsonl (the operator's true angles)
-  std::string strip_path;  // PNG to write
+  std::string truth_path;    // optional: the clip's ground_truth.jsonl (the operator's true angles)
+  std::string mapping_path;  // the run's mapping: which human finger drives F1, F2, F3
+  std::string strip_path;    // PNG to write
   int columns = 6;
 };
 

@@ -7,11 +7,9 @@
 #include <string>
 
 #include "handpose/barrett/barrett_hand.h"
+#include "handpose/hand/fingers.h"
 
 namespace handpose {
-
-enum class HumanFinger { kThumb = 0, kIndex, kMiddle, kRing, kLittle };
-const char* HumanFingerName(HumanFinger f);
 
 enum class MappingMode {
   kFingertip,  // fingertip positions relative to the palm, scaled, eq. 18 (Gil et al.)
@@ -23,7 +21,7 @@ struct CountRange {
 };
 
 struct FingerMapping {
-  HumanFinger human = HumanFinger::kIndex;
+  Finger human = Finger::kIndex;
   // Fingertip mode: the human finger's reach is scaled to the robot finger's
   // (l2 + l3) and then by this. Direct mode: the flexion fraction is multiplied by it.
   double scale = 1.0;
@@ -57,9 +55,9 @@ struct SafetyOptions {
 struct BarrettMapping {
   MappingMode mode = MappingMode::kFingertip;
   std::array<FingerMapping, kBarrettFingers> fingers{
-      FingerMapping{HumanFinger::kIndex, 1.0, {0, 17500}},
-      FingerMapping{HumanFinger::kMiddle, 1.0, {0, 17500}},
-      FingerMapping{HumanFinger::kThumb, 1.0, {0, 17500}}};
+      FingerMapping{Finger::kIndex, 1.0, {0, 17500}},
+      FingerMapping{Finger::kMiddle, 1.0, {0, 17500}},
+      FingerMapping{Finger::kThumb, 1.0, {0, 17500}}};
   SpreadMapping spread;
   SafetyOptions safety;
   BarrettSpec spec;

@@ -43,7 +43,7 @@ class HandToBarrett {
   BarrettMapping mapping_;
   FingerCurve curve_;
   Handedness hand_;
-  std::array<HumanFingerFrame, 5> frames_;
+  std::array<HumanFingerFrame, kNumFingers> frames_;
 };
 
 }  // namespace handpose

@@ -6,13 +6,22 @@
 
 #include <atomic>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <string>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "handpose/barrett/barrett_protocol.h"
 #include "handpose/robot_sim/barrett_sim.h"
 
 namespace handpose {
+
+namespace internal {
+class PseudoTerminal;
+class BarrettFirmware;
+class LiftOnGrasp;
+}  // namespace internal
 
 struct SimServerOptions {
   std::string link_path;  // also reachable through this symlink (replaced if present)
@@ -41,11 +50,14 @@ struct SimSummary {
   double object_rise_m = 0;  // object height at the end minus at the start
 };
 
+// Ties the pieces together: the pseudo-terminal (transport), the firmware's
+// line handling (echo, backspace, a short buffer, input held during a
+// motion), its command interpreter, the lift-on-grasp scenario, and the log.
 class BarrettSerialServer {
  public:
   BarrettSerialServer(BarrettSim* sim, const SimServerOptions& options);
   ~BarrettSerialServer();
-  const std::string& pty_path() const { return pty_path_; }
+  const std::string& pty_path() const;
   // Runs until the duration ends, `stop` turns true, or (with exit_on_hangup) the host hangs up.
   SimSummary Run(const std::atomic<bool>& stop);
   SimSnapshot Snapshot() const;
@@ -54,27 +66,26 @@ class BarrettSerialServer {
   void OnByte(char c);
   void Execute(const std::string& line);
   void FinishMotion();
-  void Reply(const std::string& text);
-  void Log(double wall);
-  void Event(const std::string& json_fields);
+  void OnHangup();
+  void Step(double elapsed, double* next_log, double* next_frame);
+  void LogState(double wall);
+  void LogEvent(nlohmann::ordered_json event);
 
   mutable std::mutex mutex_;  // the simulation, between Run() and Snapshot()
   BarrettSim* sim_;
   SimServerOptions options_;
-  int master_ = -1;
-  std::string pty_path_;
-  std::string line_;
-  bool initialised_ = false;
+  std::unique_ptr<internal::PseudoTerminal> line_out_;
+  std::unique_ptr<internal::BarrettFirmware> firmware_;
+  std::unique_ptr<internal::LiftOnGrasp> lift_;
+  std::string line_;   // the command being typed
   bool busy_ = false;  // a motion command awaits its end
   std::array<bool, kBarrettMotors> busy_motors_{};
   std::string busy_line_;
   std::string pending_input_;  // bytes that came while busy
   bool host_ = false;          // a host has the line open
-  int default_step_ = 1000;    // FSET DS
-  int default_position_ = 0;   // FSET DP
+  double sim_start_ = 0;       // the simulation's time when Run began
   std::ofstream log_;
   SimSummary summary_;
-  double grip_since_ = -1;  // sim time the object has been gripped since (< 0: not)
 };
 
 }  // namespace handpose
