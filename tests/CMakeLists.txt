@@ -123,3 +123,17 @@ if(HANDPOSE_BUILD_SIMULATOR AND HANDPOSE_BUILD_MATCHER)
     set_tests_properties(robot_drive_end_to_end PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   endif()
 endif()
+
+# The installed package and a downstream project built against it.
+if(HANDPOSE_BUILD_MATCHER AND HANDPOSE_BUILD_BUILDER)
+  add_test(NAME package_install_and_downstream_example
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/install_test.sh ${CMAKE_BINARY_DIR}
+            ${CMAKE_SOURCE_DIR})
+  set_tests_properties(package_install_and_downstream_example PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
+
+# Every source file as the root .clang-format says.
+find_program(CLANG_FORMAT clang-format REQUIRED)
+add_test(NAME clang_format_clean
+  COMMAND sh -c "find shared builder matcher tests examples \\( -name '*.cc' -o -name '*.h' \\) -print0 | xargs -0 ${CLANG_FORMAT} --dry-run --Werror"
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -53,7 +53,7 @@ const std::array<DofInfo, kNumDofs>& DofTable() {
        "hand bends towards the palm (negative: extension)"},
       {"wrist_deviation", "wrist", "hand frame Z", -20, 35,
        "hand deviates towards the little finger (ulnar; negative: radial)"},
-      {"forearm_rotation", "forearm", "hand frame Y", -90, 90,
+      {"forearm_rotation", "forearm", "hand frame -Y", -90, 90,
        "forearm pronates: for a right hand the palm turns towards the little-finger side camera"},
   }};
   return table;
