@@ -39,8 +39,7 @@ handpose_library(NAME database INCLUDE ${inc}
   SOURCES src/database/database_format.cc src/database/hdf5_schema.cc src/database/mapped_file.cc
           src/database/pose_database.cc src/database/pose_database_writer.cc
   PUBLIC handpose_features handpose_hand handpose_rig
-  PRIVATE fmt::fmt PkgConfig::XXHASH ${HDF5_C_LIBRARIES})
-target_include_directories(handpose_database SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+  PRIVATE fmt::fmt PkgConfig::XXHASH hdf5::hdf5)
 
 # The Barrett BH8: kinematics (paper 2, eq. 16-19) and the serial protocol, which
 # the driver and the simulator share.

@@ -23,8 +23,7 @@ handpose_gtest(shared_tests
   SOURCES shared/hand/hand_pose_test.cc shared/hand/hand_model_test.cc
           shared/features/feature_extractor_test.cc shared/database/pose_database_test.cc
           shared/rig/camera_rig_test.cc shared/barrett/barrett_hand_test.cc
-  LIBS handpose_database handpose_barrett ${HDF5_C_LIBRARIES})
-target_include_directories(shared_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+  LIBS handpose_database handpose_barrett hdf5::hdf5)
 
 # Test helper: clip frames as image sequences of other pixel types and sizes.
 add_executable(convert_frames tools/convert_frames.cc)
