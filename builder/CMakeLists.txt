@@ -1,12 +1,12 @@
 # handpose_builder: renders the posed hand off-screen (OSMesa) and builds pose
 # databases, test clips and test sets; handdb is its tool.
 handpose_library(NAME builder INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  SOURCES src/build_journal.cc src/database_builder.cc src/entry_renderer.cc
+  SOURCES src/build_journal.cc src/database_builder.cc src/entry_renderer.cc src/scene_effects.cc
           src/natural_pose_prior.cc src/offscreen_renderer.cc src/pose_grid.cc src/progress_bar.cc
           src/test_clip.cc src/test_set.cc
   PUBLIC handpose_database handpose_hand handpose_rig handpose_features
-  PRIVATE fmt::fmt PkgConfig::OSMESA TBB::tbb yaml-cpp nlohmann_json::nlohmann_json
-          opencv_videoio)
+         nlohmann_json::nlohmann_json  # test_clip.h: the conditions as JSON
+  PRIVATE fmt::fmt PkgConfig::OSMESA TBB::tbb yaml-cpp opencv_videoio)
 
 handpose_tool(handdb
   SOURCES tools/handdb.cc tools/command_build.cc tools/command_clip.cc tools/command_diff.cc

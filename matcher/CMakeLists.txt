@@ -7,7 +7,8 @@ if(HANDPOSE_BUILD_MATCHER)
   # the plausibility gates, features, search, estimator, placement, filter, and
   # the one frame loop (Pipeline) with its sinks.
   handpose_library(NAME matcher INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-    SOURCES src/frame_source.cc src/image_sequence.cc src/hand_extractor.cc
+    SOURCES src/frame_source.cc src/image_sequence.cc src/hand_extractor.cc src/hsv_extractor.cc
+            src/statistical_extractor.cc src/skin_colour.cc
             src/view_plausibility.cc src/placement.cc src/pose_estimator.cc src/pose_search.cc
             src/result_writer.cc src/temporal_filter.cc src/stereo_source.cc src/pipeline.cc
             src/robot_sink.cc
@@ -17,7 +18,7 @@ if(HANDPOSE_BUILD_MATCHER)
   add_subdirectory(eval)
   handpose_tool(handmatch
     SOURCES tools/handmatch.cc tools/command_eval.cc tools/command_eval_file.cc
-            tools/command_run.cc
+            tools/command_run.cc tools/extractor_options.cc
     LIBS handpose_matcher handpose_eval handpose_robot fmt::fmt opencv_highgui ${CMAKE_DL_LIBS})
 
   if(HANDPOSE_BUILD_BENCHMARKS)

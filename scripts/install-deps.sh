@@ -10,6 +10,7 @@ packages=(
   libosmesa6-dev         # off-screen software rendering (llvmpipe)
   libeigen3-dev          # kinematics and skinning
   libopencv-dev          # image processing and video decoding
+  gnome-backgrounds      # photographs for the test sets' photo backgrounds
   gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools # GStreamer camera pipelines
   libhdf5-dev hdf5-tools # the pose database (h5ls/h5dump to look inside)
   libxxhash-dev          # checksums of the database and the build journal

@@ -109,6 +109,13 @@ void OffscreenRenderer::RenderShaded(const PosedMesh& mesh, const PinholeCamera&
   glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
   const GLfloat skin[4] = {s.skin_rgb[0], s.skin_rgb[1], s.skin_rgb[2], 1};
   glMaterialfv(GL_FRONT, GL_AMBIENT_AND_DIFFUSE, skin);
+  const bool per_vertex = s.vertex_rgb.size() == mesh.positions.size();
+  if (per_vertex) {
+    glEnable(GL_COLOR_MATERIAL);
+    glColorMaterial(GL_FRONT, GL_AMBIENT_AND_DIFFUSE);
+    glEnableClientState(GL_COLOR_ARRAY);
+    glColorPointer(3, GL_FLOAT, sizeof(cv::Vec3f), s.vertex_rgb.data());
+  }
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
   glVertexPointer(3, GL_FLOAT, sizeof(Eigen::Vector3f), mesh.positions.data());
@@ -117,6 +124,10 @@ void OffscreenRenderer::RenderShaded(const PosedMesh& mesh, const PinholeCamera&
                  mesh.indices.data());
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
+  if (per_vertex) {
+    glDisableClientState(GL_COLOR_ARRAY);
+    glDisable(GL_COLOR_MATERIAL);
+  }
   glDisable(GL_LIGHTING);
   glFinish();
   const cv::Mat rgba(height_, width_, CV_8UC4, buffer_.data());

@@ -16,34 +16,10 @@
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
 #include "handpose/rig/camera_rig.h"
+#include "scene_effects.h"
 
 namespace handpose {
 namespace {
-
-// A smooth background: a colour gradient with soft blobs, different per camera.
-cv::Mat MakeBackground(cv::Size size, uint64_t seed, int cam) {
-  cv::RNG rng(seed * 7919 + cam);
-  cv::Mat bg(size, CV_8UC3);
-  const cv::Vec3f a(rng.uniform(40, 120), rng.uniform(60, 140), rng.uniform(40, 100));
-  const cv::Vec3f b(rng.uniform(80, 200), rng.uniform(60, 160), rng.uniform(40, 120));
-  for (int y = 0; y < size.height; ++y) {
-    for (int x = 0; x < size.width; ++x) {
-      const float t =
-          0.5f * (static_cast<float>(x) / size.width + static_cast<float>(y) / size.height);
-      const cv::Vec3f c = a * (1 - t) + b * t;
-      bg.at<cv::Vec3b>(y, x) =
-          cv::Vec3b(cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]),
-                    cv::saturate_cast<uint8_t>(c[2]));
-    }
-  }
-  for (int i = 0; i < 6; ++i) {
-    const cv::Point centre(rng.uniform(0, size.width), rng.uniform(0, size.height));
-    const cv::Scalar colour(rng.uniform(30, 200), rng.uniform(30, 200), rng.uniform(30, 120));
-    cv::circle(bg, centre, rng.uniform(10, 40), colour, cv::FILLED, cv::LINE_AA);
-  }
-  cv::GaussianBlur(bg, bg, {5, 5}, 0);
-  return bg;
-}
 
 // Scripted gestures, as key poses the motion passes through.
 const std::vector<std::pair<const char*, const char*>>& Gestures() {
@@ -124,21 +100,6 @@ PinholeCamera Perturbed(const PinholeCamera& nominal, const ClipConditions& c, u
   return out;
 }
 
-void AddClutter(cv::Mat* bg, uint64_t seed, int cam) {
-  cv::RNG rng(seed * 15485863 + cam);
-  for (int i = 0; i < 14; ++i) {
-    const cv::Scalar colour(rng.uniform(0, 255), rng.uniform(0, 255), rng.uniform(0, 255));
-    const cv::Point a(rng.uniform(0, bg->cols), rng.uniform(0, bg->rows));
-    if (i % 2 == 0) {
-      cv::rectangle(*bg, a, a + cv::Point(rng.uniform(8, 60), rng.uniform(8, 60)), colour,
-                    cv::FILLED);
-    } else {
-      cv::line(*bg, a, cv::Point(rng.uniform(0, bg->cols), rng.uniform(0, bg->rows)), colour,
-               rng.uniform(1, 5), cv::LINE_AA);
-    }
-  }
-}
-
 // Scripted camera failures: the operator's hand holds its last gesture while
 // one camera (or the scene's lighting) fails.
 struct CameraFailure {
@@ -212,13 +173,18 @@ void ClipOptions::Check() const {
     throw InputError("clip", "frames and frames per pose must be positive, fps too");
   }
   const ClipConditions& c = conditions;
+  const bool wb_ok = std::all_of(c.white_balance.begin(), c.white_balance.end(),
+                                 [](double w) { return w > 0.5 && w < 2; });
   if (c.orbit_deg < 0 || c.orbit_deg > 45 || c.distance_spread < 0 || c.distance_spread > 0.5 ||
-      c.roll_deg < 0 || c.roll_deg > 90 || c.noise_sigma < 0 ||
-      !(c.brightness > 0.2 && c.brightness < 3)) {
+      c.roll_deg < 0 || c.roll_deg > 90 || c.noise_sigma < 0 || c.shot_noise < 0 ||
+      c.shot_noise > 10 || !(c.brightness > 0.2 && c.brightness < 3) || !wb_ok || c.drift < 0 ||
+      c.drift > 0.5 || c.jpeg_quality < 0 || c.jpeg_quality > 100) {
     throw InputError("clip conditions",
-                     "out of range (orbit <= 45, distance <= 0.5, roll <= 90, "
-                     "noise >= 0, brightness in (0.2, 3))");
+                     "out of range (orbit <= 45, distance <= 0.5, roll <= 90, noise >= 0, shot "
+                     "noise <= 10, brightness in (0.2, 3), white balance in (0.5, 2), drift <= "
+                     "0.5, JPEG quality 0..100)");
   }
+  if (c.backdrop == Backdrop::kPhoto) internal::PhotoFiles(c.photos_dir);  // throws when none
   shape.Check();
   for (const std::string& name : script) {
     bool known = name == "away" || FindFailure(name) != nullptr;
@@ -241,8 +207,8 @@ class ClipWriter {
         noise_rng_(o.seed * 7 + 3) {
     for (int cam = 0; cam < 2; ++cam) {
       rig_.cameras[cam] = Perturbed(rig_.cameras[cam], o.conditions, o.seed, cam);
-      backgrounds_[cam] = MakeBackground(size_, o.seed, cam);
-      if (o.conditions.clutter) AddClutter(&backgrounds_[cam], o.seed, cam);
+      backgrounds_[cam] = Backdrop(cam);
+      if (o.conditions.clutter) internal::AddShapes(&backgrounds_[cam], o.seed, cam);
       WriteImage(fmt::format("{}/background{}.png", o.out_dir, cam), backgrounds_[cam]);
       const std::string path = fmt::format("{}/cam{}.avi", o.out_dir, cam);
       videos_[cam].open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), o.fps,
@@ -253,39 +219,61 @@ class ClipWriter {
       for (int i = 0; i < o.background_frames; ++i) {
         cv::Mat frame = backgrounds_[cam].clone();
         AddNoise(&frame);
+        internal::JpegRoundTrip(o.conditions.jpeg_quality, &frame);  // the same camera
         videos_[cam].write(frame);
       }
     }
     truth_.open(o.out_dir + "/ground_truth.jsonl");
     if (!truth_) throw InputError(o.out_dir + "/ground_truth.jsonl", "cannot write");
+    for (int cam = 0; cam < 2; ++cam) {
+      std::filesystem::create_directories(fmt::format("{}/masks/cam{}", o.out_dir, cam));
+    }
+    shading_ = Shading();
   }
 
   const CameraRig& rig() const { return rig_; }
 
-  // Frame f of the motion: the hand at `pose`, or none; a camera failure or not.
-  void HandFrame(int f, const std::optional<HandPose>& pose, const CameraFailure* failure) {
-    if (pose) model_.Pose(*pose, o_.hand, &mesh_);
+  // Frame f of the motion: the hand at `poses` (several instants within the
+  // frame when it is motion-blurred), or none; a camera failure or not.
+  void HandFrame(int f, const std::vector<HandPose>& poses, const CameraFailure* failure) {
+    const ClipConditions& c = o_.conditions;
+    // The lighting of this frame: the change since the background, and the drift so far.
+    const double progress = o_.frames > 1 ? static_cast<double>(f) / (o_.frames - 1) : 0;
+    const double gain = c.brightness * (1.0 - c.drift * progress);
+    const cv::Vec3d wb(c.white_balance[0] * (1 + 0.5 * c.drift * progress), c.white_balance[1],
+                       c.white_balance[2] * (1 - 0.5 * c.drift * progress));
     for (int cam = 0; cam < 2; ++cam) {
-      // The lighting changed since the background was recorded: the whole frame,
-      // background and hand, is brighter or darker.
-      backgrounds_[cam].convertTo(frame_, -1, o_.conditions.brightness);
-      if (pose) {
-        renderer_.RenderShaded(mesh_, rig_.cameras[cam], ShadingOptions{}, &shaded_);
-        renderer_.RenderMask(mesh_, rig_.cameras[cam], &mask_);
-        if (o_.conditions.brightness != 1.0) {
-          shaded_.convertTo(shaded_, -1, o_.conditions.brightness);
-        }
-        shaded_.copyTo(frame_, mask_);
+      cv::Mat truth = cv::Mat::zeros(size_, CV_8UC1);
+      cv::Mat sum = cv::Mat::zeros(size_, CV_32FC3);
+      for (size_t k = 0; k < std::max<size_t>(1, poses.size()); ++k) {
+        cv::Mat frame = backgrounds_[cam].clone();
+        if (c.moving_object) MovingObject(f + static_cast<double>(k) / 3, cam, &frame);
+        if (!poses.empty())
+          Compose(poses[k], cam, &frame, k == poses.size() / 2 ? &truth : nullptr);
+        cv::accumulate(frame, sum);
       }
+      sum.convertTo(frame_, CV_8UC3, 1.0 / std::max<size_t>(1, poses.size()));
+      internal::ApplyLighting(gain, wb, &frame_);
       AddNoise(&frame_);
+      internal::JpegRoundTrip(c.jpeg_quality, &frame_);
       if (failure != nullptr) ApplyFailure(*failure, cam, &noise_rng_, &frame_);
       videos_[cam].write(frame_);
+      WriteImage(
+          fmt::format("{}/masks/cam{}/{:06d}.png", o_.out_dir, cam, o_.background_frames + f),
+          truth);
     }
-    WriteTruth(o_.background_frames + f, pose, failure);
+    WriteTruth(o_.background_frames + f,
+               poses.empty() ? std::nullopt : std::optional<HandPose>(poses[poses.size() / 2]),
+               failure);
   }
 
  private:
   void AddNoise(cv::Mat* frame) {
+    if (o_.conditions.shot_noise > 0) {
+      internal::AddSensorNoise(o_.conditions.noise_sigma, o_.conditions.shot_noise, &noise_rng_,
+                               frame);
+      return;
+    }
     if (o_.conditions.noise_sigma <= 0) return;
     cv::Mat noise(frame->size(), CV_16SC3);
     noise_rng_.fill(noise, cv::RNG::NORMAL, 0, o_.conditions.noise_sigma);
@@ -293,6 +281,64 @@ class ClipWriter {
     frame->convertTo(wide, CV_16SC3);
     wide += noise;
     wide.convertTo(*frame, CV_8UC3);
+  }
+
+  cv::Mat Backdrop(int cam) const {
+    switch (o_.conditions.backdrop) {
+      case Backdrop::kClutter:
+        return internal::ClutterBackground(size_, o_.seed, cam);
+      case Backdrop::kPhoto: {
+        const auto files = internal::PhotoFiles(o_.conditions.photos_dir);
+        const cv::Mat photo = ReadBgrImage(files[(o_.seed * 31 + cam) % files.size()]);
+        return internal::PhotoBackground(photo, size_, o_.seed, cam);
+      }
+      case Backdrop::kSmooth:
+        break;
+    }
+    return internal::SmoothBackground(size_, o_.seed, cam);
+  }
+
+  // The skin colour, and a sleeve's cloth over the forearm from a random point on.
+  ShadingOptions Shading() const {
+    ShadingOptions s;
+    static const cv::Vec3f kTones[3] = {
+        {0.86f, 0.66f, 0.54f}, {0.68f, 0.48f, 0.34f}, {0.40f, 0.27f, 0.19f}};
+    s.skin_rgb = kTones[static_cast<int>(o_.conditions.skin)];
+    if (!o_.conditions.sleeve) return s;
+    cv::RNG rng(o_.seed * 6007 + 29);
+    const float cut = static_cast<float>(-rng.uniform(0.03, 0.18));  // metres below the wrist
+    const cv::Vec3f cloth(static_cast<float>(rng.uniform(0.05, 0.9)),
+                          static_cast<float>(rng.uniform(0.05, 0.9)),
+                          static_cast<float>(rng.uniform(0.05, 0.9)));
+    for (const Eigen::Vector3f& p : model_.rest_positions()) {
+      s.vertex_rgb.push_back(p.y() < cut ? cloth : s.skin_rgb);
+    }
+    return s;
+  }
+
+  // The hand at `pose` over `frame`: its shadow first, then the shaded hand; its
+  // silhouette into *truth when asked.
+  void Compose(const HandPose& pose, int cam, cv::Mat* frame, cv::Mat* truth) {
+    model_.Pose(pose, o_.hand, &mesh_);
+    renderer_.RenderShaded(mesh_, rig_.cameras[cam], shading_, &shaded_);
+    renderer_.RenderMask(mesh_, rig_.cameras[cam], &mask_);
+    if (o_.conditions.shadow) {
+      // The light is above and to one side of each camera: the shadow falls below and beside.
+      const cv::Point offset(cam == 0 ? 9 : -7, 11);
+      internal::CastShadow(mask_, offset, 0.6, frame);
+    }
+    shaded_.copyTo(*frame, mask_);
+    if (truth != nullptr) mask_.copyTo(*truth);
+  }
+
+  // A box crossing the scene from left to right over the clip, in front of the background.
+  void MovingObject(double f, int cam, cv::Mat* frame) const {
+    cv::RNG rng(o_.seed * 911 + cam);
+    const cv::Scalar colour(rng.uniform(0, 255), rng.uniform(0, 255), rng.uniform(0, 255));
+    const int w = size_.width / 5, h = size_.height / 4;
+    const int x = static_cast<int>(-w + (size_.width + w) * f / std::max(1, o_.frames));
+    const int y = rng.uniform(0, size_.height - h);
+    cv::rectangle(*frame, {x, y, w, h}, colour, cv::FILLED);
   }
 
   void WriteTruth(int frame, const std::optional<HandPose>& pose, const CameraFailure* failure) {
@@ -323,15 +369,16 @@ class ClipWriter {
   std::array<cv::Mat, 2> backgrounds_;
   std::array<cv::VideoWriter, 2> videos_;
   std::ofstream truth_;
+  ShadingOptions shading_;
   PosedMesh mesh_;
   cv::Mat shaded_, mask_, frame_;
 };
 
 // The pose of frame f: between key poses (natural or uniform motion), or the
 // script's gestures (moved to over the first half of a segment, then held).
-std::optional<HandPose> PoseAt(const ClipOptions& o, int f) {
-  const int segment = f / o.frames_per_pose;
-  const double t = static_cast<double>(f % o.frames_per_pose) / o.frames_per_pose;
+std::optional<HandPose> PoseAt(const ClipOptions& o, double f) {
+  const int segment = static_cast<int>(std::floor(f / o.frames_per_pose));
+  const double t = (f - segment * o.frames_per_pose) / o.frames_per_pose;
   if (o.script.empty()) {
     return Interpolate(KeyPose(o.motion, o.seed, segment), KeyPose(o.motion, o.seed, segment + 1),
                        t);
@@ -351,10 +398,7 @@ void WriteClipInfo(const ClipOptions& o, const CameraRig& rig) {
   meta["motion"] = o.motion == Motion::kNatural ? "natural (with scripted gestures)" : "uniform";
   if (!o.script.empty()) meta["script"] = o.script;
   meta["frames_per_pose"] = o.frames_per_pose;
-  meta["conditions"] = {
-      {"orbit_deg", o.conditions.orbit_deg},   {"distance_spread", o.conditions.distance_spread},
-      {"roll_deg", o.conditions.roll_deg},     {"noise_sigma", o.conditions.noise_sigma},
-      {"brightness", o.conditions.brightness}, {"clutter", o.conditions.clutter}};
+  meta["conditions"] = ConditionsJson(o.conditions);
   meta["hand"] = HandednessName(o.hand);
   meta["hand_shape"] = nlohmann::json::parse(o.shape.ToJson());
   meta["rig"] = rig.ToYaml();  // as recorded, perturbations included
@@ -363,13 +407,48 @@ void WriteClipInfo(const ClipOptions& o, const CameraRig& rig) {
 
 }  // namespace
 
+const char* BackdropName(Backdrop b) {
+  return b == Backdrop::kClutter ? "clutter" : b == Backdrop::kPhoto ? "photo" : "smooth";
+}
+
+const char* SkinToneName(SkinTone t) {
+  return t == SkinTone::kDark ? "dark" : t == SkinTone::kMedium ? "medium" : "light";
+}
+
+nlohmann::ordered_json ConditionsJson(const ClipConditions& c) {
+  nlohmann::ordered_json j = {{"orbit_deg", c.orbit_deg},
+                              {"distance_spread", c.distance_spread},
+                              {"roll_deg", c.roll_deg},
+                              {"noise_sigma", c.noise_sigma},
+                              {"shot_noise", c.shot_noise},
+                              {"brightness", c.brightness},
+                              {"white_balance", c.white_balance},
+                              {"drift", c.drift},
+                              {"backdrop", BackdropName(c.backdrop)},
+                              {"clutter", c.clutter},
+                              {"shadow", c.shadow},
+                              {"jpeg_quality", c.jpeg_quality},
+                              {"motion_blur", c.motion_blur},
+                              {"sleeve", c.sleeve},
+                              {"skin", SkinToneName(c.skin)},
+                              {"moving_object", c.moving_object}};
+  if (c.backdrop == Backdrop::kPhoto) j["photos_dir"] = c.photos_dir;
+  return j;
+}
+
 void WriteTestClip(const ClipOptions& o) {
   o.Check();
   ClipWriter writer(o);
   for (int f = 0; f < o.frames; ++f) {
     const CameraFailure* failure =
         o.script.empty() ? nullptr : ScriptFailure(o.script, f / o.frames_per_pose);
-    writer.HandFrame(f, PoseAt(o, f), failure);
+    // A blurred frame is the mean of three instants a third of a frame apart.
+    std::vector<HandPose> poses;
+    for (const double dt : o.conditions.motion_blur ? std::vector<double>{-1.0 / 3, 0, 1.0 / 3}
+                                                    : std::vector<double>{0}) {
+      if (const auto p = PoseAt(o, std::max(0.0, f + dt))) poses.push_back(*p);
+    }
+    writer.HandFrame(f, poses, failure);
   }
   WriteClipInfo(o, writer.rig());
 }

@@ -29,10 +29,40 @@ HandShape Subject(const std::string& name) {
   return s;
 }
 
-// The recording conditions: nominal (the database's rig), placed (each camera moved
-// up to 15 degrees round the hand, 20% nearer or farther, rolled up to 30 degrees,
-// so the forearm enters at other angles), noisy (sensor noise, the lighting 20%
-// darker than when the background was taken, a cluttered background).
+// The subjects' skin, light to dark.
+SkinTone SkinOf(const std::string& subject) {
+  return subject == "large"   ? SkinTone::kDark
+         : subject == "small" ? SkinTone::kMedium
+                              : SkinTone::kLight;
+}
+
+const std::vector<std::string>& AllSets() {
+  static const std::vector<std::string> v = {"natural", "uniform", "handfree"};
+  return v;
+}
+const std::vector<std::string>& AllSubjects() {
+  static const std::vector<std::string> v = {"base", "large", "small"};
+  return v;
+}
+const std::vector<std::string>& AllConditions() {
+  static const std::vector<std::string> v = {"nominal", "placed", "noisy",  "clutter",
+                                             "photo",   "shadow", "webcam", "sleeve"};
+  return v;
+}
+
+int IndexIn(const std::vector<std::string>& v, const std::string& x) {
+  return static_cast<int>(std::find(v.begin(), v.end(), x) - v.begin());
+}
+
+// The recording conditions (docs/matcher.md has the table):
+//  nominal: the database's rig; placed: each camera moved up to 15 degrees round
+//  the hand, 20% nearer or farther, rolled up to 30 degrees; noisy: sensor noise,
+//  the lighting 20% darker than when the background was taken, a few shapes on
+//  the background; clutter: a cluttered room with skin-like hues and texture
+//  behind the hand; photo: a photograph; shadow: the hand's shadow on the
+//  background and a warmer, 15% darker light; webcam: shot and read noise, JPEG
+//  at quality 75, motion blur, auto exposure and white balance drifting 12%;
+//  sleeve: a cloth sleeve over the forearm.
 ClipConditions Conditions(const std::string& name) {
   ClipConditions c;
   if (name == "placed") {
@@ -43,6 +73,24 @@ ClipConditions Conditions(const std::string& name) {
     c.noise_sigma = 6;
     c.brightness = 0.8;
     c.clutter = true;
+  } else if (name == "clutter") {
+    c.backdrop = Backdrop::kClutter;
+    c.noise_sigma = 3;
+  } else if (name == "photo") {
+    c.backdrop = Backdrop::kPhoto;
+    c.noise_sigma = 3;
+  } else if (name == "shadow") {
+    c.shadow = true;
+    c.brightness = 0.85;
+    c.white_balance = {0.92, 1.0, 1.08};
+  } else if (name == "webcam") {
+    c.noise_sigma = 3;
+    c.shot_noise = 0.6;
+    c.jpeg_quality = 75;
+    c.motion_blur = true;
+    c.drift = 0.12;
+  } else if (name == "sleeve") {
+    c.sleeve = true;
   }
   return c;
 }
@@ -67,9 +115,9 @@ void TestSetOptions::Check() const {
       }
     }
   };
-  check(sets, {"natural", "uniform"}, "--sets");
-  check(subjects, {"base", "large", "small"}, "--subjects");
-  check(conditions, {"nominal", "placed", "noisy"}, "--conditions");
+  check(sets, AllSets(), "--sets");
+  check(subjects, AllSubjects(), "--subjects");
+  check(conditions, AllConditions(), "--conditions");
 }
 
 int WriteTestSet(const TestSetOptions& o) {
@@ -80,11 +128,13 @@ int WriteTestSet(const TestSetOptions& o) {
   if (!fs::is_directory(o.out_dir)) throw InputError(o.out_dir, "cannot create the folder");
   nlohmann::ordered_json index;
   index["format"] = "handpose-testset";
-  index["version"] = 1;
+  index["version"] = 2;  // 2: ground-truth masks, hand-free clips, the conditions in full
   index["seed"] = o.seed;
-  int total = 0, k = 0;
+  int total = 0;
   for (const std::string& set : o.sets) {
     for (const std::string& subject : o.subjects) {
+      // Hand-free clips (the lighting changing, an object crossing) need no subjects.
+      if (set == "handfree" && subject != o.subjects.front()) continue;
       for (const std::string& condition : o.conditions) {
         ClipOptions clip;
         clip.out_dir = fmt::format("{}/{}-{}-{}", o.out_dir, set, subject, condition);
@@ -92,28 +142,33 @@ int WriteTestSet(const TestSetOptions& o) {
         clip.mesh_path = o.mesh_path;
         clip.rig_path = o.rig_path;
         clip.shape = Subject(subject);
-        clip.motion = set == "natural" ? Motion::kNatural : Motion::kUniform;
+        clip.motion = set == "uniform" ? Motion::kUniform : Motion::kNatural;
         clip.conditions = Conditions(condition);
-        clip.seed = o.seed * 1000 + k++;  // a different seed for every clip and set
+        clip.conditions.skin = SkinOf(subject);
+        if (set == "handfree") {
+          clip.script = {"away"};
+          clip.conditions.moving_object = true;
+          clip.conditions.drift = std::max(clip.conditions.drift, 0.15);
+        }
+        // A seed of its own for every clip, the same whichever clips are chosen.
+        clip.seed = o.seed * 1000 +
+                    (IndexIn(AllSets(), set) * 3 + IndexIn(AllSubjects(), subject)) * 16 +
+                    IndexIn(AllConditions(), condition);
         clip.frames = o.frames;
         clip.background_frames = o.background_frames;
         clip.frames_per_pose = FramesPerPose(subject);
         WriteTestClip(clip);
-        total += o.frames;
-        index["clips"].push_back({{"dir", fs::path(clip.out_dir).filename().string()},
-                                  {"set", set},
-                                  {"subject", subject},
-                                  {"condition", condition},
-                                  {"seed", clip.seed},
-                                  {"frames_per_pose", clip.frames_per_pose},
-                                  {"orbit_deg", clip.conditions.orbit_deg},
-                                  {"distance_spread", clip.conditions.distance_spread},
-                                  {"roll_deg", clip.conditions.roll_deg},
-                                  {"noise_sigma", clip.conditions.noise_sigma},
-                                  {"brightness", clip.conditions.brightness},
-                                  {"clutter", clip.conditions.clutter},
-                                  {"frames", o.frames},
-                                  {"background_frames", o.background_frames}});
+        total += set == "handfree" ? 0 : o.frames;
+        nlohmann::ordered_json entry = {{"dir", fs::path(clip.out_dir).filename().string()},
+                                        {"set", set},
+                                        {"subject", subject},
+                                        {"condition", condition},
+                                        {"seed", clip.seed},
+                                        {"frames_per_pose", clip.frames_per_pose},
+                                        {"frames", o.frames},
+                                        {"background_frames", o.background_frames}};
+        entry["conditions"] = ConditionsJson(clip.conditions);
+        index["clips"].push_back(entry);
         LogInfo("testset: {} ({} frame pairs)", clip.out_dir, o.frames);
       }
     }

@@ -48,11 +48,43 @@ Action AddClipCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--brightness", c.brightness, "hand frames' brightness against the background's")
       ->capture_default_str();
-  cmd->add_flag("--clutter", c.clutter, "objects on the background");
-  return [o, hand, uniform]() {
+  cmd->add_flag("--clutter", c.clutter, "a few flat shapes on the background");
+  auto backdrop = std::make_shared<std::string>("smooth");
+  cmd->add_option("--backdrop", *backdrop,
+                  "smooth; clutter (a cluttered room, skin-like hues and texture behind the "
+                  "hand); photo (a crop of a picture from --photos)")
+      ->check(CLI::IsMember({"smooth", "clutter", "photo"}))
+      ->capture_default_str();
+  cmd->add_option("--photos", c.photos_dir, "pictures for --backdrop photo")->capture_default_str();
+  cmd->add_flag("--shadow", c.shadow, "the hand casts a soft shadow on the background");
+  cmd->add_option("--white-balance", c.white_balance,
+                  "the hand frames' B,G,R gains against the background's (a colour change)")
+      ->delimiter(',');
+  cmd->add_option("--drift", c.drift,
+                  "auto exposure and white balance drift: the gain falls by this fraction over "
+                  "the clip")
+      ->capture_default_str();
+  cmd->add_option("--shot-noise", c.shot_noise, "shot noise, variance per grey level")
+      ->capture_default_str();
+  cmd->add_option("--jpeg", c.jpeg_quality, "JPEG quality of every frame (a webcam; 0: none)")
+      ->capture_default_str();
+  cmd->add_flag("--motion-blur", c.motion_blur, "each frame the mean of three instants");
+  cmd->add_flag("--sleeve", c.sleeve, "a cloth sleeve over the forearm");
+  auto skin = std::make_shared<std::string>("light");
+  cmd->add_option("--skin", *skin, "skin tone")
+      ->check(CLI::IsMember({"light", "medium", "dark"}))
+      ->capture_default_str();
+  cmd->add_flag("--moving-object", c.moving_object, "an object crosses the scene");
+  return [o, hand, uniform, backdrop, skin]() {
     ClipOptions options = *o;
     options.motion = *uniform ? Motion::kUniform : Motion::kNatural;
     options.hand = *hand == "left" ? Handedness::kLeft : Handedness::kRight;
+    options.conditions.backdrop = *backdrop == "clutter" ? Backdrop::kClutter
+                                  : *backdrop == "photo" ? Backdrop::kPhoto
+                                                         : Backdrop::kSmooth;
+    options.conditions.skin = *skin == "dark"     ? SkinTone::kDark
+                              : *skin == "medium" ? SkinTone::kMedium
+                                                  : SkinTone::kLight;
     std::error_code ec;
     std::filesystem::create_directories(options.out_dir, ec);
     WriteTestClip(options);

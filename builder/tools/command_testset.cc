@@ -19,9 +19,13 @@ Action AddTestSetCommand(CLI::App& app) {
   cmd->add_option("--frames", o->frames, "frame pairs with the hand per clip")
       ->capture_default_str();
   cmd->add_option("--background-frames", o->background_frames)->capture_default_str();
-  cmd->add_option("--sets", o->sets, "natural and/or uniform")->delimiter(',');
-  cmd->add_option("--subjects", o->subjects, "base, large and/or small")->delimiter(',');
-  cmd->add_option("--conditions", o->conditions, "nominal, placed and/or noisy")->delimiter(',');
+  cmd->add_option("--sets", o->sets, "natural, uniform, handfree (no hand: false hands)")
+      ->delimiter(',');
+  cmd->add_option("--subjects", o->subjects, "base (light skin), large (dark), small (medium)")
+      ->delimiter(',');
+  cmd->add_option("--conditions", o->conditions,
+                  "nominal, placed, noisy, clutter, photo, shadow, webcam, sleeve")
+      ->delimiter(',');
   cmd->add_option("--mesh", o->mesh_path)->capture_default_str();
   cmd->add_option("--rig", o->rig_path)->capture_default_str();
   return [o]() {

@@ -1,6 +1,8 @@
 #include "handpose/matcher/placement.h"
 
 #include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace handpose {
@@ -8,7 +10,10 @@ namespace handpose {
 Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& options,
                           const std::vector<std::array<cv::Mat, 2>>& masks) {
   Placement best;
+  best.mirror = options.mirror;
   double best_distance = std::numeric_limits<double>::infinity();
+  std::array<bool, 2> best_mirror = options.mirror;
+  int best_frames = 0;
   SearchResult result;
   // The whole database, no stage-1 screening: a wrong flip must not be helped or
   // hurt by where its proportions happen to fall (a one-time cost of a few
@@ -33,10 +38,22 @@ Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& option
     best.mean_distance[combo] = mean;
     if (mean < best_distance) {
       best_distance = mean;
-      best.mirror = o.mirror;
-      best.frames = frames;
+      best_mirror = o.mirror;
+      best_frames = frames;
     }
   }
+  double second = std::numeric_limits<double>::infinity();
+  for (int combo = 0; combo < 4; ++combo) {
+    if (combo != best_mirror[0] + 2 * best_mirror[1]) {
+      second = std::min(second, best.mean_distance[combo]);
+    }
+  }
+  best.frames = best_frames;
+  if (!std::isfinite(best_distance)) return best;
+  best.margin = best_distance > 0 ? (second - best_distance) / best_distance
+                                  : std::numeric_limits<double>::infinity();
+  best.decided = best.margin >= kMinPlacementMargin;
+  if (best.decided) best.mirror = best_mirror;
   return best;
 }
 
@@ -62,11 +79,22 @@ std::string DescribePlacement(const std::array<bool, 2>& mirror) {
 }
 
 std::string DescribeDetectedPlacement(const Placement& p) {
-  return fmt::format(
-      "placement from {} frames: {} (mean match distance {:.1f}; others {:.1f} "
-      "{:.1f} {:.1f} {:.1f})",
-      p.frames, DescribePlacement(p.mirror), p.mean_distance[p.mirror[0] + 2 * p.mirror[1]],
-      p.mean_distance[0], p.mean_distance[1], p.mean_distance[2], p.mean_distance[3]);
+  const std::string distances =
+      fmt::format("mean match distances {:.1f} {:.1f} {:.1f} {:.1f}", p.mean_distance[0],
+                  p.mean_distance[1], p.mean_distance[2], p.mean_distance[3]);
+  if (p.frames == 0) {
+    return fmt::format("placement: no hand in the first frames to tell it from; keeping {}",
+                       DescribePlacement(p.mirror));
+  }
+  if (!p.decided) {
+    return fmt::format(
+        "placement: the {} frames do not tell it (margin {:.0f}% < {:.0f}%; {}); keeping {} "
+        "(set --placement fixed and --mirror0/--mirror1 to choose)",
+        p.frames, 100 * p.margin, 100 * kMinPlacementMargin, distances,
+        DescribePlacement(p.mirror));
+  }
+  return fmt::format("placement from {} frames: {} (margin {:.0f}%; {})", p.frames,
+                     DescribePlacement(p.mirror), 100 * p.margin, distances);
 }
 
 }  // namespace handpose

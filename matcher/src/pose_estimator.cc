@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "handpose/core/error.h"
+#include "handpose/matcher/skin_colour.h"
 
 namespace handpose {
 namespace {
@@ -33,10 +34,7 @@ void EstimatorOptions::Check() const {
 }
 
 PoseEstimator::PoseEstimator(const PoseDatabase& db, const EstimatorOptions& options)
-    : db_(db),
-      options_(options),
-      extractors_{HandExtractor(options.extractor), HandExtractor(options.extractor)},
-      filter_(options.filter) {
+    : db_(db), options_(options), filter_(options.filter) {
   options_.Check();
   if (db.header().feature_params != features_.options().ToJson()) {
     throw InputError(db.path(),
@@ -54,7 +52,7 @@ void PoseEstimator::Reset() {
   have_previous_ = false;
 }
 
-StoredView PoseEstimator::ViewOf(const cv::Mat& mask, int cam, double brightness_ratio,
+StoredView PoseEstimator::ViewOf(const cv::Mat& mask, int cam, const ViewEvidence& evidence,
                                  FeatureStatus* status, ViewCheck* check) {
   const cv::Mat* m = &mask;
   if (options_.mirror[cam]) {
@@ -63,7 +61,7 @@ StoredView PoseEstimator::ViewOf(const cv::Mat& mask, int cam, double brightness
   }
   const HandFeatures f = features_.Extract(*m);
   *status = f.status;
-  *check = CheckView(f, brightness_ratio, options_.plausibility);
+  *check = CheckView(f, evidence, options_.plausibility);
   StoredView view = StoredView::From(f);
   // A view that is no hand must not be searched with.
   if (*check != ViewCheck::kPlausible) view = StoredView::From(HandFeatures{});
@@ -75,18 +73,25 @@ QueryViews PoseEstimator::Views(const std::array<cv::Mat, 2>& masks,
                                 std::array<ViewCheck, 2>* checks) {
   std::array<ViewCheck, 2> local;
   std::array<ViewCheck, 2>& c = checks != nullptr ? *checks : local;
-  return {ViewOf(masks[0], 0, 1.0, &(*status)[0], &c[0]),
-          ViewOf(masks[1], 1, 1.0, &(*status)[1], &c[1])};
+  return {ViewOf(masks[0], 0, {}, &(*status)[0], &c[0]),
+          ViewOf(masks[1], 1, {}, &(*status)[1], &c[1])};
 }
 
 void PoseEstimator::SetBackground(const std::array<BackgroundModel, 2>& background) {
-  background_ = background;
+  for (int cam = 0; cam < 2; ++cam) {
+    extractors_[cam] = HandExtractor::Create(options_.extractor, background[cam]);
+  }
+}
+
+HandExtractor& PoseEstimator::ExtractorOf(int cam) {
+  if (extractors_[cam] == nullptr) {
+    throw InputError("frames", "no background was given before the first frame");
+  }
+  return *extractors_[cam];
 }
 
 void PoseEstimator::Masks(const std::array<cv::Mat, 2>& frames, std::array<cv::Mat, 2>* masks) {
-  for (int cam = 0; cam < 2; ++cam) {
-    extractors_[cam].Extract(frames[cam], background_[cam], &(*masks)[cam]);
-  }
+  for (int cam = 0; cam < 2; ++cam) ExtractorOf(cam).Extract(frames[cam], &(*masks)[cam]);
 }
 
 Estimate PoseEstimator::FromMasks(const std::array<cv::Mat, 2>& masks, double time_s) {
@@ -104,12 +109,13 @@ Estimate PoseEstimator::FromFrames(const std::array<cv::Mat, 2>& frames, double 
   std::array<double, 2> extract_us{}, feature_us{};
   const auto one = [&](int cam) {
     const auto t0 = std::chrono::steady_clock::now();
-    const ExtractionStats stats =
-        extractors_[cam].Extract(frames[cam], background_[cam], &masks_[cam]);
-    e.brightness_ratio[cam] = static_cast<float>(stats.brightness_ratio);
+    const ExtractionStats stats = ExtractorOf(cam).Extract(frames[cam], &masks_[cam]);
     extract_us[cam] = MicrosSince(t0);
     const auto t1 = std::chrono::steady_clock::now();
-    views[cam] = ViewOf(masks_[cam], cam, stats.brightness_ratio, &e.status[cam], &e.checks[cam]);
+    const ViewEvidence evidence{stats.brightness_ratio, SkinFraction(frames[cam], masks_[cam])};
+    e.brightness_ratio[cam] = static_cast<float>(evidence.brightness_ratio);
+    e.skin_fraction[cam] = static_cast<float>(evidence.skin_fraction);
+    views[cam] = ViewOf(masks_[cam], cam, evidence, &e.status[cam], &e.checks[cam]);
     feature_us[cam] = MicrosSince(t1);
   };
   if (parallel) {

@@ -25,6 +25,8 @@ const char* ViewCheckName(ViewCheck c) {
       return "too_many_borders";
     case ViewCheck::kLightingChanged:
       return "lighting_changed";
+    case ViewCheck::kNotSkin:
+      return "not_skin";
   }
   return "unknown";
 }
@@ -47,6 +49,8 @@ const char* ViewCheckDescription(ViewCheck c) {
       return "the shape touches three or four image borders";
     case ViewCheck::kLightingChanged:
       return "the lighting changed since the background was taken (take it again)";
+    case ViewCheck::kNotSkin:
+      return "the shape does not have the colour of skin (an object?)";
   }
   return "unknown";
 }
@@ -64,9 +68,14 @@ void PlausibilityOptions::Check() const {
   }
   if (!(max_lighting_change > 1))
     throw InputError("plausibility", "the lighting change must be > 1");
+  if (!(min_skin_fraction >= 0 && min_skin_fraction <= 1)) {
+    throw InputError("plausibility", "the skin fraction must be in [0, 1]");
+  }
 }
 
-ViewCheck CheckView(const HandFeatures& f, double brightness_ratio, const PlausibilityOptions& o) {
+ViewCheck CheckView(const HandFeatures& f, const ViewEvidence& evidence,
+                    const PlausibilityOptions& o) {
+  const double brightness_ratio = evidence.brightness_ratio;
   if (o.enabled && !(brightness_ratio <= o.max_lighting_change &&
                      brightness_ratio >= 1.0 / o.max_lighting_change)) {
     return ViewCheck::kLightingChanged;
@@ -84,6 +93,7 @@ ViewCheck CheckView(const HandFeatures& f, double brightness_ratio, const Plausi
   const int sides = std::popcount(static_cast<unsigned>(f.border_sides));
   if (sides > o.max_border_sides) return ViewCheck::kTooManyBorders;
   if (o.require_border && sides == 0) return ViewCheck::kNoBorder;
+  if (evidence.skin_fraction < o.min_skin_fraction) return ViewCheck::kNotSkin;
   return ViewCheck::kPlausible;
 }
 

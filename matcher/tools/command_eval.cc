@@ -23,22 +23,32 @@ Action AddEvalCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--min-candidates", options->search.min_candidates)->capture_default_str();
   cmd->add_option("--k", options->search.k, "entries blended")->capture_default_str();
+  AddExtractorOptions(cmd, &options->extractor);
+  auto no_placement = std::make_shared<bool>(false);
+  cmd->add_flag("--no-placement-check", *no_placement,
+                "skip judging placement detection on each clip and its flips");
   cmd->add_option("--max-finger-mae", *max_finger_mae,
                   "exit 1 when the natural set's finger MAE is above this (for CI)");
   return [=]() {
     const PoseDatabase database = PoseDatabase::Open(*db);
     EstimatorOptions o = *options;
     o.search.thresholds = {*threshold, *threshold, *threshold};
-    const Evaluation ev = Evaluate(database, *db, *testset, o);
+    const Evaluation ev = Evaluate(database, *db, *testset, o, !*no_placement);
     WriteEvaluationReport(ev, *out);
     std::printf("wrote %s/report.md\n", out->c_str());
     for (const auto& [name, g] : ev.groups) {
+      if (g.set == "handfree") {
+        std::printf("%-28s hand-free frames %5lld  false hands %5.2f%%\n", name.c_str(),
+                    g.free_frames, 100.0 * g.false_hands / std::max<long long>(1, g.free_frames));
+        continue;
+      }
       std::printf(
           "%-28s frames %5zu  hand %5.1f%%  finger MAE %6.2f  (paper setting %6.2f, mean pose "
-          "%6.2f)\n",
+          "%6.2f)  mask IoU %.3f  placement %d/%d/%d\n",
           name.c_str(), g.ours.frames(),
           100.0 * g.ours.found() / std::max<size_t>(1, g.ours.frames()), g.ours.FingerMae(),
-          g.paper.FingerMae(), g.mean_pose.FingerMae());
+          g.paper.FingerMae(), g.mean_pose.FingerMae(), g.MedianIou(), g.placements_right,
+          g.placements_wrong, g.placements_undecided);
     }
     std::printf("pipeline %.0f frame pairs/s\n", ev.fps());
     const auto natural = ev.groups.find("natural");

@@ -275,15 +275,7 @@ Action AddRunCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--beta", o.filter.beta, "One Euro filter speed coefficient")
       ->capture_default_str();
-  ExtractorOptions& x = o.extractor;
-  cmd->add_option("--hue-threshold", x.hue_threshold, "background subtraction: hue difference")
-      ->capture_default_str();
-  cmd->add_option("--saturation-threshold", x.saturation_threshold, "saturation difference")
-      ->capture_default_str();
-  cmd->add_option("--value-threshold", x.value_threshold, "brightness difference")
-      ->capture_default_str();
-  cmd->add_option("--opening", x.opening_size, "opening kernel size, pixels")
-      ->capture_default_str();
+  AddExtractorOptions(cmd, &o.extractor);
   return [a]() { return Run(*a); };
 }
 

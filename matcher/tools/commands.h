@@ -2,10 +2,13 @@
 #pragma once
 
 #include "handpose/core/cli_main.h"
+#include "handpose/matcher/hand_extractor.h"
 
 namespace handpose::cli {
 Action AddRunCommand(CLI::App& app);
 Action AddEvalFileCommand(CLI::App& app);
 Action AddEvalCommand(CLI::App& app);
+// --extractor and its thresholds, for every command that extracts hands.
+void AddExtractorOptions(CLI::App* cmd, ExtractorOptions* options);
 
 }  // namespace handpose::cli

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "handpose/core/error.h"
 #include "synthetic_masks.h"
 
 namespace handpose {
@@ -34,31 +35,38 @@ cv::Mat Background() {
   return bg;
 }
 
-TEST(HandExtractor, FindsTheHandAgainstTheBackground) {
+ExtractorOptions Method(ExtractionMethod method) {
+  ExtractorOptions o;
+  o.method = method;
+  return o;
+}
+
+// Both implementations must pass the basic cases.
+class EveryExtractor : public testing::TestWithParam<ExtractionMethod> {};
+
+TEST_P(EveryExtractor, FindsTheHandAgainstTheBackground) {
   const cv::Mat bg = Background();
   BackgroundModel model;
   for (int i = 0; i < 5; ++i) model.Add(bg);
   const cv::Mat hand = test::SyntheticHand(10);
-  HandExtractor extractor;
   cv::Mat mask;
-  extractor.Extract(Frame(bg, hand, 1.0), model, &mask);
+  HandExtractor::Create(Method(GetParam()), model)->Extract(Frame(bg, hand, 1.0), &mask);
   EXPECT_GT(IoU(mask, hand), 0.97);
 }
 
-TEST(HandExtractor, ToleratesABrightnessChange) {
+TEST_P(EveryExtractor, ToleratesABrightnessChange) {
   const cv::Mat bg = Background();
   BackgroundModel model;
   model.Add(bg);
   const cv::Mat hand = test::SyntheticHand(-20);
-  HandExtractor extractor;
   cv::Mat mask;
   for (double brightness : {0.8, 1.2}) {
-    extractor.Extract(Frame(bg, hand, brightness), model, &mask);
+    HandExtractor::Create(Method(GetParam()), model)->Extract(Frame(bg, hand, brightness), &mask);
     EXPECT_GT(IoU(mask, hand), 0.9) << brightness;
   }
 }
 
-TEST(HandExtractor, OpeningRemovesSpeckleNoise) {
+TEST_P(EveryExtractor, IgnoresSpeckleNoise) {
   const cv::Mat bg = Background();
   BackgroundModel model;
   model.Add(bg);
@@ -67,13 +75,33 @@ TEST(HandExtractor, OpeningRemovesSpeckleNoise) {
   for (int i = 0; i < 300; ++i) {  // isolated hot pixels
     frame.at<cv::Vec3b>(rng.uniform(0, 240), rng.uniform(0, 320)) = cv::Vec3b(255, 255, 255);
   }
-  HandExtractor extractor;
   cv::Mat mask;
-  extractor.Extract(frame, model, &mask);
+  HandExtractor::Create(Method(GetParam()), model)->Extract(frame, &mask);
   EXPECT_EQ(cv::countNonZero(mask), 0);
+}
+
+TEST_P(EveryExtractor, RefusesAFrameOfAnotherSize) {
+  BackgroundModel model;
+  model.Add(Background());
+  cv::Mat mask;
+  EXPECT_THROW(HandExtractor::Create(Method(GetParam()), model)
+                   ->Extract(cv::Mat::zeros(120, 160, CV_8UC3), &mask),
+               InputError);
+}
+
+INSTANTIATE_TEST_SUITE_P(HandExtractor, EveryExtractor,
+                         testing::Values(ExtractionMethod::kStatistical, ExtractionMethod::kHsv));
+
+TEST(HandExtractor, RefusesBadOptionsAndNoBackground) {
+  BackgroundModel model;
+  model.Add(Background());
   ExtractorOptions bad;
   bad.hue_threshold = 500;
-  EXPECT_THROW(HandExtractor{bad}, std::exception);
+  EXPECT_THROW(HandExtractor::Create(bad, model), InputError);
+  bad = {};
+  bad.weak_sigmas = bad.strong_sigmas + 1;
+  EXPECT_THROW(HandExtractor::Create(bad, model), InputError);
+  EXPECT_THROW(HandExtractor::Create({}, BackgroundModel{}), InputError);
 }
 
 }  // namespace

@@ -4,13 +4,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include "handpose/features/feature_extractor.h"
+#include "handpose/matcher/skin_colour.h"
 #include "synthetic_masks.h"
 
 namespace handpose {
 namespace {
 
 ViewCheck Check(const cv::Mat& mask, double brightness = 1.0) {
-  return CheckView(FeatureExtractor().Extract(mask), brightness, PlausibilityOptions{});
+  return CheckView(FeatureExtractor().Extract(mask), {brightness, 1.0}, PlausibilityOptions{});
 }
 
 TEST(ViewPlausibility, AHandWithItsForearmPasses) {
@@ -43,11 +44,37 @@ TEST(ViewPlausibility, ShapesThatAreNoArmAreRefused) {
   EXPECT_EQ(Check(cv::Mat::zeros(240, 320, CV_8UC1)), ViewCheck::kNoHand);
 }
 
+TEST(ViewPlausibility, AShapeWithoutSkinIsRefused) {
+  const HandFeatures hand = FeatureExtractor().Extract(test::SyntheticHand(0));
+  EXPECT_EQ(CheckView(hand, {1.0, 0.1}, PlausibilityOptions{}), ViewCheck::kNotSkin);
+  EXPECT_EQ(CheckView(hand, {1.0, 0.5}, PlausibilityOptions{}), ViewCheck::kPlausible);
+}
+
+TEST(SkinColour, SkinOfEveryToneIsSkinAndObjectColoursAreNot) {
+  // BGR: light, medium and dark skin, and skin under warm light.
+  for (const cv::Vec3b& skin : {cv::Vec3b(150, 175, 225), cv::Vec3b(95, 130, 180),
+                                cv::Vec3b(45, 65, 100), cv::Vec3b(120, 160, 230)}) {
+    EXPECT_TRUE(IsSkinColour(skin)) << skin;
+  }
+  // Blue, green, grey, black, saturated red paint, white.
+  for (const cv::Vec3b& other :
+       {cv::Vec3b(200, 80, 40), cv::Vec3b(60, 180, 60), cv::Vec3b(128, 128, 128),
+        cv::Vec3b(5, 5, 10), cv::Vec3b(10, 10, 230), cv::Vec3b(250, 250, 250)}) {
+    EXPECT_FALSE(IsSkinColour(other)) << other;
+  }
+  cv::Mat frame(240, 320, CV_8UC3, cv::Scalar(200, 80, 40));
+  const cv::Mat mask = test::SyntheticHand(0);
+  EXPECT_EQ(SkinFraction(frame, mask), 0.0);
+  frame.setTo(cv::Scalar(95, 130, 180), mask);
+  EXPECT_EQ(SkinFraction(frame, mask), 1.0);
+  EXPECT_EQ(SkinFraction(frame, cv::Mat::zeros(240, 320, CV_8UC1)), 0.0);
+}
+
 TEST(ViewPlausibility, DisabledGatesPassAnyComponent) {
   PlausibilityOptions off;
   off.enabled = false;
   const cv::Mat full(240, 320, CV_8UC1, cv::Scalar(255));
-  EXPECT_EQ(CheckView(FeatureExtractor().Extract(full), 0.2, off), ViewCheck::kPlausible);
+  EXPECT_EQ(CheckView(FeatureExtractor().Extract(full), {0.2, 0.0}, off), ViewCheck::kPlausible);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
@@ -14,35 +16,102 @@
 #include "handpose/core/log.h"
 #include "handpose/eval/plots.h"
 #include "handpose/matcher/pipeline.h"
+#include "handpose/matcher/placement.h"
 
 namespace handpose {
 namespace {
 
-// Collects the pose of every frame pair with a hand.
-class PoseCollector : public FrameSink {
+// What one run over a clip gives: the pose of every frame pair with a hand,
+// the masks' agreement with the true masks, and the hands found where there is
+// none (the truth has no hand).
+class ClipRecorder : public FrameSink {
  public:
+  explicit ClipRecorder(const std::string& dir) : dir_(dir) {}
   void Consume(FrameResult* r) override {
     if (r->estimate.hand) poses[r->input->index] = r->estimate.pose;
+    if (r->masks == nullptr) return;
+    bool any_truth = false, truth_has_hand = false;
+    for (int cam = 0; cam < 2; ++cam) {
+      const std::string path = fmt::format("{}/masks/cam{}/{:06d}.png", dir_, cam, r->input->index);
+      if (!std::filesystem::exists(path)) continue;
+      any_truth = true;
+      const cv::Mat truth = ReadImage(path, cv::IMREAD_GRAYSCALE);
+      const cv::Mat& got = (*r->masks)[cam];
+      if (truth.size() != got.size()) continue;
+      const int t = cv::countNonZero(truth);
+      if (t == 0) continue;
+      truth_has_hand = true;
+      cv::bitwise_and(truth, got, both_);
+      cv::bitwise_or(truth, got, either_);
+      iou.push_back(static_cast<float>(cv::countNonZero(both_)) /
+                    static_cast<float>(std::max(1, cv::countNonZero(either_))));
+    }
+    if (truth_has_hand && first_masks.size() < kPlacementFrames) {
+      first_masks.push_back({(*r->masks)[0].clone(), (*r->masks)[1].clone()});
+    }
+    if (any_truth && !truth_has_hand) {
+      ++free_frames;
+      false_hands += r->estimate.hand;
+    }
   }
+  static constexpr size_t kPlacementFrames = 10;
   std::map<long long, HandPose> poses;
+  std::vector<float> iou;
+  long long free_frames = 0, false_hands = 0;
+  std::vector<std::array<cv::Mat, 2>> first_masks;  // of frames with a hand
+
+ private:
+  std::string dir_;
+  cv::Mat both_, either_;
 };
 
 // Runs the pipeline over one clip: the background from its first hand-free
-// frames, then every frame pair. Returns frame -> estimate (frames with a hand).
-std::map<long long, HandPose> RunClip(const PoseDatabase& db, const HandModel& model,
-                                      const EstimatorOptions& options, const std::string& dir,
-                                      int background_frames, double* seconds, int* pairs) {
+// frames, then every frame pair.
+ClipRecorder RunClip(const PoseDatabase& db, const HandModel& model,
+                     const EstimatorOptions& options, const std::string& dir, int background_frames,
+                     double* seconds, int* pairs) {
   CameraSourceOptions source_options;
   source_options.background_frames = background_frames;
   CameraStereoSource source(dir + "/cam0.avi", dir + "/cam1.avi", source_options);
   PoseEstimator estimator(db, options);
   Pipeline pipeline(&source, &estimator, model, PipelineOptions{});
-  PoseCollector collector;
-  pipeline.AddSink(&collector);
+  ClipRecorder recorder(dir);
+  pipeline.AddSink(&recorder);
   const PipelineSummary summary = pipeline.Run();
   *seconds = summary.latency_us * 1e-6;
   *pairs = static_cast<int>(summary.frames);
-  return collector.poses;
+  return recorder;
+}
+
+// Placement detection on the clip's masks as they are (the database's
+// placement) and flipped (each flip is then the right answer).
+void CheckPlacement(const PoseDatabase& db, const EstimatorOptions& options,
+                    const std::vector<std::array<cv::Mat, 2>>& masks, ClipEvaluation* clip) {
+  if (masks.empty()) return;
+  for (int combo = 0; combo < 4; ++combo) {
+    const std::array<bool, 2> truth{(combo & 1) != 0, (combo & 2) != 0};
+    std::vector<std::array<cv::Mat, 2>> flipped(masks.size());
+    for (size_t i = 0; i < masks.size(); ++i) {
+      for (int cam = 0; cam < 2; ++cam) {
+        if (truth[cam]) {
+          cv::flip(masks[i][cam], flipped[i][cam], 1);  // a copy: the masks stay as they are
+        } else {
+          flipped[i][cam] = masks[i][cam];
+        }
+      }
+    }
+    const Placement p = DetectPlacement(db, options, flipped);
+    if (!p.decided) {
+      ++clip->placements_undecided;
+    } else if (p.mirror == truth) {
+      ++clip->placements_right;
+      if (clip->min_placement_margin < 0 || p.margin < clip->min_placement_margin) {
+        clip->min_placement_margin = p.margin;
+      }
+    } else {
+      ++clip->placements_wrong;
+    }
+  }
 }
 
 void Merge(const ClipEvaluation& clip, ClipEvaluation* into) {
@@ -54,9 +123,26 @@ void Merge(const ClipEvaluation& clip, ClipEvaluation* into) {
   }
   into->seconds += clip.seconds;
   into->pairs += clip.pairs;
+  into->mask_iou.insert(into->mask_iou.end(), clip.mask_iou.begin(), clip.mask_iou.end());
+  into->free_frames += clip.free_frames;
+  into->false_hands += clip.false_hands;
+  into->placements_right += clip.placements_right;
+  into->placements_wrong += clip.placements_wrong;
+  into->placements_undecided += clip.placements_undecided;
+  if (clip.min_placement_margin >= 0 &&
+      (into->min_placement_margin < 0 || clip.min_placement_margin < into->min_placement_margin)) {
+    into->min_placement_margin = clip.min_placement_margin;
+  }
 }
 
 }  // namespace
+
+double ClipEvaluation::MedianIou() const {
+  if (mask_iou.empty()) return -1;
+  std::vector<float> v = mask_iou;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
 
 double Evaluation::fps() const {
   double seconds = 0;
@@ -66,7 +152,8 @@ double Evaluation::fps() const {
 }
 
 Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
-                    const std::string& testset_dir, const EstimatorOptions& options) {
+                    const std::string& testset_dir, const EstimatorOptions& options,
+                    bool check_placement) {
   const std::string index_path = testset_dir + "/testset.json";
   std::ifstream in(index_path);
   if (!in)
@@ -106,19 +193,32 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
     const std::string dir = testset_dir + "/" + clip.dir;
     const int k = c.value("background_frames", 10);
     const auto truth = ReadGroundTruth(dir + "/ground_truth.jsonl");
-    const auto ours = RunClip(db, model, options, dir, k, &clip.seconds, &clip.pairs);
+    const ClipRecorder ours = RunClip(db, model, options, dir, k, &clip.seconds, &clip.pairs);
     double unused_s;
     int unused_n;
-    const auto theirs = RunClip(db, model, paper, dir, k, &unused_s, &unused_n);
+    const ClipRecorder theirs = RunClip(db, model, paper, dir, k, &unused_s, &unused_n);
     for (const auto& [frame, pose] : truth) {
-      const auto a = ours.find(frame), b = theirs.find(frame);
-      clip.ours.Add(pose, a == ours.end() ? nullptr : &a->second);
-      clip.paper.Add(pose, b == theirs.end() ? nullptr : &b->second);
+      const auto a = ours.poses.find(frame), b = theirs.poses.find(frame);
+      clip.ours.Add(pose, a == ours.poses.end() ? nullptr : &a->second);
+      clip.paper.Add(pose, b == theirs.poses.end() ? nullptr : &b->second);
       clip.mean_pose.Add(pose, &mean_pose);
     }
-    LogInfo("eval {:<28} finger MAE {:5.2f} (paper setting {:5.2f}, mean pose {:5.2f}), hand {}/{}",
-            clip.dir, clip.ours.FingerMae(), clip.paper.FingerMae(), clip.mean_pose.FingerMae(),
-            clip.ours.found(), clip.ours.frames());
+    clip.mask_iou = ours.iou;
+    clip.free_frames = ours.free_frames;
+    clip.false_hands = ours.false_hands;
+    if (check_placement) CheckPlacement(db, options, ours.first_masks, &clip);
+    LogInfo(
+        "eval {:<28} finger MAE {:5.2f} (paper setting {:5.2f}, mean pose {:5.2f}), hand "
+        "{}/{}, mask IoU {:.3f}{}{}",
+        clip.dir, clip.ours.FingerMae(), clip.paper.FingerMae(), clip.mean_pose.FingerMae(),
+        clip.ours.found(), clip.ours.frames(), clip.MedianIou(),
+        clip.free_frames > 0
+            ? fmt::format(", false hands {}/{}", clip.false_hands, clip.free_frames)
+            : "",
+        clip.placements_right + clip.placements_wrong + clip.placements_undecided > 0
+            ? fmt::format(", placement right {} wrong {} undecided {}", clip.placements_right,
+                          clip.placements_wrong, clip.placements_undecided)
+            : "");
     for (const std::string& group : {clip.set, clip.set + "/subject=" + clip.subject,
                                      clip.set + "/condition=" + clip.condition}) {
       ClipEvaluation& g = ev.groups[group];
@@ -176,19 +276,27 @@ void WriteEvaluationReport(const Evaluation& ev, const std::string& dir) {
                         paper[d].mae, mean[d].mae, estimated ? "yes" : "no");
     }
     md +=
-        "\n| group | frames | hand found | finger MAE | paper MAE | mean-pose MAE "
-        "|\n|---|---|---|---|---|---|\n";
+        "\n| group | frames | hand found | finger MAE | paper MAE | mean-pose MAE | mask IoU "
+        "(median) | placement right / wrong / undecided (least margin) |\n"
+        "|---|---|---|---|---|---|---|---|\n";
     for (const auto& [name, grp] : ev.groups) {
       if (grp.set != set) continue;
-      md +=
-          fmt::format("| {} | {} | {:.1f}% | {:.2f} | {:.2f} | {:.2f} |\n", name, grp.ours.frames(),
-                      100.0 * grp.ours.found() / std::max<size_t>(1, grp.ours.frames()),
-                      grp.ours.FingerMae(), grp.paper.FingerMae(), grp.mean_pose.FingerMae());
+      md += fmt::format(
+          "| {} | {} | {:.1f}% | {:.2f} | {:.2f} | {:.2f} | {:.3f} | {} / {} / {} ({:.0f}%) |\n",
+          name, grp.ours.frames(),
+          100.0 * grp.ours.found() / std::max<size_t>(1, grp.ours.frames()), grp.ours.FingerMae(),
+          grp.paper.FingerMae(), grp.mean_pose.FingerMae(), grp.MedianIou(), grp.placements_right,
+          grp.placements_wrong, grp.placements_undecided, 100 * grp.min_placement_margin);
       json["groups"][name] = {{"frames", grp.ours.frames()},
                               {"found", grp.ours.found()},
                               {"finger_mae", grp.ours.FingerMae()},
                               {"paper_finger_mae", grp.paper.FingerMae()},
-                              {"mean_pose_finger_mae", grp.mean_pose.FingerMae()}};
+                              {"mean_pose_finger_mae", grp.mean_pose.FingerMae()},
+                              {"mask_iou_median", grp.MedianIou()},
+                              {"placements_right", grp.placements_right},
+                              {"placements_wrong", grp.placements_wrong},
+                              {"placements_undecided", grp.placements_undecided},
+                              {"least_placement_margin", grp.min_placement_margin}};
     }
     md += "\n";
     json["sets"][set] = nlohmann::json::parse(g.ours.Json());
@@ -203,6 +311,19 @@ void WriteEvaluationReport(const Evaluation& ev, const std::string& dir) {
     WriteImage(fmt::format("{}/errors_{}.png", dir, set), Tile(hist, 7));
     md += fmt::format("![error histograms](errors_{}.png)\n\n", set);
   }
+  // Hand-free clips: every hand found there is a false one.
+  for (const auto& [name, grp] : ev.groups) {
+    if (grp.set != "handfree" || name == "handfree") continue;
+    if (md.find("## Hand-free clips") == std::string::npos) {
+      md +=
+          "## Hand-free clips (the lighting drifting, an object crossing)\n\n"
+          "| group | frames | false hands |\n|---|---|---|\n";
+    }
+    md += fmt::format("| {} | {} | {:.2f}% |\n", name, grp.free_frames,
+                      100.0 * grp.false_hands / std::max<long long>(1, grp.free_frames));
+    json["groups"][name] = {{"free_frames", grp.free_frames}, {"false_hands", grp.false_hands}};
+  }
+  md += "\n";
   // Estimated and true angles over the frames of the first natural clip (the paper's Figure 8).
   for (const ClipEvaluation& clip : ev.clips) {
     if (clip.set != "natural") continue;

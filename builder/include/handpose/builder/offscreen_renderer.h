@@ -12,6 +12,9 @@ namespace handpose {
 
 struct ShadingOptions {
   cv::Vec3f skin_rgb{0.86f, 0.66f, 0.54f};
+  // Per-vertex colours (RGB, the mesh's vertex order) instead of skin_rgb, e.g.
+  // a sleeve over part of the forearm; empty: skin_rgb everywhere.
+  std::vector<cv::Vec3f> vertex_rgb;
   cv::Vec3f background_rgb{0.0f, 0.0f, 0.0f};
   // Light direction in the camera frame (x right, y down, z forward), towards the light.
   cv::Vec3f light_direction{-0.3f, -0.5f, -1.0f};

@@ -4,6 +4,9 @@
 // 21 angles and 25 joint positions of every frame).
 #pragma once
 
+#include <nlohmann/json.hpp>
+
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,17 +20,42 @@ enum class Motion {
   kUniform,  // every DOF independent and uniform in its range (a stress set)
 };
 
-// How the recording differs from the database's nominal conditions.
+enum class Backdrop {
+  kSmooth,   // a colour gradient with soft blobs
+  kClutter,  // a cluttered room: overlapping textured shapes, half in skin-like hues
+  kPhoto,    // a random crop of a picture from photos_dir
+};
+enum class SkinTone { kLight, kMedium, kDark };
+const char* BackdropName(Backdrop b);
+const char* SkinToneName(SkinTone t);
+
+// How the recording differs from the database's nominal conditions. Each is
+// drawn per camera from the clip seed where it varies.
 struct ClipConditions {
   // Each camera moved round the hand (degrees of azimuth and elevation, drawn
   // within +/- this), its distance scaled (within 1 +/- this) and the image
-  // rolled (within +/- this degrees). All drawn per camera from the clip seed.
+  // rolled (within +/- this degrees).
   double orbit_deg = 0;
   double distance_spread = 0;
   double roll_deg = 0;
-  double noise_sigma = 0;   // Gaussian sensor noise on every frame, grey levels
-  double brightness = 1.0;  // hand frames' brightness relative to the background frames
-  bool clutter = false;     // objects on the background
+  double noise_sigma = 0;  // read noise on every frame, grey levels (sd)
+  double shot_noise = 0;   // shot noise: variance grows by this per grey level
+  // The lighting of the hand frames against the background frames': a gain and
+  // a white balance (B, G, R multipliers, a colour temperature change).
+  double brightness = 1.0;
+  std::array<double, 3> white_balance{1, 1, 1};
+  // Auto exposure and white balance drifting over the clip: the gain falls by
+  // this fraction by the end, blue and red move by half of it, apart.
+  double drift = 0;
+  Backdrop backdrop = Backdrop::kSmooth;
+  bool clutter = false;  // a few flat shapes and lines on the backdrop
+  std::string photos_dir = "/usr/share/backgrounds/gnome";  // for Backdrop::kPhoto
+  bool shadow = false;       // the hand and forearm cast a soft shadow on the background
+  int jpeg_quality = 0;      // > 0: every frame through JPEG at this quality (a webcam)
+  bool motion_blur = false;  // each frame the mean of three instants within it
+  bool sleeve = false;       // a cloth sleeve over the forearm, ending at a random point
+  SkinTone skin = SkinTone::kLight;
+  bool moving_object = false;  // an object crosses the scene after the background frames
 };
 
 struct ClipOptions {
@@ -50,9 +78,14 @@ struct ClipOptions {
   void Check() const;  // throws InputError
 };
 
+// The conditions as recorded in clip.json and testset.json.
+nlohmann::ordered_json ConditionsJson(const ClipConditions& c);
+
 // Writes cam0.avi, cam1.avi (MJPG), background0.png, background1.png,
-// ground_truth.jsonl and clip.json (options, conditions, the rig as recorded)
-// into out_dir (which must exist).
+// ground_truth.jsonl, clip.json (options, conditions, the rig as recorded) and
+// the true hand-and-forearm masks of every frame after the background frames,
+// masks/cam0/NNNNNN.png and masks/cam1/NNNNNN.png (frame numbers as in the
+// videos; all black when the hand is away), into out_dir (which must exist).
 void WriteTestClip(const ClipOptions& options);
 
 }  // namespace handpose

@@ -17,9 +17,12 @@ struct TestSetOptions {
   uint64_t seed = 2;
   int frames = 60;  // frame pairs with the hand, per clip
   int background_frames = 10;
-  std::vector<std::string> sets{"natural", "uniform"};          // pose sources
-  std::vector<std::string> subjects{"base", "large", "small"};  // hand shapes
-  std::vector<std::string> conditions{"nominal", "placed", "noisy"};
+  // Pose sources; "handfree": clips without a hand, the lighting drifting and an
+  // object crossing, to count false hands.
+  std::vector<std::string> sets{"natural", "uniform", "handfree"};
+  std::vector<std::string> subjects{"base", "large", "small"};  // hand shapes and skin tones
+  std::vector<std::string> conditions{"nominal", "placed", "noisy",  "clutter",
+                                      "photo",   "shadow", "webcam", "sleeve"};
   void Check() const;  // throws InputError
 };
 

@@ -1,17 +1,40 @@
-// Hand extraction from a camera frame (paper section 3.1): a background model
-// averaged over hand-free frames, background subtraction in HSV (which separates
-// colour from brightness, so lighting changes matter less), a morphological
-// opening against noise. The largest connected component is taken by the shared
-// FeatureExtractor, as for rendered silhouettes.
+// Hand extraction from a camera frame: which pixels are the operator's hand and
+// forearm. One interface, two implementations (as FAISS has one Index and many):
+//  - kStatistical (the default): a per-pixel statistical background model and
+//    colour distortion with shadows told apart, built for cluttered, changing
+//    scenes (statistical_extractor.cc, docs/matcher.md);
+//  - kHsv: the paper's section 3.1, an HSV difference against the mean
+//    background and an opening (hsv_extractor.cc), kept as the reference.
+// The largest connected component is taken by the shared FeatureExtractor, as
+// for rendered silhouettes.
 #pragma once
 
 #include <array>
+#include <memory>
 #include <opencv2/core.hpp>
 
 namespace handpose {
 
+enum class ExtractionMethod { kStatistical, kHsv };
+
 struct ExtractorOptions {
-  // A pixel is hand when it differs from the background in any of these ways.
+  ExtractionMethod method = ExtractionMethod::kStatistical;
+
+  // kStatistical. Against the background's per-pixel mean and noise, after the
+  // frame's global gain and white balance are matched to the background's:
+  double strong_sigmas = 4.0;   // colour distortion above this many noise sd: hand
+  double weak_sigmas = 2.2;     // above this: hand when connected to a strong pixel
+  double noise_floor = 4.0;     // the least noise sd assumed per pixel (compression, aliasing)
+  double shadow_darkest = 0.5;  // a shadow darkens the background at most to this
+  double brighter = 1.3;        // brighter than the background by this: hand
+  double dark_background = 40;  // background darker than this: a plain difference
+  double texture_min_sd = 6;    // background brightness sd over 5x5 that counts as texture
+  double texture_max_correlation = 0.7;  // below this the texture is hidden: weak hand
+  double adapt_rate = 0.02;              // the background follows slow change away from the hand
+  int fill_holes = 20;                   // holes in the mask up to this many pixels are filled
+  int min_area = 40;                     // smaller pieces are dropped
+
+  // kHsv: a pixel is hand when it differs from the background in any of these ways.
   int hue_threshold = 12;         // hue difference (OpenCV hue, 0..179, circular) ...
   int hue_min_saturation = 50;    // ... counted only where both are this saturated
   int saturation_threshold = 60;  // saturation difference, 0..255
@@ -21,7 +44,7 @@ struct ExtractorOptions {
   void Check() const;             // throws InputError
 };
 
-// The background: the per-pixel mean of hand-free frames, kept in HSV.
+// The background: per-pixel statistics of hand-free frames.
 class BackgroundModel {
  public:
   // A hand-free frame; InputError when it is not CV_8UC3 or not of the size of the first.
@@ -29,11 +52,13 @@ class BackgroundModel {
   bool empty() const { return count_ == 0; }
   int frames() const { return count_; }
   cv::Size size() const { return sum_.size(); }
+  cv::Mat Mean() const;    // CV_32FC3, BGR
+  cv::Mat Spread() const;  // CV_32FC1: the noise sd per pixel over the channels (0 for one frame)
   // The mean in HSV, as three planes (computed when asked).
   const std::array<cv::Mat, 3>& hsv_planes() const;
 
  private:
-  cv::Mat sum_;  // CV_32FC3
+  cv::Mat sum_, sum2_;  // CV_32FC3
   int count_ = 0;
   mutable std::array<cv::Mat, 3> planes_;
   mutable int planes_count_ = -1;
@@ -41,24 +66,28 @@ class BackgroundModel {
 
 // What extraction saw besides the mask.
 struct ExtractionStats {
-  // Mean brightness of the frame over the background's, where the mask is not:
-  // about 1 while the lighting is as when the background was taken.
+  // The frame's brightness over the background's, away from the mask: about 1
+  // while the lighting is as when the background was taken.
   double brightness_ratio = 1;
 };
 
 class HandExtractor {
  public:
-  explicit HandExtractor(const ExtractorOptions& options = {});
-  // The foreground mask (CV_8UC1, 255 = hand) of a frame against the background.
-  // `mask` and the scratch buffers are reused between calls. A frame of another
-  // size or type than the background's is an InputError.
-  ExtractionStats Extract(const cv::Mat& bgr, const BackgroundModel& background, cv::Mat* mask);
-  const ExtractorOptions& options() const { return options_; }
-
- private:
-  ExtractorOptions options_;
-  cv::Mat hsv_, raw_, kernel_, diff_, tmp_, gate_, bg_gate_;
-  std::array<cv::Mat, 3> planes_;
+  virtual ~HandExtractor() = default;
+  // The method the options name, for frames of the background's size.
+  static std::unique_ptr<HandExtractor> Create(const ExtractorOptions& options,
+                                               const BackgroundModel& background);
+  // The foreground mask (CV_8UC1, 255 = hand) of a frame. `mask` is reused
+  // between calls. A frame of another size or type than the background's is an
+  // InputError. Frames come in order: an extractor may learn from them.
+  virtual ExtractionStats Extract(const cv::Mat& bgr, cv::Mat* mask) = 0;
 };
+
+// The paper's extractor (section 3.1).
+std::unique_ptr<HandExtractor> MakeHsvExtractor(const ExtractorOptions& options,
+                                                const BackgroundModel& background);
+// The statistical extractor.
+std::unique_ptr<HandExtractor> MakeStatisticalExtractor(const ExtractorOptions& options,
+                                                        const BackgroundModel& background);
 
 }  // namespace handpose

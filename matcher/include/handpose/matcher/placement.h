@@ -18,13 +18,25 @@
 namespace handpose {
 
 struct Placement {
-  std::array<bool, 2> mirror{false, false};
-  std::array<double, 4> mean_distance{};  // per candidate (mirror0 + 2 * mirror1)
-  int frames = 0;                         // frame pairs with a hand that were used
+  std::array<bool, 2> mirror{false, false};  // the flips to use
+  std::array<double, 4> mean_distance{};     // per candidate (mirror0 + 2 * mirror1)
+  int frames = 0;                            // frame pairs with a hand that were used
+  // How much farther the second-best candidate matches than the best, as a
+  // fraction of the best's distance.
+  double margin = 0;
+  // False: the margin was below the minimum (or no frame had a hand), and
+  // `mirror` is the estimator's own (the defaults the caller passed in).
+  bool decided = false;
 };
 
+// Below this margin the frames do not tell the placement apart: on the tuning
+// test set (seed 1, each clip and its three flips), answers with a margin under
+// 0.075 were wrong about as often as right; every one above 0.1 was right.
+constexpr double kMinPlacementMargin = 0.1;
+
 // Tries the four combinations of flips on the mask pairs and keeps the one whose
-// best database matches (over the whole database) are closest on average.
+// best database matches (over the whole database) are closest on average, when
+// it wins by kMinPlacementMargin; otherwise keeps options.mirror.
 Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& options,
                           const std::vector<std::array<cv::Mat, 2>>& masks);
 // The same from frame pairs, extracted against the background first.
@@ -33,7 +45,8 @@ Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& option
                           const std::array<BackgroundModel, 2>& background);
 
 std::string DescribePlacement(const std::array<bool, 2>& mirror);
-// "placement from N frames: ... (mean match distance d; others a b c d)"
+// "placement from N frames: ... (margin m; mean match distances a b c d)", or
+// that the frames do not tell and which placement is kept.
 std::string DescribeDetectedPlacement(const Placement& p);
 
 }  // namespace handpose

@@ -66,7 +66,8 @@ struct Estimate {
   float area_ratio = 0;  // query hand area / the best entry's (geometric mean over views)
   std::array<FeatureStatus, 2> status{FeatureStatus::kNoHand, FeatureStatus::kNoHand};
   std::array<ViewCheck, 2> checks{ViewCheck::kNoHand, ViewCheck::kNoHand};
-  std::array<float, 2> brightness_ratio{1, 1};  // ExtractionStats, per camera
+  std::array<float, 2> brightness_ratio{1, 1};  // ViewEvidence, per camera
+  std::array<float, 2> skin_fraction{1, 1};     // ViewEvidence, per camera
   std::string note;  // when !hand: why, e.g. "camera 0: the mask covers too much ..."
   uint32_t best_entry = 0;
   StageTimes times;
@@ -79,7 +80,8 @@ class PoseEstimator {
   PoseEstimator(const PoseDatabase& db, const EstimatorOptions& options);
   ~PoseEstimator();
 
-  // The hand-free view of each camera that extraction subtracts (FromFrames, Masks).
+  // The hand-free view of each camera that extraction subtracts (FromFrames,
+  // Masks); starts the extraction afresh (the extractors learn from the frames).
   void SetBackground(const std::array<BackgroundModel, 2>& background);
 
   // From the two hand masks (CV_8UC1).
@@ -103,8 +105,9 @@ class PoseEstimator {
 
  private:
   Estimate Finish(const QueryViews& views, double time_s, Estimate e);
-  StoredView ViewOf(const cv::Mat& mask, int cam, double brightness_ratio, FeatureStatus* status,
-                    ViewCheck* check);
+  HandExtractor& ExtractorOf(int cam);  // InputError before SetBackground
+  StoredView ViewOf(const cv::Mat& mask, int cam, const ViewEvidence& evidence,
+                    FeatureStatus* status, ViewCheck* check);
   // Why the views do not make an estimate, or "" when they do.
   std::string RefuseViews(const Estimate& e) const;
   float Confidence(const QueryViews& views, const Neighbor& best, float* area_ratio) const;
@@ -117,8 +120,7 @@ class PoseEstimator {
   EstimatorOptions options_;
   FeatureExtractor features_;
   std::unique_ptr<PoseSearch> search_;
-  std::array<HandExtractor, 2> extractors_;
-  std::array<BackgroundModel, 2> background_;
+  std::array<std::unique_ptr<HandExtractor>, 2> extractors_;  // made by SetBackground
   PoseFilter filter_;
   bool have_previous_ = false;
   HandPose previous_;

@@ -12,13 +12,14 @@ namespace handpose {
 
 enum class ViewCheck : uint8_t {
   kPlausible = 0,
-  kNoHand,          // nothing (or too little) in the mask
-  kTooSmall,        // the component is a speck
-  kTooLarge,        // the component covers too much of the image
-  kFramesImage,     // its bounding box spans (nearly) the whole image
-  kNoBorder,        // it floats inside the image: no forearm enters
-  kTooManyBorders,  // it touches three or four borders
-  kLightingChanged  // the frame is much darker or brighter than the background
+  kNoHand,           // nothing (or too little) in the mask
+  kTooSmall,         // the component is a speck
+  kTooLarge,         // the component covers too much of the image
+  kFramesImage,      // its bounding box spans (nearly) the whole image
+  kNoBorder,         // it floats inside the image: no forearm enters
+  kTooManyBorders,   // it touches three or four borders
+  kLightingChanged,  // the frame is much darker or brighter than the background
+  kNotSkin           // too little of the mask has the colour of skin (an object)
 };
 const char* ViewCheckName(ViewCheck c);         // e.g. "too_large"
 const char* ViewCheckDescription(ViewCheck c);  // a phrase for the output's note
@@ -32,13 +33,21 @@ struct PlausibilityOptions {
   // The background no longer fits when the frame, away from the mask, is this
   // many times darker or brighter than it (1.3: 23% darker or 30% brighter).
   double max_lighting_change = 1.3;
+  // At least this share of the mask must be skin-coloured (skin_colour.h): a
+  // sleeve may cover much of the forearm, an object has no skin at all.
+  double min_skin_fraction = 0.3;
   bool enabled = true;  // false: every mask with a hand component passes
   void Check() const;   // throws InputError
 };
 
-// The gate of one view: its features (FeatureExtractor) and the frame's
-// brightness over the background's (ExtractionStats; 1 for a mask alone).
-ViewCheck CheckView(const HandFeatures& features, double brightness_ratio,
+// What the frame says of a view beyond its mask's shape.
+struct ViewEvidence {
+  double brightness_ratio = 1;  // the frame over the background, away from the mask
+  double skin_fraction = 1;     // the mask's share of skin colour (1 for a mask alone)
+};
+
+// The gate of one view: its features (FeatureExtractor) and the frame's evidence.
+ViewCheck CheckView(const HandFeatures& features, const ViewEvidence& evidence,
                     const PlausibilityOptions& options);
 
 }  // namespace handpose

@@ -65,6 +65,9 @@ class HandModel {
   // FNV-1a 64 of the mesh file bytes, hex: identifies the mesh a database was built from.
   const std::string& mesh_digest() const { return mesh_digest_; }
   size_t num_vertices() const { return bind_positions_.size(); }
+  // The rest pose's vertices (hand frame, unscaled), in the posed mesh's order:
+  // the hand's, then the forearm tube's (along -Y from the wrist).
+  const std::vector<Eigen::Vector3f>& rest_positions() const { return bind_positions_; }
   size_t num_triangles() const { return indices_.size() / 3; }
   // Length of the forearm from the wrist joint to the elbow end, metres (unscaled).
   static constexpr double kForearmLength = 0.25;

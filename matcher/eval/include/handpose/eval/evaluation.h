@@ -19,6 +19,16 @@ struct ClipEvaluation {
   ErrorReport ours, paper, mean_pose;
   double seconds = 0;  // pipeline time of `ours`, all frame pairs
   int pairs = 0;       // frame pairs processed (background frames excluded)
+  // Extraction judged apart: the IoU of each view's mask with the true
+  // hand-and-forearm mask (frames with a hand, both cameras).
+  std::vector<float> mask_iou;
+  // Hand-free frames (the "handfree" set) and those taken for a hand.
+  long long free_frames = 0, false_hands = 0;
+  // Placement detection on the clip's first masks and on their three flips (a
+  // left hand, a camera on the other side): each should be told as itself.
+  int placements_right = 0, placements_wrong = 0, placements_undecided = 0;
+  double min_placement_margin = -1;  // of the right answers (-1: none)
+  double MedianIou() const;          // -1 when there is none
 };
 
 struct Evaluation {
@@ -31,8 +41,10 @@ struct Evaluation {
 };
 
 // Runs every clip of testset_dir/testset.json. Throws InputError on a bad test set.
+// With check_placement, placement detection is judged on every clip with a hand.
 Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
-                    const std::string& testset_dir, const EstimatorOptions& options);
+                    const std::string& testset_dir, const EstimatorOptions& options,
+                    bool check_placement = true);
 
 // Writes report.md, report.json and PNG plots into report_dir.
 void WriteEvaluationReport(const Evaluation& evaluation, const std::string& report_dir);

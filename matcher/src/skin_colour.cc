@@ -1,0 +1,36 @@
+#include "handpose/matcher/skin_colour.h"
+
+#include <algorithm>
+
+namespace handpose {
+
+bool IsSkinColour(const cv::Vec3b& bgr) {
+  const int b = bgr[0], g = bgr[1], r = bgr[2];
+  // Red is the largest channel of skin under any light near white.
+  if (r < 30 || r < g || r < b) return false;
+  const int low = std::min(g, b);
+  const int chroma = r - low;
+  const double saturation = static_cast<double>(chroma) / r;
+  if (saturation < 0.12 || saturation > 0.85) return false;
+  // Hue in degrees from red, -60..60 here: skin lies between a little purple
+  // (-50, the paper's 310) and orange-yellow (40; the paper's 33 plus room for
+  // warm light).
+  const double hue = 60.0 * (g - b) / std::max(chroma, 1);
+  return hue >= -50 && hue <= 40;
+}
+
+double SkinFraction(const cv::Mat& bgr, const cv::Mat& mask) {
+  int pixels = 0, skin = 0;
+  for (int y = 0; y < mask.rows; y += 2) {
+    const uint8_t* m = mask.ptr<uint8_t>(y);
+    const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < mask.cols; x += 2) {
+      if (m[x] == 0) continue;
+      ++pixels;
+      skin += IsSkinColour(p[x]);
+    }
+  }
+  return pixels > 0 ? static_cast<double>(skin) / pixels : 0.0;
+}
+
+}  // namespace handpose
