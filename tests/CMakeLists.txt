@@ -88,6 +88,10 @@ if(HANDPOSE_BUILD_MATCHER AND HANDPOSE_BUILD_BUILDER)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/eval/eval_ci_test.sh ${HANDDB} ${HANDMATCH}
             ${grids}/small.yaml)
   set_tests_properties(handmatch_eval_small PROPERTIES TIMEOUT 300)
+  add_test(NAME handmatch_extraction_in_real_scenes
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/eval/real_scene_test.sh ${HANDDB} ${HANDMATCH}
+            ${grids}/small.yaml)
+  set_tests_properties(handmatch_extraction_in_real_scenes PROPERTIES TIMEOUT 300)
   add_test(NAME handmatch_bad_and_odd_input
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/handmatch_input_test.sh ${HANDDB} ${HANDMATCH}
             $<TARGET_FILE:convert_frames> ${grids}/small.yaml)

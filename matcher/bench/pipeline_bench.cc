@@ -1,6 +1,7 @@
 // Two camera frames to joint angles, end to end, on a rendered clip decoded into
 // memory first (decoding is the camera's work, not ours): extraction, features,
-// search and filter, single-threaded and with the two cameras on two threads.
+// search and filter, single-threaded and with the two cameras on two threads;
+// then extraction alone, for each extractor, in the same run.
 //   build/bin/handdb clip --out CLIP --frames 300
 //   build/bin/bench_pipeline --db DB.h5 --clip CLIP [--repeat 5]
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
 #include "handpose/matcher/frame_source.h"
+#include "handpose/matcher/hand_extractor.h"
 #include "handpose/matcher/pipeline.h"
 
 using namespace handpose;
@@ -66,6 +68,26 @@ int main(int argc, char** argv) {
           "(per pair; with two threads the camera stages overlap)\n",
           s.stages.extraction_us / n, s.stages.features_us / n, s.stages.search_us / n,
           s.stages.filter_us / n);
+    }
+    // Extraction alone: both cameras of every pair, one thread, each method.
+    for (const auto& [name, method] :
+         {std::pair{"statistical (default)", ExtractionMethod::kStatistical},
+          std::pair{"hsv (the paper's)", ExtractionMethod::kHsv}}) {
+      ExtractorOptions o;
+      o.method = method;
+      std::array<std::unique_ptr<HandExtractor>, 2> extractors{
+          HandExtractor::Create(o, background[0]), HandExtractor::Create(o, background[1])};
+      cv::Mat mask;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int r = 0; r < repeat; ++r) {
+        for (const auto& pair : frames) {
+          for (int cam = 0; cam < 2; ++cam) extractors[cam]->Extract(pair[cam], &mask);
+        }
+      }
+      const double us =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
+          (static_cast<double>(repeat) * frames.size());
+      std::printf("extraction alone, %-22s %6.0f us per frame pair\n", name, us);
     }
   } catch (const InputError& e) {
     std::fprintf(stderr, "bench_pipeline: %s\n", e.what());

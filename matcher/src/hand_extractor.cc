@@ -76,6 +76,15 @@ const std::array<cv::Mat, 3>& BackgroundModel::hsv_planes() const {
   return planes_;
 }
 
+void HandExtractor::CheckFrame(const cv::Mat& bgr, cv::Size background) {
+  if (bgr.type() != CV_8UC3 || bgr.size() != background) {
+    throw InputError(
+        "frame", fmt::format("a {}x{} frame of type {} against a {}x{} 8-bit BGR "
+                             "background",
+                             bgr.cols, bgr.rows, bgr.type(), background.width, background.height));
+  }
+}
+
 std::unique_ptr<HandExtractor> HandExtractor::Create(const ExtractorOptions& options,
                                                      const BackgroundModel& background) {
   options.Check();

@@ -2,7 +2,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include <fmt/format.h>
 #include <cstdlib>
 
 #include "handpose/core/error.h"
@@ -47,12 +46,7 @@ class HsvExtractor : public HandExtractor {
 };
 
 ExtractionStats HsvExtractor::Extract(const cv::Mat& bgr, cv::Mat* mask) {
-  if (bgr.type() != CV_8UC3 || bgr.size() != size_) {
-    throw InputError("frame",
-                     fmt::format("a {}x{} frame of type {} against a {}x{} 8-bit BGR "
-                                 "background",
-                                 bgr.cols, bgr.rows, bgr.type(), size_.width, size_.height));
-  }
+  CheckFrame(bgr, size_);
   // Whole-image operations (vectorised by OpenCV) rather than a per-pixel loop:
   // three times faster on 320x240.
   cv::cvtColor(bgr, hsv_, cv::COLOR_BGR2HSV);

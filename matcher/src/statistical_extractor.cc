@@ -41,12 +41,14 @@ class StatisticalExtractor : public HandExtractor {
   void Precompute(const cv::Mat& mean, const cv::Mat& spread);  // the per-pixel constants
   cv::Vec3f Gain(const cv::Mat& bgr);                           // frame / background, per channel
   void Classify(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // into strong_, weak_
-  void TextureChanged();            // into weak_f_: the background's texture is gone
-  void Connect(cv::Mat* mask);      // hysteresis, small pieces, holes
-  void TrimRim(cv::Mat* mask);      // edge pixels less than half hand
-  void Adapt(const cv::Mat& mask);  // from the frame Classify saw
+  void TextureChanged();  // into weak_f_: the background's texture is gone
+  static void BoxMean(const cv::Mat& src, cv::Mat* dst);  // over the texture window
+  void Connect(cv::Mat* mask);                            // hysteresis, small pieces, holes
+  void TrimRim(cv::Mat* mask);                            // edge pixels less than half hand
+  void Adapt(const cv::Mat& mask);                        // from the frame Classify saw
 
-  static constexpr int kTrimPasses = 3, kAdaptRowStride = 4, kTextureWindow = 5;
+  static constexpr int kTrimPasses = 3, kAdaptRowStride = 4, kTextureWindow = 5,
+                       kTextureReach = 24;  // pixels round the last hand
 
   ExtractorOptions o_;
   cv::Size size_;
@@ -61,7 +63,10 @@ class StatisticalExtractor : public HandExtractor {
   // and variance.
   cv::Mat lum_, lum2_, lum_bg_, mean_i_, mean_ii_, mean_ib_;
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
-  cv::Mat strong_, weak_, labels_, stats_, centroids_, piece_, seeds_;
+  cv::Mat strong_, weak_, labels_;
+  std::vector<std::vector<cv::Point>> small_holes_;  // Connect's, reused
+  std::vector<int> area_;                            // per label
+  std::vector<uint8_t> seeded_;            // per label: holds a strong pixel (then: kept, 255)
   cv::Mat distance_, local_max_, before_;  // squared colour distance to the background, its 5x5 max
   cv::Rect last_box_;                      // the hand's box in the last frame (empty: none)
   int phase_ = 0;                          // the first row Adapt updates next
@@ -76,9 +81,8 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
 
 void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread) {
   cv::transform(mean, bg_lum_, cv::Matx13f(0.114f, 0.587f, 0.299f));
-  const cv::Size window(kTextureWindow, kTextureWindow);
-  cv::blur(bg_lum_, bg_lum_mean_, window);
-  cv::blur(bg_lum_.mul(bg_lum_), bg_lum_var_, window);
+  BoxMean(bg_lum_, &bg_lum_mean_);
+  BoxMean(bg_lum_.mul(bg_lum_), &bg_lum_var_);
   bg_lum_var_ -= bg_lum_mean_.mul(bg_lum_mean_);
   const size_t n = static_cast<size_t>(size_.area());
   for (auto* v : {&mb_, &mg_, &mr_, &inv_mm_, &strong2_, &weak2_, &bright_margin_, &dark_}) {
@@ -217,26 +221,39 @@ void StatisticalExtractor::TextureChanged() {
   // Where the background is textured, a shadow keeps its texture and a hand
   // hides it: a low normalised correlation of brightness over a window is weak
   // evidence of the hand even where the colour says "a shadow" (a dark hand
-  // over a light surface of its own hue).
-  const cv::Size window(kTextureWindow, kTextureWindow);
-  cv::blur(lum_, mean_i_, window);
-  cv::blur(lum2_, mean_ii_, window);
-  cv::blur(lum_bg_, mean_ib_, window);
-  const int n = size_.area();
-  const float *mi = mean_i_.ptr<float>(), *mii = mean_ii_.ptr<float>(),
-              *mib = mean_ib_.ptr<float>();
-  const float *mb = bg_lum_mean_.ptr<float>(), *vb = bg_lum_var_.ptr<float>();
-  float* __restrict w = weak_f_.ptr<float>();
+  // over a light surface of its own hue). Near the last hand only (its
+  // shadow is there too), and over the whole frame while there is none.
+  const cv::Rect near = last_box_.empty()
+                            ? cv::Rect({}, size_)
+                            : (last_box_ + cv::Size(2 * kTextureReach, 2 * kTextureReach) -
+                               cv::Point(kTextureReach, kTextureReach)) &
+                                  cv::Rect({}, size_);
+  BoxMean(lum_(near), &mean_i_);
+  BoxMean(lum2_(near), &mean_ii_);
+  BoxMean(lum_bg_(near), &mean_ib_);
   const float min_var = static_cast<float>(o_.texture_min_sd * o_.texture_min_sd);
   const float max_ncc = static_cast<float>(o_.texture_max_correlation);
-  for (int i = 0; i < n; ++i) {
-    if (vb[i] < min_var) continue;  // a plain background: nothing to tell
-    const float vi = mii[i] - mi[i] * mi[i];
-    const float cov = mib[i] - mi[i] * mb[i];
-    // ncc < max_ncc, without a root or a division: cov < max * sqrt(vi * vb).
-    const float bound = max_ncc * max_ncc * std::max(vi, 0.0f) * vb[i];
-    if (cov <= 0 || cov * cov < bound) w[i] = 255.0f;
+  for (int y = 0; y < near.height; ++y) {
+    const float *mi = mean_i_.ptr<float>(y), *mii = mean_ii_.ptr<float>(y),
+                *mib = mean_ib_.ptr<float>(y);
+    const float* mb = bg_lum_mean_.ptr<float>(near.y + y) + near.x;
+    const float* vb = bg_lum_var_.ptr<float>(near.y + y) + near.x;
+    float* w = weak_f_.ptr<float>(near.y + y) + near.x;
+    for (int x = 0; x < near.width; ++x) {
+      if (vb[x] < min_var) continue;  // a plain background: nothing to tell
+      const float vi = mii[x] - mi[x] * mi[x];
+      const float cov = mib[x] - mi[x] * mb[x];
+      // ncc < max_ncc, without a root or a division: cov < max * sqrt(vi * vb).
+      const float bound = max_ncc * max_ncc * std::max(vi, 0.0f) * vb[x];
+      if (cov <= 0 || cov * cov < bound) w[x] = 255.0f;
+    }
   }
+}
+
+void StatisticalExtractor::BoxMean(const cv::Mat& src, cv::Mat* dst) {
+  // Separable: three times faster than cv::blur on floats with this OpenCV.
+  static const cv::Mat kernel = cv::Mat::ones(1, kTextureWindow, CV_32F) / kTextureWindow;
+  cv::sepFilter2D(src, *dst, CV_32F, kernel, kernel.t());
 }
 
 void StatisticalExtractor::Connect(cv::Mat* mask) {
@@ -244,24 +261,28 @@ void StatisticalExtractor::Connect(cv::Mat* mask) {
   // pixels, which would otherwise chain onto the hand's outline.
   cv::medianBlur(weak_, weak_, 3);
   cv::bitwise_or(weak_, strong_, weak_);
-  // Weak pieces that are big enough and hold a strong pixel are the hand; each
-  // piece is looked at only within its box.
-  const int n = cv::connectedComponentsWithStats(weak_, labels_, stats_, centroids_, 8, CV_32S,
-                                                 cv::CCL_BBDT);  // the fastest here by 3x
-  mask->create(size_, CV_8UC1);
-  mask->setTo(0);
-  cv::Rect all;  // the box of what is kept
-  for (int label = 1; label < n; ++label) {
-    const int* st = stats_.ptr<int>(label);
-    if (st[cv::CC_STAT_AREA] < o_.min_area) continue;
-    const cv::Rect box(st[cv::CC_STAT_LEFT], st[cv::CC_STAT_TOP], st[cv::CC_STAT_WIDTH],
-                       st[cv::CC_STAT_HEIGHT]);
-    cv::compare(labels_(box), label, piece_, cv::CMP_EQ);
-    cv::bitwise_and(piece_, strong_(box), seeds_);
-    if (cv::countNonZero(seeds_) == 0) continue;
-    (*mask)(box).setTo(255, piece_);
-    all |= box;
+  // Weak pieces that are big enough and hold a strong pixel are the hand: two
+  // passes over the labels, whatever the number of pieces (noise makes many).
+  const int n = cv::connectedComponents(weak_, labels_, 8, CV_32S,
+                                        cv::CCL_BBDT);  // the fastest here by 3x
+  area_.assign(n, 0);
+  seeded_.assign(n, 0);
+  for (int y = 0; y < size_.height; ++y) {
+    const int* l = labels_.ptr<int>(y);
+    const uint8_t* s = strong_.ptr<uint8_t>(y);
+    for (int x = 0; x < size_.width; ++x) {
+      ++area_[l[x]];
+      seeded_[l[x]] |= s[x];
+    }
   }
+  for (int i = 0; i < n; ++i) seeded_[i] = i > 0 && seeded_[i] && area_[i] >= o_.min_area ? 255 : 0;
+  mask->create(size_, CV_8UC1);
+  for (int y = 0; y < size_.height; ++y) {
+    const int* l = labels_.ptr<int>(y);
+    uint8_t* m = mask->ptr<uint8_t>(y);
+    for (int x = 0; x < size_.width; ++x) m[x] = seeded_[l[x]];
+  }
+  const cv::Rect all = cv::boundingRect(*mask);  // the box of what is kept
   if (o_.fill_holes <= 0) return;
   // Holes: background pieces enclosed by the mask, filled when small (a finger
   // crossing a background of its own colour), left when large (the gap of a pinch).
@@ -270,12 +291,13 @@ void StatisticalExtractor::Connect(cv::Mat* mask) {
   if (all.empty()) return;
   cv::Mat kept = (*mask)(all);
   cv::findContours(kept, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+  small_holes_.clear();
   for (size_t i = 0; i < contours.size(); ++i) {
     if (hierarchy[i][3] < 0) continue;  // an outer contour
-    if (cv::contourArea(contours[i]) <= o_.fill_holes) {
-      cv::drawContours(kept, contours, static_cast<int>(i), 255, cv::FILLED);
-    }
+    if (cv::contourArea(contours[i]) <= o_.fill_holes) small_holes_.push_back(contours[i]);
   }
+  // All at once: a call per hole costs a pass over the image each.
+  if (!small_holes_.empty()) cv::drawContours(kept, small_holes_, -1, 255, cv::FILLED);
 }
 
 void StatisticalExtractor::TrimRim(cv::Mat* mask) {
@@ -342,12 +364,7 @@ void StatisticalExtractor::Adapt(const cv::Mat& mask) {
 }
 
 ExtractionStats StatisticalExtractor::Extract(const cv::Mat& bgr, cv::Mat* mask) {
-  if (bgr.type() != CV_8UC3 || bgr.size() != size_) {
-    throw InputError("frame",
-                     fmt::format("a {}x{} frame of type {} against a {}x{} 8-bit BGR "
-                                 "background",
-                                 bgr.cols, bgr.rows, bgr.type(), size_.width, size_.height));
-  }
+  CheckFrame(bgr, size_);
   const cv::Vec3f gain = Gain(bgr);
   const cv::Vec3f inverse(1 / gain[0], 1 / gain[1], 1 / gain[2]);
   Classify(bgr, inverse);

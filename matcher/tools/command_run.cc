@@ -49,7 +49,6 @@ struct RunArgs {
 };
 
 constexpr int kDefaultBackgroundFrames = 10;
-constexpr int kPlacementFrames = 20;
 
 // SIGINT/SIGTERM: the first stops the loop after the frame in hand (the line
 // is finished, the summary printed, exit 0); a second one exits at once.

@@ -46,7 +46,7 @@ class ClipRecorder : public FrameSink {
       iou.push_back(static_cast<float>(cv::countNonZero(both_)) /
                     static_cast<float>(std::max(1, cv::countNonZero(either_))));
     }
-    if (truth_has_hand && first_masks.size() < kPlacementFrames) {
+    if (truth_has_hand && first_masks.size() < static_cast<size_t>(kPlacementFrames)) {
       first_masks.push_back({(*r->masks)[0].clone(), (*r->masks)[1].clone()});
     }
     if (any_truth && !truth_has_hand) {
@@ -54,7 +54,6 @@ class ClipRecorder : public FrameSink {
       false_hands += r->estimate.hand;
     }
   }
-  static constexpr size_t kPlacementFrames = 10;
   std::map<long long, HandPose> poses;
   std::vector<float> iou;
   long long free_frames = 0, false_hands = 0;

@@ -81,6 +81,10 @@ class HandExtractor {
   // between calls. A frame of another size or type than the background's is an
   // InputError. Frames come in order: an extractor may learn from them.
   virtual ExtractionStats Extract(const cv::Mat& bgr, cv::Mat* mask) = 0;
+
+ protected:
+  // InputError unless the frame is 8-bit BGR of the background's size.
+  static void CheckFrame(const cv::Mat& bgr, cv::Size background);
 };
 
 // The paper's extractor (section 3.1).

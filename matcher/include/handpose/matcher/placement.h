@@ -33,6 +33,9 @@ struct Placement {
 // test set (seed 1, each clip and its three flips), answers with a margin under
 // 0.075 were wrong about as often as right; every one above 0.1 was right.
 constexpr double kMinPlacementMargin = 0.1;
+// Frame pairs with a hand that placement is told from (handmatch run's first
+// frames; handmatch eval's check takes as many).
+constexpr int kPlacementFrames = 20;
 
 // Tries the four combinations of flips on the mask pairs and keeps the one whose
 // best database matches (over the whole database) are closest on average, when
