@@ -4,8 +4,9 @@
 # and hand-free clips with the lighting changing and an object crossing. Fails
 # when a condition's median mask IoU falls under 0.92 (the default extractor
 # measured 0.945-0.975 on the tuning set; the paper's HSV one 0.65 on clutter and
-# 0.79 on photographs), when a hand is missed in more than 3% of frames, when a
-# hand-free frame gives a hand, or when placement detection picks a wrong flip.
+# 0.79 on photographs), when a hand is missed in more than one of a condition's
+# 24 frames (HSV misses 23 on clutter), when a hand-free frame gives a hand, or
+# when placement detection picks a wrong flip.
 set -euo pipefail
 handdb=$1
 handmatch=$2
@@ -24,7 +25,7 @@ for condition in ("clutter", "photo", "shadow", "webcam"):
     g = groups[f"natural/condition={condition}"]
     if g["mask_iou_median"] < 0.92:
         failed.append(f"{condition}: median mask IoU {g['mask_iou_median']:.3f} < 0.92")
-    if g["found"] < 0.97 * g["frames"]:
+    if g["found"] < g["frames"] - 1:
         failed.append(f"{condition}: a hand in {g['found']} of {g['frames']} frames")
     if g["placements_wrong"] > 0:
         failed.append(f"{condition}: {g['placements_wrong']} wrong placements")

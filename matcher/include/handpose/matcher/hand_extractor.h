@@ -23,7 +23,7 @@ struct ExtractorOptions {
   // kStatistical. Against the background's per-pixel mean and noise, after the
   // frame's global gain and white balance are matched to the background's:
   double strong_sigmas = 4.0;   // colour distortion above this many noise sd: hand
-  double weak_sigmas = 2.2;     // above this: hand when connected to a strong pixel
+  double weak_sigmas = 2.8;     // above this: hand when connected to a strong pixel
   double noise_floor = 4.0;     // the least noise sd assumed per pixel (compression, aliasing)
   double shadow_darkest = 0.5;  // a shadow darkens the background at most to this
   double brighter = 1.3;        // brighter than the background by this: hand
