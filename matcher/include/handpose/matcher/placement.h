@@ -30,8 +30,9 @@ struct Placement {
 };
 
 // Below this margin the frames do not tell the placement apart: on the tuning
-// test set (seed 1, each clip and its three flips), answers with a margin under
-// 0.075 were wrong about as often as right; every one above 0.1 was right.
+// test set (seed 1, each clip and its three flips, told from 10 frames), answers
+// with a margin under 0.075 were wrong about as often as right; every one above
+// 0.1 was right.
 constexpr double kMinPlacementMargin = 0.1;
 // Frame pairs with a hand that placement is told from (handmatch run's first
 // frames; handmatch eval's check takes as many).
