@@ -6,14 +6,17 @@
 #include <limits>
 
 namespace handpose {
+namespace {
+
+std::array<bool, 2> MirrorOf(int combo) { return {(combo & 1) != 0, (combo & 2) != 0}; }
+
+}  // namespace
 
 Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& options,
                           const std::vector<std::array<cv::Mat, 2>>& masks) {
-  Placement best;
-  best.mirror = options.mirror;
-  double best_distance = std::numeric_limits<double>::infinity();
-  std::array<bool, 2> best_mirror = options.mirror;
-  int best_frames = 0;
+  Placement p;
+  p.mirror = options.mirror;
+  std::array<int, 4> frames{};  // per candidate, the pairs with a match
   SearchResult result;
   // The whole database, no stage-1 screening: a wrong flip must not be helped or
   // hurt by where its proportions happen to fall (a one-time cost of a few
@@ -23,38 +26,31 @@ Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& option
   const ExhaustiveSearch search(db, search_options);
   for (int combo = 0; combo < 4; ++combo) {
     EstimatorOptions o = options;
-    o.mirror = {(combo & 1) != 0, (combo & 2) != 0};
+    o.mirror = MirrorOf(combo);
     PoseEstimator estimator(db, o);
     double sum = 0;
-    int frames = 0;
     for (const auto& pair : masks) {
       std::array<FeatureStatus, 2> status;
       search.Search(estimator.Views(pair, &status), &result);
       if (!result.hand || result.neighbors.empty()) continue;
       sum += result.neighbors.front().distance;
-      ++frames;
+      ++frames[combo];
     }
-    const double mean = frames > 0 ? sum / frames : std::numeric_limits<double>::infinity();
-    best.mean_distance[combo] = mean;
-    if (mean < best_distance) {
-      best_distance = mean;
-      best_mirror = o.mirror;
-      best_frames = frames;
-    }
+    p.mean_distance[combo] =
+        frames[combo] > 0 ? sum / frames[combo] : std::numeric_limits<double>::infinity();
   }
+  const std::array<double, 4>& d = p.mean_distance;
+  const int best = static_cast<int>(std::min_element(d.begin(), d.end()) - d.begin());
+  if (!std::isfinite(d[best])) return p;
   double second = std::numeric_limits<double>::infinity();
   for (int combo = 0; combo < 4; ++combo) {
-    if (combo != best_mirror[0] + 2 * best_mirror[1]) {
-      second = std::min(second, best.mean_distance[combo]);
-    }
+    if (combo != best) second = std::min(second, d[combo]);
   }
-  best.frames = best_frames;
-  if (!std::isfinite(best_distance)) return best;
-  best.margin = best_distance > 0 ? (second - best_distance) / best_distance
-                                  : std::numeric_limits<double>::infinity();
-  best.decided = best.margin >= kMinPlacementMargin;
-  if (best.decided) best.mirror = best_mirror;
-  return best;
+  p.frames = frames[best];
+  p.margin = d[best] > 0 ? (second - d[best]) / d[best] : std::numeric_limits<double>::infinity();
+  p.decided = p.margin >= kMinPlacementMargin;
+  if (p.decided) p.mirror = MirrorOf(best);
+  return p;
 }
 
 Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& options,
