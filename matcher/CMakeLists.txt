@@ -8,7 +8,7 @@ if(HANDPOSE_BUILD_MATCHER)
   # the one frame loop (Pipeline) with its sinks.
   handpose_library(NAME matcher INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
     SOURCES src/frame_source.cc src/image_sequence.cc src/hand_extractor.cc src/hsv_extractor.cc
-            src/statistical_extractor.cc src/skin_colour.cc
+            src/statistical_extractor.cc src/extraction_kernels.cc src/skin_colour.cc
             src/view_plausibility.cc src/placement.cc src/pose_estimator.cc src/pose_search.cc
             src/result_writer.cc src/temporal_filter.cc src/stereo_source.cc src/pipeline.cc
             src/robot_sink.cc

@@ -17,6 +17,12 @@
 //     dropped, small holes filled;
 //  4. the outline trimmed to where the hand covers half a pixel;
 //  5. the background follows slow change outside the hand's box.
+// Once a hand is found, steps 2-4 work in its box grown by kTrackReach: a hand
+// and forearm fill about a third of the frame, so this is three times less
+// work. When the hand reaches the region's edge (it moved fast, or something
+// joined it) or nothing is found, the frame is done again whole, and every
+// kFullFrameEvery frames it is done whole anyway, so that the hand is found
+// again wherever it went.
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -24,13 +30,24 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
+#include <numeric>
 #include <vector>
 
+#include "extraction_kernels.h"
 #include "handpose/core/error.h"
 #include "handpose/matcher/hand_extractor.h"
 
 namespace handpose {
 namespace {
+
+cv::Rect Grown(const cv::Rect& r, int by) {
+  return r + cv::Size(2 * by, 2 * by) - cv::Point(by, by);
+}
+
+// The top-left `size` of a frame-sized buffer: the regions worked on change
+// size every frame, and reallocating costs more than the work (page faults).
+cv::Mat Head(const cv::Mat& buffer, cv::Size size) { return buffer(cv::Rect({}, size)); }
 
 class StatisticalExtractor : public HandExtractor {
  public:
@@ -40,54 +57,87 @@ class StatisticalExtractor : public HandExtractor {
  private:
   void Precompute(const cv::Mat& mean, const cv::Mat& spread);  // the per-pixel constants
   cv::Vec3f Gain(const cv::Mat& bgr);                           // frame / background, per channel
-  void Classify(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // into strong_, weak_
-  void TextureChanged();  // into weak_f_: the background's texture is gone
-  static void BoxMean(const cv::Mat& src, cv::Mat* dst);  // over the texture window
-  void Connect(cv::Mat* mask);                            // hysteresis, small pieces, holes
-  void TrimRim(cv::Mat* mask);                            // edge pixels less than half hand
-  void Adapt(const cv::Mat& mask);                        // from the frame Classify saw
+  // Steps 2-4 in `region`: the mask, zero outside it.
+  void Segment(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, const cv::Rect& region,
+               cv::Mat* mask);
+  // Into strong_, weak_, distance_ and brightness_ over work_.
+  void Classify(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);
+  void TextureChanged();        // into weak_: the background's texture is gone
+  void Connect(cv::Mat* mask);  // hysteresis, small pieces, holes
+  void TrimRim(cv::Mat* mask);  // edge pixels less than half hand
+  bool OnOutline(const cv::Mat& mask, cv::Point p) const;             // a 4-neighbour is not set
+  float LocalMaxDistance(cv::Point p, const cv::Rect& within) const;  // over 5x5 in `within`
+  bool ReachesEdge() const;  // the hand comes near an inner edge of region_
+  void Adapt(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // away from last_box_
+  // Columns [from, to) of a row of the mean towards row_ (the frame's) at `rate`.
+  void BlendRow(int from, int to, float rate, float* mb, float* mg, float* mr, float* inv_mm) const;
+  int GainColumns() const { return (size_.width + kGainStride / 2 - 1) / kGainStride; }
 
-  static constexpr int kTrimPasses = 3, kAdaptRowStride = 4, kTextureWindow = 5,
-                       kTextureReach = 24;  // pixels round the last hand
+  static constexpr int kTrimPasses = 3, kAdaptRowStride = 4,
+                       kTextureRadius = 2,  // the texture window is 5x5
+      kGainStride = 8,                      // pixels between Gain's samples, both ways
+      kTrackReach = 24,                     // pixels round the last hand worked on
+      kEdgeClearance = 4,                   // the hand keeps this far from the region's edge
+      kFullFrameEvery = 15;                 // frames
 
   ExtractorOptions o_;
   cv::Size size_;
-  // Per pixel, planar for the inner loop: the background mean's channels (they
-  // adapt), 1 / (mu . mu), the squared thresholds, the brightness margin, and
-  // whether it is dark.
-  std::vector<float> mb_, mg_, mr_, inv_mm_, strong2_, weak2_, bright_margin_, dark_;
-  std::array<cv::Mat, 3> planes_, channels_;  // the frame's channels, 8-bit and gained float
-  cv::Mat strong_f_, weak_f_;
-  // Brightness for the texture cue: the frame's, squared, times the
-  // background's; their window means; the background's brightness, window mean
-  // and variance.
-  cv::Mat lum_, lum2_, lum_bg_, mean_i_, mean_ii_, mean_ib_;
-  cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
-  cv::Mat strong_, weak_, labels_;
-  std::vector<std::vector<cv::Point>> small_holes_;  // Connect's, reused
-  std::vector<int> area_;                            // per label
-  std::vector<uint8_t> seeded_;            // per label: holds a strong pixel (then: kept, 255)
-  cv::Mat distance_, local_max_, before_;  // squared colour distance to the background, its 5x5 max
-  cv::Rect last_box_;                      // the hand's box in the last frame (empty: none)
-  int phase_ = 0;                          // the first row Adapt updates next
+  // Per pixel, planar for the inner loop: the background mean's channels and
+  // 1 / (mu . mu + 1) (they adapt); the noise variance; the brightness margin.
+  std::vector<float> mb_, mg_, mr_, inv_mm_, noise2_, bright_margin_;
+  // The mean at Gain's samples (kept with mb_.. by Adapt): a few kilobytes
+  // rather than a cache line per sample of the arrays above.
+  std::vector<cv::Vec3f> gain_grid_;
   std::array<std::vector<float>, 3> ratios_;  // Gain's samples, reused
+
+  cv::Rect region_;  // where the frame is segmented
+  cv::Rect work_;    // region_ with the texture window and the 3x3 median round it
+  std::array<std::vector<float>, 3> row_;  // a row of the frame's channels, gained
+  // Frame-sized buffers, valid over work_ (labels_ and majority_: region-sized
+  // at their top left; before_: TrimRim's): strong and weak evidence, the
+  // squared colour distance to the background, the frame's brightness.
+  cv::Mat strong_, weak_, distance_, brightness_, majority_, labels_, before_;
+  std::vector<cv::Point> candidates_, trimmed_;  // TrimRim's, reused
+  // The background's brightness, its window mean and variance; where it is textured.
+  cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
+  cv::Rect textured_box_;
+  std::array<std::vector<float>, 3> sums_;  // TextureChanged's window sums of a row
+
+  std::vector<std::vector<cv::Point>> small_holes_;  // Connect's, reused
+  struct Run {  // a row's pixels [from, to) of one piece (label)
+    int y, from, to, label;
+  };
+  std::vector<Run> runs_;         // Connect's, of pieces other than the background
+  std::vector<int> area_;         // per label
+  std::vector<uint8_t> seeded_;   // per label: holds a strong pixel (then: kept, 255)
+  cv::Rect hand_box_, kept_box_;  // the largest kept piece's box; that of all kept
+  cv::Rect last_box_;             // hand_box_ of the last frame (empty: none)
+  int phase_ = 0;                 // the first row Adapt updates next
+  int frames_since_full_ = 0;     // frames since one was segmented whole
 };
 
 StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
                                            const BackgroundModel& background)
     : o_(options), size_(background.size()) {
   Precompute(background.Mean(), background.Spread());
+  for (auto& row : row_) row.resize(size_.width);
+  for (auto& sums : sums_) sums.resize(size_.width);
+  for (cv::Mat* m : {&distance_, &brightness_}) m->create(size_, CV_32FC1);
+  for (cv::Mat* m : {&strong_, &weak_, &majority_, &before_}) m->create(size_, CV_8UC1);
+  labels_.create(size_, CV_32SC1);
 }
 
 void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread) {
   cv::transform(mean, bg_lum_, cv::Matx13f(0.114f, 0.587f, 0.299f));
-  BoxMean(bg_lum_, &bg_lum_mean_);
-  BoxMean(bg_lum_.mul(bg_lum_), &bg_lum_var_);
+  // The frame's window sums (WindowSums) repeat the frame's edge: so do these.
+  const cv::Size window(2 * kTextureRadius + 1, 2 * kTextureRadius + 1);
+  cv::boxFilter(bg_lum_, bg_lum_mean_, CV_32F, window, {-1, -1}, true, cv::BORDER_REPLICATE);
+  cv::boxFilter(bg_lum_.mul(bg_lum_), bg_lum_var_, CV_32F, window, {-1, -1}, true,
+                cv::BORDER_REPLICATE);
   bg_lum_var_ -= bg_lum_mean_.mul(bg_lum_mean_);
+  textured_box_ = cv::boundingRect(bg_lum_var_ >= o_.texture_min_sd * o_.texture_min_sd);
   const size_t n = static_cast<size_t>(size_.area());
-  for (auto* v : {&mb_, &mg_, &mr_, &inv_mm_, &strong2_, &weak2_, &bright_margin_, &dark_}) {
-    v->resize(n);
-  }
+  for (auto* v : {&mb_, &mg_, &mr_, &inv_mm_, &noise2_, &bright_margin_}) v->resize(n);
   for (int y = 0; y < size_.height; ++y) {
     const cv::Vec3f* m = mean.ptr<cv::Vec3f>(y);
     const float* sd = spread.ptr<float>(y);
@@ -98,35 +148,35 @@ void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread
       mr_[i] = m[x][2];
       const float mm = m[x].dot(m[x]);
       const float noise = std::max(sd[x], static_cast<float>(o_.noise_floor));
-      const float level = (m[x][0] + m[x][1] + m[x][2]) / 3;
-      dark_[i] = level < o_.dark_background ? 1.0f : 0.0f;
       inv_mm_[i] = 1.0f / (mm + 1.0f);
-      strong2_[i] = static_cast<float>(o_.strong_sigmas * o_.strong_sigmas) * noise * noise;
-      weak2_[i] = static_cast<float>(o_.weak_sigmas * o_.weak_sigmas) * noise * noise;
+      noise2_[i] = noise * noise;
       // alpha - 1 above this is a brightening beyond the noise (weak evidence).
       bright_margin_[i] = static_cast<float>(o_.weak_sigmas) * noise / std::sqrt(mm / 3 + 1.0f);
+    }
+  }
+  for (int y = kGainStride / 2; y < size_.height; y += kGainStride) {
+    for (int x = kGainStride / 2; x < size_.width; x += kGainStride) {
+      gain_grid_.push_back(mean.at<cv::Vec3f>(y, x));
     }
   }
 }
 
 cv::Vec3f StatisticalExtractor::Gain(const cv::Mat& bgr) {
-  // The median ratio per channel over every 4th pixel of every 4th row, away
-  // from the last hand and neither saturated nor black: a median, so that a
-  // hand (or any object) covering less than half the image does not move it.
-  const cv::Rect away =
-      last_box_.empty() ? cv::Rect() : (last_box_ + cv::Size(16, 16) - cv::Point(8, 8));
+  // The median ratio per channel over a sparse grid of pixels away from the
+  // last hand, neither saturated nor black: a median, so that a hand (or any
+  // object) covering less than half the image does not move it.
+  const cv::Rect away = last_box_.empty() ? cv::Rect() : Grown(last_box_, 8);
   for (auto& r : ratios_) r.clear();
-  for (int y = 2; y < size_.height; y += 4) {
+  const cv::Vec3f* m = gain_grid_.data();
+  for (int y = kGainStride / 2; y < size_.height; y += kGainStride) {
     const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
-    const size_t row = static_cast<size_t>(y) * size_.width;
-    for (int x = 2; x < size_.width; x += 4) {
+    for (int x = kGainStride / 2; x < size_.width; x += kGainStride, ++m) {
       if (away.contains({x, y})) continue;
       const cv::Vec3b& v = p[x];
-      const float m[3] = {mb_[row + x], mg_[row + x], mr_[row + x]};
-      if (v[0] > 250 || v[1] > 250 || v[2] > 250 || m[0] < 10 || m[1] < 10 || m[2] < 10) {
+      if (v[0] > 250 || v[1] > 250 || v[2] > 250 || (*m)[0] < 10 || (*m)[1] < 10 || (*m)[2] < 10) {
         continue;
       }
-      for (int c = 0; c < 3; ++c) ratios_[c].push_back(v[c] / m[c]);
+      for (int c = 0; c < 3; ++c) ratios_[c].push_back(v[c] / (*m)[c]);
     }
   }
   cv::Vec3f g(1, 1, 1);
@@ -140,81 +190,79 @@ cv::Vec3f StatisticalExtractor::Gain(const cv::Mat& bgr) {
 }
 
 void StatisticalExtractor::Classify(const cv::Mat& bgr, const cv::Vec3f& ig) {
-  // Planar floats in and out, so that the loop below vectorises; OpenCV's
-  // conversions around it are vectorised too.
-  cv::split(bgr, planes_.data());
-  for (int c = 0; c < 3; ++c) planes_[c].convertTo(channels_[c], CV_32F, ig[c]);
-  strong_f_.create(size_, CV_32FC1);
-  weak_f_.create(size_, CV_32FC1);
-  distance_.create(size_, CV_32FC1);
+  // Planar floats, so that the loop below vectorises; 8-bit evidence out.
   const float shadow = static_cast<float>(o_.shadow_darkest);
   const float brighter = static_cast<float>(o_.brighter);
-  const int n = size_.area();
-  const float *pb = channels_[0].ptr<float>(), *pg = channels_[1].ptr<float>(),
-              *pr = channels_[2].ptr<float>();
-  float* __restrict s = strong_f_.ptr<float>();
-  float* __restrict w = weak_f_.ptr<float>();
-  float* __restrict d = distance_.ptr<float>();
-  const float *mb = mb_.data(), *mg = mg_.data(), *mr = mr_.data(), *imm = inv_mm_.data();
-  const float *t2s = strong2_.data(), *t2w = weak2_.data(), *bm = bright_margin_.data();
-  const float* dark = dark_.data();
-  lum_.create(size_, CV_32FC1);
-  lum2_.create(size_, CV_32FC1);
-  lum_bg_.create(size_, CV_32FC1);
-  float* __restrict gi = lum_.ptr<float>();
-  float* __restrict gii = lum2_.ptr<float>();
-  float* __restrict gib = lum_bg_.ptr<float>();
-  const float* bg_lum = bg_lum_.ptr<float>();
-  // OpenCV's portable SIMD (SSE, NEON, AVX2 as built); the same arithmetic as
-  // the scalar tail.
-  int i = 0;
+  const float strong2 = static_cast<float>(o_.strong_sigmas * o_.strong_sigmas);
+  const float weak2 = static_cast<float>(o_.weak_sigmas * o_.weak_sigmas);
+  // Over a background this dark (the sum of its channels) colour means nothing.
+  const float dark3 = static_cast<float>(3 * o_.dark_background);
+  const float *pb = row_[0].data(), *pg = row_[1].data(), *pr = row_[2].data();
+  for (int y = work_.y; y < work_.br().y; ++y) {
+    const int n = work_.width;
+    ToPlanes(bgr.ptr<uint8_t>(y) + 3 * work_.x, n, ig, row_[0].data(), row_[1].data(),
+             row_[2].data());
+    const size_t at = static_cast<size_t>(y) * size_.width + work_.x;
+    const float *mb = &mb_[at], *mg = &mg_[at], *mr = &mr_[at], *imm = &inv_mm_[at];
+    const float *n2 = &noise2_[at], *bm = &bright_margin_[at];
+    uint8_t* __restrict s = strong_.ptr<uint8_t>(y) + work_.x;
+    uint8_t* __restrict w = weak_.ptr<uint8_t>(y) + work_.x;
+    float* __restrict d = distance_.ptr<float>(y) + work_.x;
+    float* __restrict lum = brightness_.ptr<float>(y) + work_.x;
+    int i = 0;
 #if CV_SIMD
-  const cv::v_float32 one = cv::vx_setall_f32(1), full = cv::vx_setall_f32(255);
-  const cv::v_float32 vshadow = cv::vx_setall_f32(shadow), vbright = cv::vx_setall_f32(brighter);
-  const cv::v_float32 kb = cv::vx_setall_f32(0.114f), kg = cv::vx_setall_f32(0.587f),
-                      kr = cv::vx_setall_f32(0.299f);
-  for (; i + cv::v_float32::nlanes <= n; i += cv::v_float32::nlanes) {
-    const cv::v_float32 b = cv::vx_load(pb + i), g = cv::vx_load(pg + i), r = cv::vx_load(pr + i);
-    const cv::v_float32 ub = cv::vx_load(mb + i), ug = cv::vx_load(mg + i),
-                        ur = cv::vx_load(mr + i);
-    const cv::v_float32 raw = (b * ub + g * ug + r * ur) * cv::vx_load(imm + i);
-    const cv::v_float32 alpha = raw + cv::vx_load(dark + i) * (one - raw);
-    const cv::v_float32 db = b - alpha * ub, dg = g - alpha * ug, dr = r - alpha * ur;
-    const cv::v_float32 cd2 = db * db + dg * dg + dr * dr;
-    const cv::v_float32 eb = b - ub, eg = g - ug, er = r - ur;
-    cv::v_store(d + i, eb * eb + eg * eg + er * er);
-    const cv::v_float32 lum = b * kb + g * kg + r * kr;
-    cv::v_store(gi + i, lum);
-    cv::v_store(gii + i, lum * lum);
-    cv::v_store(gib + i, lum * cv::vx_load(bg_lum + i));
-    const cv::v_float32 strong =
-        (cd2 > cv::vx_load(t2s + i)) | (alpha < vshadow) | (alpha > vbright);
-    const cv::v_float32 weak =
-        strong | (cd2 > cv::vx_load(t2w + i)) | ((alpha - one) > cv::vx_load(bm + i));
-    cv::v_store(s + i, strong & full);
-    cv::v_store(w + i, weak & full);
-  }
+    // OpenCV's portable SIMD (SSE, NEON, AVX2 as built), four float vectors
+    // packed into one of bytes; the same arithmetic as the scalar tail.
+    const cv::v_float32 one = cv::vx_setall_f32(1), vshadow = cv::vx_setall_f32(shadow),
+                        vbright = cv::vx_setall_f32(brighter), vdark = cv::vx_setall_f32(dark3),
+                        vs2 = cv::vx_setall_f32(strong2), vw2 = cv::vx_setall_f32(weak2),
+                        kb = cv::vx_setall_f32(0.114f), kg = cv::vx_setall_f32(0.587f),
+                        kr = cv::vx_setall_f32(0.299f);
+    constexpr int q = cv::v_float32::nlanes;
+    for (; i + 4 * q <= n; i += 4 * q) {
+      std::array<cv::v_int32, 4> vs, vw;
+      for (int j = 0; j < 4; ++j) {
+        const int k = i + j * q;
+        const cv::v_float32 b = cv::vx_load(pb + k), g = cv::vx_load(pg + k),
+                            r = cv::vx_load(pr + k);
+        const cv::v_float32 ub = cv::vx_load(mb + k), ug = cv::vx_load(mg + k),
+                            ur = cv::vx_load(mr + k);
+        const cv::v_float32 raw = (b * ub + g * ug + r * ur) * cv::vx_load(imm + k);
+        const cv::v_float32 alpha = cv::v_select(ub + ug + ur < vdark, one, raw);
+        const cv::v_float32 db = b - alpha * ub, dg = g - alpha * ug, dr = r - alpha * ur;
+        const cv::v_float32 cd2 = db * db + dg * dg + dr * dr;
+        const cv::v_float32 eb = b - ub, eg = g - ug, er = r - ur;
+        cv::v_store(d + k, eb * eb + eg * eg + er * er);
+        cv::v_store(lum + k, b * kb + g * kg + r * kr);
+        const cv::v_float32 noise2 = cv::vx_load(n2 + k);
+        const cv::v_float32 strong = (cd2 > vs2 * noise2) | (alpha < vshadow) | (alpha > vbright);
+        const cv::v_float32 weak =
+            strong | (cd2 > vw2 * noise2) | ((alpha - one) > cv::vx_load(bm + k));
+        vs[j] = cv::v_reinterpret_as_s32(strong);  // all bits set: -1, packs to 255
+        vw[j] = cv::v_reinterpret_as_s32(weak);
+      }
+      cv::v_store(reinterpret_cast<schar*>(s + i),
+                  cv::v_pack(cv::v_pack(vs[0], vs[1]), cv::v_pack(vs[2], vs[3])));
+      cv::v_store(reinterpret_cast<schar*>(w + i),
+                  cv::v_pack(cv::v_pack(vw[0], vw[1]), cv::v_pack(vw[2], vw[3])));
+    }
 #endif
-  for (; i < n; ++i) {
-    const float b = pb[i], g = pg[i], r = pr[i];
-    const float raw = (b * mb[i] + g * mg[i] + r * mr[i]) * imm[i];
-    const float alpha = raw + dark[i] * (1.0f - raw);
-    const float db = b - alpha * mb[i], dg = g - alpha * mg[i], dr = r - alpha * mr[i];
-    const float cd2 = db * db + dg * dg + dr * dr;
-    const float eb = b - mb[i], eg = g - mg[i], er = r - mr[i];
-    d[i] = eb * eb + eg * eg + er * er;
-    const float lum = b * 0.114f + g * 0.587f + r * 0.299f;
-    gi[i] = lum;
-    gii[i] = lum * lum;
-    gib[i] = lum * bg_lum[i];
-    const bool strong = cd2 > t2s[i] || alpha < shadow || alpha > brighter;
-    const bool weak = strong || cd2 > t2w[i] || alpha - 1.0f > bm[i];
-    s[i] = strong ? 255.0f : 0.0f;
-    w[i] = weak ? 255.0f : 0.0f;
+    for (; i < n; ++i) {
+      const float b = pb[i], g = pg[i], r = pr[i];
+      const float raw = (b * mb[i] + g * mg[i] + r * mr[i]) * imm[i];
+      const float alpha = mb[i] + mg[i] + mr[i] < dark3 ? 1.0f : raw;
+      const float db = b - alpha * mb[i], dg = g - alpha * mg[i], dr = r - alpha * mr[i];
+      const float cd2 = db * db + dg * dg + dr * dr;
+      const float eb = b - mb[i], eg = g - mg[i], er = r - mr[i];
+      d[i] = eb * eb + eg * eg + er * er;
+      lum[i] = b * 0.114f + g * 0.587f + r * 0.299f;
+      const bool strong = cd2 > strong2 * n2[i] || alpha < shadow || alpha > brighter;
+      const bool weak = strong || cd2 > weak2 * n2[i] || alpha - 1.0f > bm[i];
+      s[i] = strong ? 255 : 0;
+      w[i] = weak ? 255 : 0;
+    }
   }
   TextureChanged();
-  strong_f_.convertTo(strong_, CV_8U);
-  weak_f_.convertTo(weak_, CV_8U);
 }
 
 void StatisticalExtractor::TextureChanged() {
@@ -222,74 +270,80 @@ void StatisticalExtractor::TextureChanged() {
   // hides it: a low normalised correlation of brightness over a window is weak
   // evidence of the hand even where the colour says "a shadow" (a dark hand
   // over a light surface of its own hue). Near the last hand only (its
-  // shadow is there too), and over the whole frame while there is none.
-  const cv::Rect near = last_box_.empty()
-                            ? cv::Rect({}, size_)
-                            : (last_box_ + cv::Size(2 * kTextureReach, 2 * kTextureReach) -
-                               cv::Point(kTextureReach, kTextureReach)) &
-                                  cv::Rect({}, size_);
-  BoxMean(lum_(near), &mean_i_);
-  BoxMean(lum2_(near), &mean_ii_);
-  BoxMean(lum_bg_(near), &mean_ib_);
+  // shadow is there too), and over the whole region while there is none.
+  const cv::Rect near =
+      (last_box_.empty() ? region_ : Grown(last_box_, kTrackReach) & region_) & textured_box_;
+  if (near.empty()) return;
+  WindowSums window(brightness_, bg_lum_, kTextureRadius, near, work_);
+  const float per_pixel = 1.0f / ((2 * kTextureRadius + 1) * (2 * kTextureRadius + 1));
   const float min_var = static_cast<float>(o_.texture_min_sd * o_.texture_min_sd);
-  const float max_ncc = static_cast<float>(o_.texture_max_correlation);
-  for (int y = 0; y < near.height; ++y) {
-    const float *mi = mean_i_.ptr<float>(y), *mii = mean_ii_.ptr<float>(y),
-                *mib = mean_ib_.ptr<float>(y);
-    const float* mb = bg_lum_mean_.ptr<float>(near.y + y) + near.x;
-    const float* vb = bg_lum_var_.ptr<float>(near.y + y) + near.x;
-    float* w = weak_f_.ptr<float>(near.y + y) + near.x;
-    for (int x = 0; x < near.width; ++x) {
-      if (vb[x] < min_var) continue;  // a plain background: nothing to tell
-      const float vi = mii[x] - mi[x] * mi[x];
-      const float cov = mib[x] - mi[x] * mb[x];
-      // ncc < max_ncc, without a root or a division: cov < max * sqrt(vi * vb).
-      const float bound = max_ncc * max_ncc * std::max(vi, 0.0f) * vb[x];
-      if (cov <= 0 || cov * cov < bound) w[x] = 255.0f;
+  const float max_ncc2 =
+      static_cast<float>(o_.texture_max_correlation * o_.texture_max_correlation);
+  for (int y = near.y; y < near.br().y; ++y) {
+    window.NextRow(sums_[0].data(), sums_[1].data(), sums_[2].data());
+    const float *sa = sums_[0].data(), *saa = sums_[1].data(), *sab = sums_[2].data();
+    const float* mb = bg_lum_mean_.ptr<float>(y) + near.x;
+    const float* vb = bg_lum_var_.ptr<float>(y) + near.x;
+    uint8_t* __restrict w = weak_.ptr<uint8_t>(y) + near.x;
+    for (int x = 0; x < near.width; ++x) {  // branch-free, so that it vectorises
+      const float mi = sa[x] * per_pixel;
+      const float vi = std::max(saa[x] * per_pixel - mi * mi, 0.0f);
+      const float cov = sab[x] * per_pixel - mi * mb[x];
+      // ncc < max_ncc, without a root or a division: cov < max * sqrt(vi * vb);
+      // over a textured background only (a plain one tells nothing).
+      const int hidden = (vb[x] >= min_var) & ((cov <= 0) | (cov * cov < max_ncc2 * vi * vb[x]));
+      w[x] |= static_cast<uint8_t>(-hidden);
     }
   }
-}
-
-void StatisticalExtractor::BoxMean(const cv::Mat& src, cv::Mat* dst) {
-  // Separable: three times faster than cv::blur on floats with this OpenCV.
-  static const cv::Mat kernel = cv::Mat::ones(1, kTextureWindow, CV_32F) / kTextureWindow;
-  cv::sepFilter2D(src, *dst, CV_32F, kernel, kernel.t());
 }
 
 void StatisticalExtractor::Connect(cv::Mat* mask) {
   // A weak pixel needs weak neighbours (a 3x3 majority): noise makes lone weak
   // pixels, which would otherwise chain onto the hand's outline.
-  cv::medianBlur(weak_, weak_, 3);
-  cv::bitwise_or(weak_, strong_, weak_);
+  cv::Mat majority = Head(majority_, region_.size()), labels = Head(labels_, region_.size());
+  MedianOrSeed(weak_, strong_, region_, &majority);
   // Weak pieces that are big enough and hold a strong pixel are the hand: two
-  // passes over the labels, whatever the number of pieces (noise makes many).
-  const int n = cv::connectedComponents(weak_, labels_, 8, CV_32S,
+  // passes over the labels, whatever the number of pieces (noise makes many);
+  // OpenCV's statistics would cost four times the labelling.
+  const int n = cv::connectedComponents(majority, labels, 8, CV_32S,
                                         cv::CCL_BBDT);  // the fastest here by 3x
   area_.assign(n, 0);
   seeded_.assign(n, 0);
-  for (int y = 0; y < size_.height; ++y) {
-    const int* l = labels_.ptr<int>(y);
-    const uint8_t* s = strong_.ptr<uint8_t>(y);
-    for (int x = 0; x < size_.width; ++x) {
-      ++area_[l[x]];
-      seeded_[l[x]] |= s[x];
+  runs_.clear();
+  for (int y = 0; y < region_.height; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const uint8_t* s = strong_.ptr<uint8_t>(region_.y + y) + region_.x;
+    for (int x = 0, end; x < region_.width; x = end) {
+      const int label = l[x];
+      for (end = x + 1; end < region_.width && l[end] == label; ++end) {
+      }
+      if (label == 0) continue;
+      area_[label] += end - x;
+      seeded_[label] |= std::accumulate(s + x, s + end, uint8_t{0}, std::bit_or<>());
+      runs_.push_back({region_.y + y, region_.x + x, region_.x + end, label});
     }
   }
-  for (int i = 0; i < n; ++i) seeded_[i] = i > 0 && seeded_[i] && area_[i] >= o_.min_area ? 255 : 0;
-  mask->create(size_, CV_8UC1);
-  for (int y = 0; y < size_.height; ++y) {
-    const int* l = labels_.ptr<int>(y);
-    uint8_t* m = mask->ptr<uint8_t>(y);
-    for (int x = 0; x < size_.width; ++x) m[x] = seeded_[l[x]];
+  int hand = 0;  // the largest kept piece's label (0: none)
+  for (int i = 1; i < n; ++i) {
+    seeded_[i] = seeded_[i] && area_[i] >= o_.min_area ? 255 : 0;
+    if (seeded_[i] && (hand == 0 || area_[i] > area_[hand])) hand = i;
   }
-  const cv::Rect all = cv::boundingRect(*mask);  // the box of what is kept
-  if (o_.fill_holes <= 0) return;
+  mask->create(size_, CV_8UC1);
+  mask->setTo(0);
+  hand_box_ = kept_box_ = {};
+  for (const Run& run : runs_) {
+    if (!seeded_[run.label]) continue;
+    std::fill(mask->ptr<uint8_t>(run.y) + run.from, mask->ptr<uint8_t>(run.y) + run.to, 255);
+    const cv::Rect r(run.from, run.y, run.to - run.from, 1);
+    kept_box_ |= r;
+    if (run.label == hand) hand_box_ |= r;
+  }
+  if (o_.fill_holes <= 0 || kept_box_.empty()) return;
   // Holes: background pieces enclosed by the mask, filled when small (a finger
   // crossing a background of its own colour), left when large (the gap of a pinch).
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
-  if (all.empty()) return;
-  cv::Mat kept = (*mask)(all);
+  cv::Mat kept = (*mask)(kept_box_);
   cv::findContours(kept, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
   small_holes_.clear();
   for (size_t i = 0; i < contours.size(); ++i) {
@@ -300,48 +354,92 @@ void StatisticalExtractor::Connect(cv::Mat* mask) {
   if (!small_holes_.empty()) cv::drawContours(kept, small_holes_, -1, 255, cv::FILLED);
 }
 
+bool StatisticalExtractor::ReachesEdge() const {
+  // Sides of the region on the frame's border do not count: the forearm enters there.
+  const cv::Rect& box = hand_box_;
+  if (box.empty()) return false;
+  const cv::Rect inner(region_.x + (region_.x > 0 ? kEdgeClearance : 0),
+                       region_.y + (region_.y > 0 ? kEdgeClearance : 0), 0, 0);
+  const int right = region_.br().x - (region_.br().x < size_.width ? kEdgeClearance : 0);
+  const int bottom = region_.br().y - (region_.br().y < size_.height ? kEdgeClearance : 0);
+  return box.x < inner.x || box.y < inner.y || box.br().x > right || box.br().y > bottom;
+}
+
 void StatisticalExtractor::TrimRim(cv::Mat* mask) {
   // An edge pixel mixes hand and background (anti-aliasing, blur, the sensor's
   // footprint, JPEG ringing); the weak threshold takes it in at a small share
   // of hand. Keep it only when it is at least half as far from the background
   // as the nearest pixels of the hand, so that the outline lies where the hand
   // covers half the pixel, as in a rendered silhouette. A few passes, as
-  // ringing and blur reach a few pixels out.
-  const cv::Rect box = cv::boundingRect(*mask);
+  // ringing and blur reach a few pixels out: the first over the outline, the
+  // next over the pixels beside those the last pass trimmed.
+  const cv::Rect& box = kept_box_;
   if (box.empty()) return;
-  const cv::Rect roi = (box + cv::Size(4, 4) - cv::Point(2, 2)) & cv::Rect({}, size_);
-  cv::dilate(distance_(roi), local_max_, cv::Mat::ones(5, 5, CV_8UC1));
-  const int w = size_.width, h = size_.height;
-  for (int pass = 0; pass < kTrimPasses; ++pass) {
-    mask->copyTo(before_);  // edges are those of the mask before the pass
-    bool trimmed = false;
-    for (int y = roi.y; y < roi.y + roi.height; ++y) {
-      uint8_t* out = mask->ptr<uint8_t>(y);
-      const uint8_t* m = before_.ptr<uint8_t>(y);
-      const uint8_t* up = before_.ptr<uint8_t>(std::max(y - 1, 0));
-      const uint8_t* down = before_.ptr<uint8_t>(std::min(y + 1, h - 1));
-      const float* d = distance_.ptr<float>(y);
-      const float* lm = local_max_.ptr<float>(y - roi.y) - roi.x;
-      for (int x = roi.x; x < roi.x + roi.width; ++x) {
-        if (m[x] == 0) continue;
-        const bool edge =
-            up[x] == 0 || down[x] == 0 || (x > 0 && m[x - 1] == 0) || (x + 1 < w && m[x + 1] == 0);
-        // Squared distances: half the distance is a quarter of its square.
-        if (edge && d[x] < 0.25f * lm[x]) out[x] = 0, trimmed = true;
+  cv::Mat inner = Head(before_, box.size());
+  // The frame's edge does not make an outline: the erosion's border is "set".
+  cv::erode((*mask)(box), inner, cv::getStructuringElement(cv::MORPH_CROSS, {3, 3}));
+  cv::bitwise_xor((*mask)(box), inner, inner);  // set, with a neighbour not set
+  cv::findNonZero(inner, candidates_);
+  for (cv::Point& p : candidates_) p += box.tl();
+  const cv::Rect around = Grown(box, 2) & work_;  // distance_ is this frame's over work_
+  for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
+    trimmed_.clear();
+    for (const cv::Point& p : candidates_) {
+      // Squared distances: half the distance is a quarter of its square.
+      if (mask->at<uint8_t>(p) && OnOutline(*mask, p) &&
+          distance_.at<float>(p) < 0.25f * LocalMaxDistance(p, around)) {
+        trimmed_.push_back(p);
       }
     }
-    if (!trimmed) return;
+    for (const cv::Point& p : trimmed_) mask->at<uint8_t>(p) = 0;
+    candidates_.clear();
+    for (const cv::Point& p : trimmed_) {
+      for (const cv::Point& q :
+           {p + cv::Point(1, 0), p - cv::Point(1, 0), p + cv::Point(0, 1), p - cv::Point(0, 1)}) {
+        if (box.contains(q) && mask->at<uint8_t>(q)) candidates_.push_back(q);
+      }
+    }
   }
 }
 
-void StatisticalExtractor::Adapt(const cv::Mat& mask) {
-  last_box_ = cv::boundingRect(mask);
+bool StatisticalExtractor::OnOutline(const cv::Mat& mask, cv::Point p) const {
+  // Past the frame's edge counts as set, as in TrimRim's erosion.
+  return (p.x > 0 && !mask.at<uint8_t>(p.y, p.x - 1)) ||
+         (p.x + 1 < size_.width && !mask.at<uint8_t>(p.y, p.x + 1)) ||
+         (p.y > 0 && !mask.at<uint8_t>(p.y - 1, p.x)) ||
+         (p.y + 1 < size_.height && !mask.at<uint8_t>(p.y + 1, p.x));
+}
+
+float StatisticalExtractor::LocalMaxDistance(cv::Point p, const cv::Rect& within) const {
+  const cv::Rect window = cv::Rect(p.x - 2, p.y - 2, 5, 5) & within;
+  float m = 0;
+  for (int y = window.y; y < window.br().y; ++y) {
+    const float* d = distance_.ptr<float>(y);
+    for (int x = window.x; x < window.br().x; ++x) m = std::max(m, d[x]);
+  }
+  return m;
+}
+
+void StatisticalExtractor::BlendRow(int from, int to, float rate, float* __restrict mb,
+                                    float* __restrict mg, float* __restrict mr,
+                                    float* __restrict inv_mm) const {
+  const float* __restrict b = row_[0].data();
+  const float* __restrict g = row_[1].data();
+  const float* __restrict r = row_[2].data();
+  for (int x = from; x < to; ++x) {
+    mb[x] += rate * (b[x] - mb[x]);
+    mg[x] += rate * (g[x] - mg[x]);
+    mr[x] += rate * (r[x] - mr[x]);
+    inv_mm[x] = 1.0f / (mb[x] * mb[x] + mg[x] * mg[x] + mr[x] * mr[x] + 1.0f);
+  }
+}
+
+void StatisticalExtractor::Adapt(const cv::Mat& bgr, const cv::Vec3f& ig) {
   if (o_.adapt_rate <= 0) return;
   // A quarter of the rows a frame, in turn: the background changes slowly, and
   // this is the extractor's costliest loop when done whole.
   phase_ = (phase_ + 1) % kAdaptRowStride;
-  const cv::Rect hand =
-      last_box_.empty() ? cv::Rect() : last_box_ + cv::Size(8, 8) - cv::Point(4, 4);
+  const cv::Rect hand = last_box_.empty() ? cv::Rect() : Grown(last_box_, 4);
   const float a = static_cast<float>(o_.adapt_rate);
   const int width = size_.width;
   for (int y = phase_; y < size_.height; y += kAdaptRowStride) {
@@ -349,28 +447,38 @@ void StatisticalExtractor::Adapt(const cv::Mat& mask) {
     const int skip_from = row_has_hand ? std::clamp(hand.x, 0, width) : width;
     const int skip_to = row_has_hand ? std::clamp(hand.x + hand.width, 0, width) : width;
     const size_t row = static_cast<size_t>(y) * width;
-    const float *cb = channels_[0].ptr<float>(y), *cg = channels_[1].ptr<float>(y),
-                *cr = channels_[2].ptr<float>(y);
-    float *mb = &mb_[row], *mg = &mg_[row], *mr = &mr_[row], *imm = &inv_mm_[row];
-    for (const auto& [from, to] : {std::pair{0, skip_from}, std::pair{skip_to, width}}) {
-      for (int x = from; x < to; ++x) {
-        mb[x] += a * (cb[x] - mb[x]);
-        mg[x] += a * (cg[x] - mg[x]);
-        mr[x] += a * (cr[x] - mr[x]);
-        imm[x] = 1.0f / (mb[x] * mb[x] + mg[x] * mg[x] + mr[x] * mr[x] + 1.0f);
-      }
-    }
+    ToPlanes(bgr.ptr<uint8_t>(y), width, ig, row_[0].data(), row_[1].data(), row_[2].data());
+    float *mb = &mb_[row], *mg = &mg_[row], *mr = &mr_[row];
+    BlendRow(0, skip_from, a, mb, mg, mr, &inv_mm_[row]);
+    BlendRow(skip_to, width, a, mb, mg, mr, &inv_mm_[row]);
+    if (y % kGainStride != kGainStride / 2) continue;
+    cv::Vec3f* grid = &gain_grid_[static_cast<size_t>(y / kGainStride) * GainColumns()];
+    for (int x = kGainStride / 2; x < width; x += kGainStride) *grid++ = {mb[x], mg[x], mr[x]};
   }
+}
+
+void StatisticalExtractor::Segment(const cv::Mat& bgr, const cv::Vec3f& inverse_gain,
+                                   const cv::Rect& region, cv::Mat* mask) {
+  region_ = region;
+  work_ = Grown(region, kTextureRadius) & cv::Rect({}, size_);
+  Classify(bgr, inverse_gain);
+  Connect(mask);
 }
 
 ExtractionStats StatisticalExtractor::Extract(const cv::Mat& bgr, cv::Mat* mask) {
   CheckFrame(bgr, size_);
   const cv::Vec3f gain = Gain(bgr);
   const cv::Vec3f inverse(1 / gain[0], 1 / gain[1], 1 / gain[2]);
-  Classify(bgr, inverse);
-  Connect(mask);
+  const cv::Rect frame({}, size_);
+  const bool track = !last_box_.empty() && ++frames_since_full_ < kFullFrameEvery;
+  Segment(bgr, inverse, track ? Grown(last_box_, kTrackReach) & frame : frame, mask);
+  if (track && (hand_box_.empty() || ReachesEdge())) {
+    Segment(bgr, inverse, frame, mask);
+  }
+  if (region_ == frame) frames_since_full_ = 0;
   TrimRim(mask);
-  Adapt(*mask);
+  last_box_ = hand_box_;
+  Adapt(bgr, inverse);
   ExtractionStats stats;
   // Green weighs most in brightness; the gate (view_plausibility.h) reads this.
   stats.brightness_ratio = 0.11 * gain[0] + 0.59 * gain[1] + 0.3 * gain[2];

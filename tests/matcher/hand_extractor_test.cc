@@ -92,6 +92,43 @@ TEST_P(EveryExtractor, RefusesAFrameOfAnotherSize) {
 INSTANTIATE_TEST_SUITE_P(HandExtractor, EveryExtractor,
                          testing::Values(ExtractionMethod::kStatistical, ExtractionMethod::kHsv));
 
+// Once it has found a hand the statistical extractor works round it; that
+// must only save time: the masks are those of an extractor that sees each
+// frame afresh, whole.
+TEST(StatisticalExtractor, WorkingRoundTheHandGivesTheWholeFrameMask) {
+  const cv::Mat bg = Background();
+  BackgroundModel model;
+  for (int i = 0; i < 5; ++i) model.Add(bg);
+  ExtractorOptions o;
+  o.adapt_rate = 0;  // the fresh extractor has not adapted either
+  const auto tracking = HandExtractor::Create(o, model);
+  cv::Mat tracked, fresh;
+  for (int step = 0; step < 20; ++step) {  // 7 pixels a frame: within the region
+    const cv::Mat hand =
+        test::SyntheticHand(-30 + 3 * step, {320, 240}, cv::Point2d(90.0 + 7 * step, 165));
+    const cv::Mat frame = Frame(bg, hand, 1.0);
+    tracking->Extract(frame, &tracked);
+    HandExtractor::Create(o, model)->Extract(frame, &fresh);
+    ASSERT_GT(IoU(tracked, hand), 0.97) << step;
+    EXPECT_EQ(cv::norm(tracked, fresh, cv::NORM_L1), 0) << step;
+  }
+}
+
+// A hand that moved further than the region reaches (or a cut in the video)
+// is found again at once, not lost.
+TEST(StatisticalExtractor, FindsAHandThatJumped) {
+  const cv::Mat bg = Background();
+  BackgroundModel model;
+  for (int i = 0; i < 5; ++i) model.Add(bg);
+  const auto extractor = HandExtractor::Create({}, model);
+  cv::Mat mask;
+  for (const int wrist_x : {80, 240, 240, 120}) {
+    const cv::Mat hand = test::SyntheticHand(0, {320, 240}, cv::Point2d(wrist_x, 165));
+    extractor->Extract(Frame(bg, hand, 1.0), &mask);
+    EXPECT_GT(IoU(mask, hand), 0.97) << wrist_x;
+  }
+}
+
 TEST(HandExtractor, RefusesBadOptionsAndNoBackground) {
   BackgroundModel model;
   model.Add(Background());

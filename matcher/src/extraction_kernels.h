@@ -1,0 +1,45 @@
+// Pixel loops of the statistical extractor (statistical_extractor.cc) that
+// are not about hands: format conversion, a binary median, window sums.
+// Internal to the matcher library.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace handpose {
+
+// A row of n 8-bit BGR pixels as three float planes, each times its gain.
+void ToPlanes(const uint8_t* bgr, int n, const cv::Vec3f& gain, float* b, float* g, float* r);
+
+// Over `region` of the frame-sized binary images `weak` and `strong` (0 or
+// 255): 255 where `weak`'s 3x3 median is (5 of the 9 set, the frame's edge
+// replicated, as cv::medianBlur gives it) or `strong` is set. `weak` must be
+// valid one pixel round `region` inside the frame. `out` is region-sized.
+void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& region, cv::Mat* out);
+
+// Sums of a, a * a and a * b over the square windows of the pixels of `area`,
+// row after row, for float images a and b of the same size. The sums slide
+// down the rows (two rows a step, whatever the window). Rows and columns past
+// `bounds` (which holds `area`) repeat its edge; a and b are read inside it.
+class WindowSums {
+ public:
+  WindowSums(const cv::Mat& a, const cv::Mat& b, int radius, const cv::Rect& area,
+             const cv::Rect& bounds);
+  // The next row's sums for area's columns, from area.y on; each array area.width long.
+  void NextRow(float* sum_a, float* sum_aa, float* sum_ab);
+
+ private:
+  void AddRow(int y, float sign);  // row y (clamped into bounds_) into the column sums
+
+  const cv::Mat &a_, &b_;
+  int radius_;
+  cv::Rect area_, bounds_;
+  int y_;  // the row NextRow gives next
+  // Per column from area_.x - radius_ to area_.br().x + radius_: the sums over
+  // the window's rows of a, aa and ab.
+  std::array<std::vector<float>, 3> columns_;
+};
+
+}  // namespace handpose
