@@ -8,15 +8,11 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
-
-#include <opencv2/imgcodecs.hpp>
-
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
-#include "handpose/core/image_io.h"
-#include "handpose/matcher/frame_source.h"
 #include "handpose/matcher/hand_extractor.h"
 #include "handpose/matcher/pipeline.h"
+#include "handpose/matcher/stereo_source.h"
 
 using namespace handpose;
 
@@ -27,19 +23,23 @@ int main(int argc, char** argv) {
   app.add_option("--db", db_path)->required();
   app.add_option("--clip", clip, "folder written by handdb clip")->required();
   app.add_option("--repeat", repeat, "passes over the clip")->capture_default_str();
+  int background_frames = 10;
+  app.add_option("--background", background_frames,
+                 "the streams' first frames taken as the background (handdb clip writes 10)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const PoseDatabase db = PoseDatabase::Open(db_path);
-    std::array<BackgroundModel, 2> background;
+    // The background as handmatch run takes it by default: the streams' first frames.
+    CameraSourceOptions source_options;
+    source_options.background_frames = background_frames;
+    CameraStereoSource camera(clip + "/cam0.avi", clip + "/cam1.avi", source_options);
+    const std::array<BackgroundModel, 2> background = camera.background();
     std::vector<std::array<cv::Mat, 2>> frames;
-    {
-      FrameSource s0(clip + "/cam0.avi"), s1(clip + "/cam1.avi");
-      background[0].Add(ReadBgrImage(clip + "/background0.png"));
-      background[1].Add(ReadBgrImage(clip + "/background1.png"));
-      std::array<cv::Mat, 2> pair;
-      while (s0.Read(&pair[0]) && s1.Read(&pair[1]))
-        frames.push_back({pair[0].clone(), pair[1].clone()});
+    for (StereoFrame f; camera.Next(&f);) {  // not paced: realtime is off
+      if (f.usable) frames.push_back({f.images[0].clone(), f.images[1].clone()});
     }
+    if (frames.empty()) throw InputError(clip, "no frame pair after the background frames");
     std::printf("%zu frame pairs of %dx%d, database %llu entries\n", frames.size(),
                 frames[0][0].cols, frames[0][0].rows, static_cast<unsigned long long>(db.size()));
     cv::setNumThreads(1);
