@@ -73,6 +73,7 @@ class StatisticalExtractor : public HandExtractor {
   void BlendRow(int from, int to, float rate, float* mb, float* mg, float* mr, float* inv_mm) const;
   int GainColumns() const { return (size_.width + kGainStride / 2 - 1) / kGainStride; }
 
+  static constexpr float kRimShare = 0.45f;  // TrimRim's
   static constexpr int kTrimPasses = 3, kAdaptRowStride = 4,
                        kTextureRadius = 2,  // the texture window is 5x5
       kGainStride = 8,                      // pixels between Gain's samples, both ways
@@ -368,9 +369,13 @@ bool StatisticalExtractor::ReachesEdge() const {
 void StatisticalExtractor::TrimRim(cv::Mat* mask) {
   // An edge pixel mixes hand and background (anti-aliasing, blur, the sensor's
   // footprint, JPEG ringing); the weak threshold takes it in at a small share
-  // of hand. Keep it only when it is at least half as far from the background
-  // as the nearest pixels of the hand, so that the outline lies where the hand
-  // covers half the pixel, as in a rendered silhouette. A few passes, as
+  // of hand. Keep it only when it is at least kRimShare as far from the
+  // background as the hand nearby is, so that the outline lies where the hand
+  // covers half the pixel, as in a rendered silhouette: "nearby" is the most
+  // distant pixel of the 5x5 window, which noise and texture bias upwards, so
+  // the share is under a half (0.45: on the tuning seed, of 0.3 to 0.6, the
+  // one whose worst condition's mask IoU is best; clutter prefers less, JPEG
+  // more). A few passes, as
   // ringing and blur reach a few pixels out: the first over the outline, the
   // next over the pixels beside those the last pass trimmed.
   const cv::Rect& box = kept_box_;
@@ -385,9 +390,9 @@ void StatisticalExtractor::TrimRim(cv::Mat* mask) {
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
     trimmed_.clear();
     for (const cv::Point& p : candidates_) {
-      // Squared distances: half the distance is a quarter of its square.
+      // Squared distances, so the share squared.
       if (mask->at<uint8_t>(p) && OnOutline(*mask, p) &&
-          distance_.at<float>(p) < 0.25f * LocalMaxDistance(p, around)) {
+          distance_.at<float>(p) < kRimShare * kRimShare * LocalMaxDistance(p, around)) {
         trimmed_.push_back(p);
       }
     }
