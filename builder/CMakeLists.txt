@@ -3,6 +3,7 @@
 handpose_library(NAME builder INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES src/build_journal.cc src/database_builder.cc src/entry_renderer.cc src/scene_effects.cc
           src/natural_pose_prior.cc src/offscreen_renderer.cc src/pose_grid.cc src/progress_bar.cc
+          src/synergy_motion.cc
           src/test_clip.cc src/test_set.cc
   PUBLIC handpose_database handpose_hand handpose_rig handpose_features
          nlohmann_json::nlohmann_json  # test_clip.h: the conditions as JSON
@@ -19,5 +20,9 @@ if(HANDPOSE_BUILD_BENCHMARKS)
   # The feature step on rendered masks (the builder renders them).
   add_executable(bench_features bench/features_bench.cc)
   target_link_libraries(bench_features PRIVATE handpose_builder benchmark::benchmark
+                        handpose_warnings)
+  # The core's CPU silhouettes against OSMesa's, in one run.
+  add_executable(bench_rasterizer bench/rasterizer_bench.cc)
+  target_link_libraries(bench_rasterizer PRIVATE handpose_builder handpose_render CLI11::CLI11
                         handpose_warnings)
 endif()

@@ -27,6 +27,11 @@ handpose_library(NAME rig INCLUDE ${inc}
   PUBLIC handpose_core Eigen3::Eigen
   PRIVATE fmt::fmt yaml-cpp)
 
+# Silhouettes of the posed mesh on the CPU (what a fit renders), agreeing with OSMesa's.
+handpose_library(NAME render INCLUDE ${inc}
+  SOURCES src/render/silhouette_rasterizer.cc
+  PUBLIC handpose_hand handpose_rig opencv_core)
+
 # The silhouette features: one code path for renders and camera frames.
 handpose_library(NAME features INCLUDE ${inc}
   SOURCES src/features/hand_region.cc src/features/forearm.cc src/features/reference_point.cc

@@ -13,6 +13,7 @@
 
 #include "handpose/builder/natural_pose_prior.h"
 #include "handpose/builder/offscreen_renderer.h"
+#include "handpose/builder/synergy_motion.h"
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
 #include "handpose/rig/camera_rig.h"
@@ -62,6 +63,7 @@ const std::vector<std::pair<const char*, const char*>>& Gestures() {
 // every DOF independently.
 HandPose KeyPose(Motion motion, uint64_t seed, int k) {
   if (motion == Motion::kUniform) return SampleUniformPose(seed, k);
+  if (motion == Motion::kSynergy) return SynergyKeyPose(seed, k);
   HandPose p = SampleNaturalPose(seed, k);
   if (k % 3 == 2) {
     const auto& g = Gestures()[(k / 3) % Gestures().size()];
@@ -380,8 +382,10 @@ std::optional<HandPose> PoseAt(const ClipOptions& o, double f) {
   const int segment = static_cast<int>(std::floor(f / o.frames_per_pose));
   const double t = (f - segment * o.frames_per_pose) / o.frames_per_pose;
   if (o.script.empty()) {
-    return Interpolate(KeyPose(o.motion, o.seed, segment), KeyPose(o.motion, o.seed, segment + 1),
-                       t);
+    const HandPose a = KeyPose(o.motion, o.seed, segment);
+    const HandPose b = KeyPose(o.motion, o.seed, segment + 1);
+    return o.motion == Motion::kSynergy ? SynergyTransition(a, b, t, o.seed, segment)
+                                        : Interpolate(a, b, t);
   }
   const auto here = ScriptPose(o.script, segment);
   if (!here) return std::nullopt;
@@ -395,7 +399,10 @@ void WriteClipInfo(const ClipOptions& o, const CameraRig& rig) {
   meta["frames"] = o.frames;
   meta["background_frames"] = o.background_frames;
   meta["fps"] = o.fps;
-  meta["motion"] = o.motion == Motion::kNatural ? "natural (with scripted gestures)" : "uniform";
+  meta["motion"] = o.motion == Motion::kNatural ? "natural (with scripted gestures)"
+                   : o.motion == Motion::kSynergy
+                       ? "synergy (a second natural-motion model, with fingerspelling)"
+                       : "uniform";
   if (!o.script.empty()) meta["script"] = o.script;
   meta["frames_per_pose"] = o.frames_per_pose;
   meta["conditions"] = ConditionsJson(o.conditions);
@@ -409,6 +416,17 @@ void WriteClipInfo(const ClipOptions& o, const CameraRig& rig) {
 
 const char* BackdropName(Backdrop b) {
   return b == Backdrop::kClutter ? "clutter" : b == Backdrop::kPhoto ? "photo" : "smooth";
+}
+
+const char* MotionName(Motion m) {
+  return m == Motion::kSynergy ? "synergy" : m == Motion::kUniform ? "uniform" : "natural";
+}
+
+Motion MotionNamed(const std::string& name) {
+  for (const Motion m : {Motion::kNatural, Motion::kSynergy, Motion::kUniform}) {
+    if (name == MotionName(m)) return m;
+  }
+  throw InputError("--motion", fmt::format("unknown motion '{}'", name));
 }
 
 const char* SkinToneName(SkinTone t) {

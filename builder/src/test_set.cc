@@ -37,7 +37,8 @@ SkinTone SkinOf(const std::string& subject) {
 }
 
 const std::vector<std::string>& AllSets() {
-  static const std::vector<std::string> v = {"natural", "uniform", "handfree"};
+  // New sets go last: a clip's seed comes from its set's place here.
+  static const std::vector<std::string> v = {"natural", "uniform", "handfree", "synergy"};
   return v;
 }
 const std::vector<std::string>& AllSubjects() {
@@ -142,7 +143,7 @@ int WriteTestSet(const TestSetOptions& o) {
         clip.mesh_path = o.mesh_path;
         clip.rig_path = o.rig_path;
         clip.shape = Subject(subject);
-        clip.motion = set == "uniform" ? Motion::kUniform : Motion::kNatural;
+        clip.motion = set == "handfree" ? Motion::kNatural : MotionNamed(set);
         clip.conditions = Conditions(condition);
         clip.conditions.skin = SkinOf(subject);
         if (set == "handfree") {

@@ -29,8 +29,13 @@ Action AddClipCommand(CLI::App& app) {
   cmd->add_option("--scale", o->shape.scale, "hand size factor")->capture_default_str();
   cmd->add_option("--finger-thickness", o->shape.finger_thickness)->capture_default_str();
   cmd->add_option("--palm-breadth", o->shape.palm_breadth)->capture_default_str();
-  auto uniform = std::make_shared<bool>(false);
-  cmd->add_flag("--uniform", *uniform, "independent uniform joints instead of natural motion");
+  auto motion = std::make_shared<std::string>("natural");
+  cmd->add_option("--motion", *motion,
+                  "natural: the database's prior with gestures; synergy: a second, independent "
+                  "natural-motion model (out of the database's prior); uniform: independent "
+                  "uniform joints")
+      ->check(CLI::IsMember({"natural", "synergy", "uniform"}))
+      ->capture_default_str();
   cmd->add_option("--script", o->script,
                   "gestures in order instead (open,grasp,pinch,point,two,three,four,letter_y,"
                   "letter_l; away = no hand; camera failures while the hand holds still: cap0, "
@@ -75,9 +80,9 @@ Action AddClipCommand(CLI::App& app) {
       ->check(CLI::IsMember({"light", "medium", "dark"}))
       ->capture_default_str();
   cmd->add_flag("--moving-object", c.moving_object, "an object crosses the scene");
-  return [o, hand, uniform, backdrop, skin]() {
+  return [o, hand, motion, backdrop, skin]() {
     ClipOptions options = *o;
-    options.motion = *uniform ? Motion::kUniform : Motion::kNatural;
+    options.motion = MotionNamed(*motion);
     options.hand = *hand == "left" ? Handedness::kLeft : Handedness::kRight;
     options.conditions.backdrop = *backdrop == "clutter" ? Backdrop::kClutter
                                   : *backdrop == "photo" ? Backdrop::kPhoto

@@ -19,7 +19,9 @@ Action AddTestSetCommand(CLI::App& app) {
   cmd->add_option("--frames", o->frames, "frame pairs with the hand per clip")
       ->capture_default_str();
   cmd->add_option("--background-frames", o->background_frames)->capture_default_str();
-  cmd->add_option("--sets", o->sets, "natural, uniform, handfree (no hand: false hands)")
+  cmd->add_option("--sets", o->sets,
+                  "synergy (natural motion out of the database's prior), natural (the prior's), "
+                  "uniform, handfree (no hand: false hands)")
       ->delimiter(',');
   cmd->add_option("--subjects", o->subjects, "base (light skin), large (dark), small (medium)")
       ->delimiter(',');

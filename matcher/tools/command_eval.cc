@@ -28,7 +28,8 @@ Action AddEvalCommand(CLI::App& app) {
   cmd->add_flag("--no-placement-check", *no_placement,
                 "skip judging placement detection on each clip and its flips");
   cmd->add_option("--max-finger-mae", *max_finger_mae,
-                  "exit 1 when the natural set's finger MAE is above this (for CI)");
+                  "exit 1 when the headline set's finger MAE (synergy, else natural) is above "
+                  "this (for CI)");
   return [=]() {
     const PoseDatabase database = PoseDatabase::Open(*db);
     EstimatorOptions o = *options;
@@ -44,18 +45,25 @@ Action AddEvalCommand(CLI::App& app) {
       }
       std::printf(
           "%-28s frames %5zu  hand %5.1f%%  finger MAE %6.2f  (paper setting %6.2f, mean pose "
-          "%6.2f)  mask IoU %.3f  placement %d/%d/%d\n",
+          "%6.2f, oracle %6.2f)  mask IoU %.3f  placement %d/%d/%d\n",
           name.c_str(), g.ours.frames(),
           100.0 * g.ours.found() / std::max<size_t>(1, g.ours.frames()), g.ours.FingerMae(),
-          g.paper.FingerMae(), g.mean_pose.FingerMae(), g.MedianIou(), g.placements_right,
-          g.placements_wrong, g.placements_undecided);
+          g.paper.FingerMae(), g.mean_pose.FingerMae(), g.oracle.FingerMae(), g.MedianIou(),
+          g.placements_right, g.placements_wrong, g.placements_undecided);
     }
     std::printf("pipeline %.0f frame pairs/s\n", ev.fps());
-    const auto natural = ev.groups.find("natural");
-    if (*max_finger_mae > 0 && natural != ev.groups.end() &&
-        natural->second.ours.FingerMae() > *max_finger_mae) {
+    const ClipEvaluation* headline = Headline(ev);
+    if (headline != nullptr) {
+      std::printf("headline (%s): finger MAE %.2f, oracle %.2f, mean pose %.2f\n",
+                  headline->set == "synergy" ? "natural motion out of the database's prior"
+                                             : "the database's own prior",
+                  headline->ours.FingerMae(), headline->oracle.FingerMae(),
+                  headline->mean_pose.FingerMae());
+    }
+    if (*max_finger_mae > 0 && headline != nullptr &&
+        headline->ours.FingerMae() > *max_finger_mae) {
       std::fprintf(stderr, "handmatch: finger MAE %.2f exceeds the bound %.2f\n",
-                   natural->second.ours.FingerMae(), *max_finger_mae);
+                   headline->ours.FingerMae(), *max_finger_mae);
       return 1;
     }
     return 0;

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "handpose/features/feature_extractor.h"
+#include "handpose/render/silhouette_rasterizer.h"
 #include "test_paths.h"
 
 namespace handpose {
@@ -46,6 +47,34 @@ class RendererTest : public ::testing::Test {
 HandModel* RendererTest::model_ = nullptr;
 CameraRig* RendererTest::rig_ = nullptr;
 OffscreenRenderer* RendererTest::renderer_ = nullptr;
+
+double IoU(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat both, either;
+  cv::bitwise_and(a, b, both);
+  cv::bitwise_or(a, b, either);
+  return static_cast<double>(cv::countNonZero(both)) / std::max(1, cv::countNonZero(either));
+}
+
+// The core's CPU rasterizer (what a fit renders) and OSMesa (what the database
+// was built with) must draw the same silhouettes: the fit and the database
+// live in one world.
+TEST_F(RendererTest, TheCoreRasterizerAgreesWithOsMesa) {
+  std::mt19937 rng(11);
+  SilhouetteRasterizer rasterizer;
+  PosedMesh mesh;
+  cv::Mat ours;
+  double worst = 1;
+  for (int i = 0; i < 30; ++i) {
+    const HandPose pose = RandomPose(rng);
+    const Handedness hand = i % 2 ? Handedness::kLeft : Handedness::kRight;
+    model_->Pose(pose, hand, &mesh);
+    for (int cam = 0; cam < 2; ++cam) {
+      rasterizer.Render(mesh, rig_->cameras[cam], &ours);
+      worst = std::min(worst, IoU(ours, Mask(pose, cam, hand)));
+    }
+  }
+  EXPECT_GE(worst, 0.99);
+}
 
 TEST_F(RendererTest, HandIsUprightWithTheForearmLeavingAtTheBottom) {
   for (int cam = 0; cam < 2; ++cam) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -113,12 +114,29 @@ void CheckPlacement(const PoseDatabase& db, const EstimatorOptions& options,
   }
 }
 
+// The entry nearest `truth` over the 21 angles: a brute-force scan (about 8 ms
+// over 771k entries), done once per true frame.
+HandPose NearestEntry(const PoseDatabase& db, const HandPose& truth) {
+  std::array<float, kNumDofs> t;
+  for (int d = 0; d < kNumDofs; ++d) t[d] = static_cast<float>(truth.deg[d]);
+  const float* a = db.angles();
+  float best = std::numeric_limits<float>::infinity();
+  uint64_t nearest = 0;
+  for (uint64_t i = 0; i < db.size(); ++i, a += kNumDofs) {
+    float d2 = 0;
+    for (int d = 0; d < kNumDofs; ++d) d2 += (a[d] - t[d]) * (a[d] - t[d]);
+    if (d2 < best) best = d2, nearest = i;
+  }
+  return db.Pose(nearest);
+}
+
 void Merge(const ClipEvaluation& clip, ClipEvaluation* into) {
   for (size_t i = 0; i < clip.ours.frames(); ++i) {
     const auto& truth = clip.ours.truths()[i];
     into->ours.Add(truth, clip.ours.found_flags()[i] ? &clip.ours.estimates()[i] : nullptr);
     into->paper.Add(truth, clip.paper.found_flags()[i] ? &clip.paper.estimates()[i] : nullptr);
     into->mean_pose.Add(truth, &clip.mean_pose.estimates()[i]);
+    into->oracle.Add(truth, &clip.oracle.estimates()[i]);
   }
   into->seconds += clip.seconds;
   into->pairs += clip.pairs;
@@ -201,16 +219,18 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
       clip.ours.Add(pose, a == ours.poses.end() ? nullptr : &a->second);
       clip.paper.Add(pose, b == theirs.poses.end() ? nullptr : &b->second);
       clip.mean_pose.Add(pose, &mean_pose);
+      const HandPose nearest = NearestEntry(db, pose);
+      clip.oracle.Add(pose, &nearest);
     }
     clip.mask_iou = ours.iou;
     clip.free_frames = ours.free_frames;
     clip.false_hands = ours.false_hands;
     if (check_placement) CheckPlacement(db, options, ours.first_masks, &clip);
     LogInfo(
-        "eval {:<28} finger MAE {:5.2f} (paper setting {:5.2f}, mean pose {:5.2f}), hand "
-        "{}/{}, mask IoU {:.3f}{}{}",
+        "eval {:<28} finger MAE {:5.2f} (paper setting {:5.2f}, mean pose {:5.2f}, oracle "
+        "{:5.2f}), hand {}/{}, mask IoU {:.3f}{}{}",
         clip.dir, clip.ours.FingerMae(), clip.paper.FingerMae(), clip.mean_pose.FingerMae(),
-        clip.ours.found(), clip.ours.frames(), clip.MedianIou(),
+        clip.oracle.FingerMae(), clip.ours.found(), clip.ours.frames(), clip.MedianIou(),
         clip.free_frames > 0
             ? fmt::format(", false hands {}/{}", clip.false_hands, clip.free_frames)
             : "",
@@ -230,6 +250,19 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
   return ev;
 }
 
+const std::vector<std::string>& ReportedSets() {
+  static const std::vector<std::string> sets = {"synergy", "natural", "uniform"};
+  return sets;
+}
+
+const ClipEvaluation* Headline(const Evaluation& ev) {
+  for (const char* set : {"synergy", "natural"}) {
+    const auto it = ev.groups.find(set);
+    if (it != ev.groups.end()) return &it->second;
+  }
+  return nullptr;
+}
+
 void WriteEvaluationReport(const Evaluation& ev, const std::string& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -243,17 +276,21 @@ void WriteEvaluationReport(const Evaluation& ev, const std::string& dir) {
       "Errors are estimate - truth in degrees: mean (signed, as the paper reports), sd, mean "
       "absolute error (MAE) and 95th percentile of the absolute error. *Paper* is the paper's "
       "setting on the same frames (stage 2 on the other camera, the nearest entry, no filter); "
-      "*mean pose* always answers the database's mean pose.\n\n";
+      "*mean pose* always answers the database's mean pose; *oracle* is the database entry "
+      "nearest the truth over the 21 angles, the best a lookup could do. *synergy* poses come "
+      "from a natural-motion model written apart from the database's prior (out of its "
+      "distribution: the headline); *natural* ones from the prior itself.\n\n";
   nlohmann::ordered_json json;
   json["database"] = ev.db_path;
   json["entries"] = ev.db_entries;
   json["testset"] = ev.testset_dir;
   json["fps"] = ev.fps();
-  for (const std::string set : {"natural", "uniform"}) {
+  for (const std::string& set : ReportedSets()) {
     const auto it = ev.groups.find(set);
     if (it == ev.groups.end()) continue;
     const ClipEvaluation& g = it->second;
-    const auto ours = g.ours.Stats(), paper = g.paper.Stats(), mean = g.mean_pose.Stats();
+    const auto ours = g.ours.Stats(), paper = g.paper.Stats(), mean = g.mean_pose.Stats(),
+               oracle = g.oracle.Stats();
     md += fmt::format("## {} poses ({} frames, hand found in {:.1f}%)\n\n", set, g.ours.frames(),
                       100.0 * g.ours.found() / std::max<size_t>(1, g.ours.frames()));
     const int pip = static_cast<int>(Dof::kIndexPipFlexion),
@@ -261,36 +298,40 @@ void WriteEvaluationReport(const Evaluation& ev, const std::string& dir) {
     md += fmt::format(
         "Index PIP {:.2f} +/- {:.2f}, thumb CM {:.2f} +/- {:.2f} (mean +/- sd; the paper: "
         "0.45 +/- 14.57 and 4.7 +/- 10.82). Finger DOFs MAE {:.2f} (paper setting {:.2f}, "
-        "mean pose {:.2f}).\n\n",
+        "mean pose {:.2f}, oracle {:.2f}).\n\n",
         ours[pip].mean, ours[pip].sd, ours[cm].mean, ours[cm].sd, g.ours.FingerMae(),
-        g.paper.FingerMae(), g.mean_pose.FingerMae());
+        g.paper.FingerMae(), g.mean_pose.FingerMae(), g.oracle.FingerMae());
     md +=
-        "| DOF | mean | sd | MAE | p95 | paper MAE | mean-pose MAE | estimates it |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+        "| DOF | mean | sd | MAE | p95 | paper MAE | mean-pose MAE | oracle MAE | estimates it |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
     for (int d = 0; d < kNumDofs; ++d) {
       // A DOF whose error is not clearly below always answering the mean is not estimated.
       const bool estimated = ours[d].mae < 0.8 * mean[d].mae;
-      md += fmt::format("| {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} |\n",
-                        DofTable()[d].name, ours[d].mean, ours[d].sd, ours[d].mae, ours[d].p95,
-                        paper[d].mae, mean[d].mae, estimated ? "yes" : "no");
+      md += fmt::format(
+          "| {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} |\n",
+          DofTable()[d].name, ours[d].mean, ours[d].sd, ours[d].mae, ours[d].p95, paper[d].mae,
+          mean[d].mae, oracle[d].mae, estimated ? "yes" : "no");
     }
     md +=
-        "\n| group | frames | hand found | finger MAE | paper MAE | mean-pose MAE | mask IoU "
-        "(median) | placement right / wrong / undecided (least margin) |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+        "\n| group | frames | hand found | finger MAE | paper MAE | mean-pose MAE | oracle MAE | "
+        "mask IoU (median) | placement right / wrong / undecided (least margin) |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& [name, grp] : ev.groups) {
       if (grp.set != set) continue;
       md += fmt::format(
-          "| {} | {} | {:.1f}% | {:.2f} | {:.2f} | {:.2f} | {:.3f} | {} / {} / {} ({:.0f}%) |\n",
+          "| {} | {} | {:.1f}% | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.3f} | {} / {} / {} "
+          "({:.0f}%) |\n",
           name, grp.ours.frames(),
           100.0 * grp.ours.found() / std::max<size_t>(1, grp.ours.frames()), grp.ours.FingerMae(),
-          grp.paper.FingerMae(), grp.mean_pose.FingerMae(), grp.MedianIou(), grp.placements_right,
-          grp.placements_wrong, grp.placements_undecided, 100 * grp.min_placement_margin);
+          grp.paper.FingerMae(), grp.mean_pose.FingerMae(), grp.oracle.FingerMae(), grp.MedianIou(),
+          grp.placements_right, grp.placements_wrong, grp.placements_undecided,
+          100 * grp.min_placement_margin);
       json["groups"][name] = {{"frames", grp.ours.frames()},
                               {"found", grp.ours.found()},
                               {"finger_mae", grp.ours.FingerMae()},
                               {"paper_finger_mae", grp.paper.FingerMae()},
                               {"mean_pose_finger_mae", grp.mean_pose.FingerMae()},
+                              {"oracle_finger_mae", grp.oracle.FingerMae()},
                               {"mask_iou_median", grp.MedianIou()},
                               {"placements_right", grp.placements_right},
                               {"placements_wrong", grp.placements_wrong},
@@ -301,6 +342,7 @@ void WriteEvaluationReport(const Evaluation& ev, const std::string& dir) {
     json["sets"][set] = nlohmann::json::parse(g.ours.Json());
     json["sets"][set]["paper"] = nlohmann::json::parse(g.paper.Json());
     json["sets"][set]["mean_pose"] = nlohmann::json::parse(g.mean_pose.Json());
+    json["sets"][set]["oracle"] = nlohmann::json::parse(g.oracle.Json());
     // Error histograms per DOF.
     std::vector<cv::Mat> hist;
     for (int d = 0; d < kNumDofs; ++d) {
@@ -323,9 +365,10 @@ void WriteEvaluationReport(const Evaluation& ev, const std::string& dir) {
     json["groups"][name] = {{"free_frames", grp.free_frames}, {"false_hands", grp.false_hands}};
   }
   md += "\n";
-  // Estimated and true angles over the frames of the first natural clip (the paper's Figure 8).
+  // Estimated and true angles over the frames of the headline's first clip (the paper's Figure 8).
+  const ClipEvaluation* headline = Headline(ev);
   for (const ClipEvaluation& clip : ev.clips) {
-    if (clip.set != "natural") continue;
+    if (headline == nullptr || clip.set != headline->set) continue;
     std::vector<cv::Mat> plots;
     for (const Dof dof : {Dof::kIndexPipFlexion, Dof::kThumbCmFlexion}) {
       const int d = static_cast<int>(dof);

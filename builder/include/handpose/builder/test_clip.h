@@ -16,9 +16,12 @@
 namespace handpose {
 
 enum class Motion {
-  kNatural,  // natural poses (the prior), with scripted gestures mixed in
+  kNatural,  // natural poses (the database's prior), with scripted gestures mixed in
+  kSynergy,  // natural motion from a second, independent model (synergy_motion.h)
   kUniform,  // every DOF independent and uniform in its range (a stress set)
 };
+const char* MotionName(Motion m);             // "natural", "synergy", "uniform"
+Motion MotionNamed(const std::string& name);  // InputError for another name
 
 enum class Backdrop {
   kSmooth,   // a colour gradient with soft blobs

@@ -17,9 +17,12 @@ struct TestSetOptions {
   uint64_t seed = 2;
   int frames = 60;  // frame pairs with the hand, per clip
   int background_frames = 10;
-  // Pose sources; "handfree": clips without a hand, the lighting drifting and an
-  // object crossing, to count false hands.
-  std::vector<std::string> sets{"natural", "uniform", "handfree"};
+  // Pose sources (test_clip.h's Motion): "synergy", natural motion from a model
+  // written apart from the database's prior (the headline: out of the prior);
+  // "natural", the prior's own; "uniform", a stress set; "handfree": clips
+  // without a hand, the lighting drifting and an object crossing, to count
+  // false hands.
+  std::vector<std::string> sets{"synergy", "natural", "uniform", "handfree"};
   std::vector<std::string> subjects{"base", "large", "small"};  // hand shapes and skin tones
   std::vector<std::string> conditions{"nominal", "placed", "noisy",  "clutter",
                                       "photo",   "shadow", "webcam", "sleeve"};

@@ -2,7 +2,10 @@
 // truth (handdb testset): per clip, per pose source, subject and condition; with
 // two baselines run on the same frames — always answering the database's mean
 // pose, and the paper's setting (stage 2 on the other camera, the nearest entry,
-// no filter).
+// no filter) — and the oracle: the database entry nearest the truth in joint
+// space, the best any lookup in this database could do, so that lookup and
+// what lies beyond it are judged apart. The headline is the "synergy" set:
+// natural motion from a model other than the one that made the database.
 #pragma once
 
 #include <map>
@@ -17,6 +20,7 @@ namespace handpose {
 struct ClipEvaluation {
   std::string dir, set, subject, condition;
   ErrorReport ours, paper, mean_pose;
+  ErrorReport oracle;  // the entry nearest the truth over the 21 angles (degrees, L2)
   double seconds = 0;  // pipeline time of `ours`, all frame pairs
   int pairs = 0;       // frame pairs processed (background frames excluded)
   // Extraction judged apart: the IoU of each view's mask with the true
@@ -45,6 +49,11 @@ struct Evaluation {
 Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
                     const std::string& testset_dir, const EstimatorOptions& options,
                     bool check_placement = true);
+
+// The pose sets in the order they are reported, the headline first.
+const std::vector<std::string>& ReportedSets();
+// The headline group: "synergy" when the test set has it, else "natural" (nullptr: neither).
+const ClipEvaluation* Headline(const Evaluation& evaluation);
 
 // Writes report.md, report.json and PNG plots into report_dir.
 void WriteEvaluationReport(const Evaluation& evaluation, const std::string& report_dir);

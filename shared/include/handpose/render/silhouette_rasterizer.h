@@ -1,0 +1,32 @@
+// Silhouettes of the posed hand on the CPU, without OpenGL: what a fit to the
+// observed masks renders many times a frame, in the core so that the matcher
+// needs no GL context. It agrees with the builder's OSMesa silhouettes
+// (OffscreenRenderer::RenderMask: the same projection, pixel-centre coverage
+// and back faces culled), so that a fit and the database live in one world; a
+// test holds it to that.
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "handpose/hand/hand_model.h"
+#include "handpose/rig/camera_rig.h"
+
+namespace handpose {
+
+// The camera at a working resolution: `scale` times its width and height
+// (0.5: a quarter of the pixels), the same view.
+PinholeCamera Scaled(const PinholeCamera& camera, double scale);
+
+class SilhouetteRasterizer {
+ public:
+  // 255 where a front face of the mesh covers a pixel centre, 0 elsewhere
+  // (CV_8UC1 of the camera's size). `mask` is reused between calls.
+  void Render(const PosedMesh& mesh, const PinholeCamera& camera, cv::Mat* mask);
+
+ private:
+  std::vector<Eigen::Vector3f> projected_;  // per vertex: pixel x, y and depth (<= 0: behind)
+};
+
+}  // namespace handpose

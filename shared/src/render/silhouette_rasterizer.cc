@@ -1,0 +1,89 @@
+#include "handpose/render/silhouette_rasterizer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace handpose {
+namespace {
+
+// OffscreenRenderer's near plane: nearer points are not drawn.
+constexpr float kNear = 0.05f;
+
+// Twice the signed area of (a, b, c) in image coordinates (y down): negative
+// for a triangle counter-clockwise in OpenGL's window coordinates (y up), its
+// front faces.
+float Cross(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+// Fills the pixel centres inside a front face (negative area), a row span at
+// a time: on each row every edge bounds x on one side.
+void FillTriangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
+                  cv::Mat* mask) {
+  const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({a.y(), b.y(), c.y()}))));
+  const int y1 =
+      std::min(mask->rows - 1, static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}))));
+  const float xmin = std::min({a.x(), b.x(), c.x()}), xmax = std::max({a.x(), b.x(), c.x()});
+  const Eigen::Vector3f* edges[3][2] = {{&a, &b}, {&b, &c}, {&c, &a}};
+  for (int y = y0; y <= y1; ++y) {
+    const float fy = static_cast<float>(y);
+    float lo = xmin, hi = xmax;
+    // Inside: (q - p) x (X - p) <= 0 for each edge p -> q, that is
+    // dy (x - px) >= dx (y - py).
+    for (const auto& e : edges) {
+      const Eigen::Vector3f &p = *e[0], &q = *e[1];
+      const float dx = q.x() - p.x(), dy = q.y() - p.y();
+      const float bound = dx * (fy - p.y());
+      if (dy > 0) {
+        lo = std::max(lo, p.x() + bound / dy);
+      } else if (dy < 0) {
+        hi = std::min(hi, p.x() + bound / dy);
+      } else if (bound > 0) {
+        hi = lo - 1;  // a horizontal edge with the row on its outer side
+      }
+    }
+    const int x0 = std::max(0, static_cast<int>(std::ceil(lo)));
+    const int x1 = std::min(mask->cols - 1, static_cast<int>(std::floor(hi)));
+    if (x0 <= x1) std::fill(mask->ptr<uint8_t>(y) + x0, mask->ptr<uint8_t>(y) + x1 + 1, 255);
+  }
+}
+
+}  // namespace
+
+PinholeCamera Scaled(const PinholeCamera& camera, double scale) {
+  PinholeCamera c = camera;
+  c.width = std::max(1, static_cast<int>(std::lround(camera.width * scale)));
+  c.height = std::max(1, static_cast<int>(std::lround(camera.height * scale)));
+  // Pixel centres sit at integer coordinates: the image's corner is at -0.5.
+  c.fx = camera.fx * scale;
+  c.fy = camera.fy * scale;
+  c.cx = (camera.cx + 0.5) * scale - 0.5;
+  c.cy = (camera.cy + 0.5) * scale - 0.5;
+  return c;
+}
+
+void SilhouetteRasterizer::Render(const PosedMesh& mesh, const PinholeCamera& camera,
+                                  cv::Mat* mask) {
+  mask->create(camera.height, camera.width, CV_8UC1);
+  mask->setTo(0);
+  const Eigen::Matrix3f r = camera.camera_from_hand.linear().cast<float>();
+  const Eigen::Vector3f t = camera.camera_from_hand.translation().cast<float>();
+  const float fx = static_cast<float>(camera.fx), fy = static_cast<float>(camera.fy),
+              cx = static_cast<float>(camera.cx), cy = static_cast<float>(camera.cy);
+  projected_.resize(mesh.positions.size());
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    const Eigen::Vector3f p = r * mesh.positions[i] + t;
+    projected_[i] = p.z() > kNear
+                        ? Eigen::Vector3f(fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy, p.z())
+                        : Eigen::Vector3f(0, 0, -1);
+  }
+  for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+    const Eigen::Vector3f &a = projected_[mesh.indices[i]], &b = projected_[mesh.indices[i + 1]],
+                          &c = projected_[mesh.indices[i + 2]];
+    if (a.z() < 0 || b.z() < 0 || c.z() < 0) continue;  // crosses the near plane: not drawn
+    if (Cross(a, b, c) >= 0) continue;                  // a back face (or edge-on)
+    FillTriangle(a, b, c, mask);
+  }
+}
+
+}  // namespace handpose
