@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "counter_random.h"
+#include "handpose/hand/fingers.h"
 
 namespace handpose {
 namespace {
@@ -28,19 +29,15 @@ HandPose SampleNaturalPose(uint64_t seed, uint64_t index) {
     const int f = static_cast<int>(r.Uniform() * 4) % 4;
     flex[f] = r.Uniform();
   }
-  const Dof mcp[4] = {Dof::kIndexMcpFlexion, Dof::kMiddleMcpFlexion, Dof::kRingMcpFlexion,
-                      Dof::kLittleMcpFlexion};
-  const Dof pip[4] = {Dof::kIndexPipFlexion, Dof::kMiddlePipFlexion, Dof::kRingPipFlexion,
-                      Dof::kLittlePipFlexion};
-  const Dof spread[4] = {Dof::kIndexSpread, Dof::kMiddleSpread, Dof::kRingSpread,
-                         Dof::kLittleSpread};
   const double spread_max[4] = {18, 8, 15, 25};
   const double openness = 1.0 - (flex[0] + flex[1] + flex[2] + flex[3]) / 4.0;
   const double spread_amount = r.Uniform();
   for (int f = 0; f < 4; ++f) {
-    p[mcp[f]] = 90.0 * Clamp01(flex[f] + 0.08 * r.Normal()) - 5.0;
-    p[pip[f]] = 105.0 * Clamp01(flex[f] + 0.08 * r.Normal());
-    p[spread[f]] =
+    const Finger finger = static_cast<Finger>(f + 1);
+    const auto flexion = FlexionDofs(finger);  // MCP, PIP
+    p[flexion[0]] = 90.0 * Clamp01(flex[f] + 0.08 * r.Normal()) - 5.0;
+    p[flexion[1]] = 105.0 * Clamp01(flex[f] + 0.08 * r.Normal());
+    p[SpreadDof(finger)] =
         spread_max[f] * Clamp01(openness * spread_amount + 0.1 * r.Normal()) + 3.0 * r.Normal();
   }
   p[Dof::kPalmArch] = 30.0 * Clamp01(0.5 * (flex[2] + flex[3]) + 0.15 * r.Normal());

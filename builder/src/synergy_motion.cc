@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "counter_random.h"
+#include "handpose/hand/fingers.h"
 
 namespace handpose {
 namespace {
@@ -14,12 +15,8 @@ namespace {
 // Streams apart from the key poses' (the same seed gives unrelated draws).
 constexpr uint64_t kLetterStream = 0x5A17'0001, kDelayStream = 0x5A17'0002;
 
-constexpr Dof kMcp[4] = {Dof::kIndexMcpFlexion, Dof::kMiddleMcpFlexion, Dof::kRingMcpFlexion,
-                         Dof::kLittleMcpFlexion};
-constexpr Dof kPip[4] = {Dof::kIndexPipFlexion, Dof::kMiddlePipFlexion, Dof::kRingPipFlexion,
-                         Dof::kLittlePipFlexion};
-constexpr Dof kSpread[4] = {Dof::kIndexSpread, Dof::kMiddleSpread, Dof::kRingSpread,
-                            Dof::kLittleSpread};
+// The long fingers, index to little.
+Finger LongFinger(int f) { return static_cast<Finger>(f + 1); }
 
 // American fingerspelling, as this hand model can hold it (R's crossed fingers
 // and the moving letters J and Z left out). Unnamed DOFs stay at 0: straight.
@@ -99,9 +96,10 @@ HandPose SynergyPose(uint64_t seed, int k) {
   const double open = 0.5 * (1 - s1) * r.Uniform(0.3, 1.0);
   HandPose p;
   for (int f = 0; f < 4; ++f) {
-    p[kMcp[f]] = 30 + 45 * s1 * closes[f] - 25 * s2 + 30 * s3 * side[f] + 5 * r.Normal();
-    p[kPip[f]] = 35 + 50 * s1 * closes[f] + 35 * s2 + 25 * s3 * side[f] + 5 * r.Normal();
-    p[kSpread[f]] = spread_open[f] * open + 3 * r.Normal();
+    const auto flexion = FlexionDofs(LongFinger(f));  // MCP, PIP
+    p[flexion[0]] = 30 + 45 * s1 * closes[f] - 25 * s2 + 30 * s3 * side[f] + 5 * r.Normal();
+    p[flexion[1]] = 35 + 50 * s1 * closes[f] + 35 * s2 + 25 * s3 * side[f] + 5 * r.Normal();
+    p[SpreadDof(LongFinger(f))] = spread_open[f] * open + 3 * r.Normal();
   }
   p[Dof::kPalmArch] = 10 + 12 * s1 + 8 * s3 + 4 * r.Normal();
   p[Dof::kThumbCmFlexion] = 10 + 20 * s1 - 10 * s2 + 5 * r.Normal();
@@ -123,7 +121,8 @@ double MinimumJerk(double t) { return t * t * t * (10 - 15 * t + 6 * t * t); }
 int EffectorOf(int dof) {
   const Dof d = static_cast<Dof>(dof);
   for (int f = 0; f < 4; ++f) {
-    if (d == kMcp[f] || d == kPip[f] || d == kSpread[f]) return f;
+    const auto flexion = FlexionDofs(LongFinger(f));
+    if (d == flexion[0] || d == flexion[1] || d == SpreadDof(LongFinger(f))) return f;
   }
   if (dof < static_cast<int>(Dof::kIndexMcpFlexion)) return 4;
   return d == Dof::kPalmArch ? 5 : 6;

@@ -1,5 +1,7 @@
 #include "handpose/hand/fingers.h"
 
+#include "handpose/core/error.h"
+
 namespace handpose {
 
 const char* FingerName(Finger f) {
@@ -23,6 +25,13 @@ std::span<const Dof> FlexionDofs(Finger f) {
                                          {Dof::kLittleMcpFlexion, Dof::kLittlePipFlexion}};
   if (f == Finger::kThumb) return kThumb;
   return kFingers[static_cast<int>(f) - 1];
+}
+
+Dof SpreadDof(Finger f) {
+  static constexpr Dof kSpread[4] = {Dof::kIndexSpread, Dof::kMiddleSpread, Dof::kRingSpread,
+                                     Dof::kLittleSpread};
+  HANDPOSE_CHECK(f != Finger::kThumb);
+  return kSpread[static_cast<int>(f) - 1];
 }
 
 double Flexion(const HandPose& pose, Finger f) {

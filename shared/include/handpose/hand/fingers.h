@@ -21,6 +21,8 @@ std::optional<Finger> FingerByName(std::string_view name);
 // The DOFs whose flexion closes the finger: MCP and PIP (the DIP follows the
 // PIP), for the thumb CM, MCP and IP flexion.
 std::span<const Dof> FlexionDofs(Finger f);
+// A long finger's (index to little) sideways DOF.
+Dof SpreadDof(Finger f);
 // Their sum, degrees.
 double Flexion(const HandPose& pose, Finger f);
 
