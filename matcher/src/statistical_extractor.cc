@@ -65,8 +65,9 @@ class StatisticalExtractor : public HandExtractor {
   void TextureChanged();        // into weak_: the background's texture is gone
   void Connect(cv::Mat* mask);  // hysteresis, small pieces, holes
   void TrimRim(cv::Mat* mask);  // edge pixels less than half hand
-  bool OnOutline(const cv::Mat& mask, cv::Point p) const;             // a 4-neighbour is not set
-  float LocalMaxDistance(cv::Point p, const cv::Rect& within) const;  // over 5x5 in `within`
+  bool OnOutline(const cv::Mat& mask, cv::Point p) const;  // a 4-neighbour is not set
+  // Some distance_ of the 5x5 round p (inside `within`) is above `value`.
+  bool NearbyExceeds(cv::Point p, const cv::Rect& within, float value) const;
   bool ReachesEdge() const;  // the hand comes near an inner edge of region_
   void Adapt(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // away from last_box_
   // Columns [from, to) of a row of the mean towards row_ (the frame's) at `rate`.
@@ -390,9 +391,9 @@ void StatisticalExtractor::TrimRim(cv::Mat* mask) {
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
     trimmed_.clear();
     for (const cv::Point& p : candidates_) {
-      // Squared distances, so the share squared.
+      // d < share^2 x the 5x5 maximum (squared distances, so the share squared).
       if (mask->at<uint8_t>(p) && OnOutline(*mask, p) &&
-          distance_.at<float>(p) < kRimShare * kRimShare * LocalMaxDistance(p, around)) {
+          NearbyExceeds(p, around, distance_.at<float>(p) / (kRimShare * kRimShare))) {
         trimmed_.push_back(p);
       }
     }
@@ -415,14 +416,15 @@ bool StatisticalExtractor::OnOutline(const cv::Mat& mask, cv::Point p) const {
          (p.y + 1 < size_.height && !mask.at<uint8_t>(p.y + 1, p.x));
 }
 
-float StatisticalExtractor::LocalMaxDistance(cv::Point p, const cv::Rect& within) const {
+bool StatisticalExtractor::NearbyExceeds(cv::Point p, const cv::Rect& within, float value) const {
   const cv::Rect window = cv::Rect(p.x - 2, p.y - 2, 5, 5) & within;
-  float m = 0;
   for (int y = window.y; y < window.br().y; ++y) {
     const float* d = distance_.ptr<float>(y);
-    for (int x = window.x; x < window.br().x; ++x) m = std::max(m, d[x]);
+    for (int x = window.x; x < window.br().x; ++x) {
+      if (d[x] > value) return true;
+    }
   }
-  return m;
+  return false;
 }
 
 void StatisticalExtractor::BlendRow(int from, int to, float rate, float* __restrict mb,
