@@ -64,7 +64,7 @@ class StatisticalExtractor : public HandExtractor {
   void Classify(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);
   void TextureChanged();        // into weak_: the background's texture is gone
   void Connect(cv::Mat* mask);  // hysteresis, small pieces, holes
-  void TrimRim(cv::Mat* mask);  // edge pixels less than half hand
+  void TrimRim(cv::Mat* mask);  // edge pixels less than kRimShare hand
   bool OnOutline(const cv::Mat& mask, cv::Point p) const;  // a 4-neighbour is not set
   // Some distance_ of the 5x5 round p (inside `within`) is above `value`.
   bool NearbyExceeds(cv::Point p, const cv::Rect& within, float value) const;
@@ -74,13 +74,14 @@ class StatisticalExtractor : public HandExtractor {
   void BlendRow(int from, int to, float rate, float* mb, float* mg, float* mr, float* inv_mm) const;
   int GainColumns() const { return (size_.width + kGainStride / 2 - 1) / kGainStride; }
 
-  static constexpr float kRimShare = 0.45f;  // TrimRim's
-  static constexpr int kTrimPasses = 3, kAdaptRowStride = 4,
-                       kTextureRadius = 2,  // the texture window is 5x5
-      kGainStride = 8,                      // pixels between Gain's samples, both ways
-      kTrackReach = 24,                     // pixels round the last hand worked on
-      kEdgeClearance = 4,                   // the hand keeps this far from the region's edge
-      kFullFrameEvery = 15;                 // frames
+  static constexpr float kRimShare = 0.45f;   // TrimRim's
+  static constexpr int kTrimPasses = 3;       // TrimRim's
+  static constexpr int kAdaptRowStride = 4;   // Adapt updates every 4th row a frame
+  static constexpr int kTextureRadius = 2;    // the texture window is 5x5
+  static constexpr int kGainStride = 8;       // pixels between Gain's samples, both ways
+  static constexpr int kTrackReach = 24;      // pixels round the last hand worked on
+  static constexpr int kEdgeClearance = 4;    // the hand keeps this far from the region's edge
+  static constexpr int kFullFrameEvery = 15;  // frames
 
   ExtractorOptions o_;
   cv::Size size_;
@@ -304,9 +305,9 @@ void StatisticalExtractor::Connect(cv::Mat* mask) {
   // pixels, which would otherwise chain onto the hand's outline.
   cv::Mat majority = Head(majority_, region_.size()), labels = Head(labels_, region_.size());
   MedianOrSeed(weak_, strong_, region_, &majority);
-  // Weak pieces that are big enough and hold a strong pixel are the hand: two
-  // passes over the labels, whatever the number of pieces (noise makes many);
-  // OpenCV's statistics would cost four times the labelling.
+  // Weak pieces that are big enough and hold a strong pixel are the hand: one
+  // pass over the labels as runs, whatever the number of pieces (noise makes
+  // many); OpenCV's statistics would cost four times the labelling.
   const int n = cv::connectedComponents(majority, labels, 8, CV_32S,
                                         cv::CCL_BBDT);  // the fastest here by 3x
   area_.assign(n, 0);
@@ -360,11 +361,11 @@ bool StatisticalExtractor::ReachesEdge() const {
   // Sides of the region on the frame's border do not count: the forearm enters there.
   const cv::Rect& box = hand_box_;
   if (box.empty()) return false;
-  const cv::Rect inner(region_.x + (region_.x > 0 ? kEdgeClearance : 0),
-                       region_.y + (region_.y > 0 ? kEdgeClearance : 0), 0, 0);
+  const int left = region_.x > 0 ? region_.x + kEdgeClearance : 0;
+  const int top = region_.y > 0 ? region_.y + kEdgeClearance : 0;
   const int right = region_.br().x - (region_.br().x < size_.width ? kEdgeClearance : 0);
   const int bottom = region_.br().y - (region_.br().y < size_.height ? kEdgeClearance : 0);
-  return box.x < inner.x || box.y < inner.y || box.br().x > right || box.br().y > bottom;
+  return box.x < left || box.y < top || box.br().x > right || box.br().y > bottom;
 }
 
 void StatisticalExtractor::TrimRim(cv::Mat* mask) {
@@ -376,9 +377,9 @@ void StatisticalExtractor::TrimRim(cv::Mat* mask) {
   // distant pixel of the 5x5 window, which noise and texture bias upwards, so
   // the share is under a half (0.45: on the tuning seed, of 0.3 to 0.6, the
   // one whose worst condition's mask IoU is best; clutter prefers less, JPEG
-  // more). A few passes, as
-  // ringing and blur reach a few pixels out: the first over the outline, the
-  // next over the pixels beside those the last pass trimmed.
+  // more). A few passes, as ringing and blur reach a few pixels out: the first
+  // over the outline, the next over the pixels beside those the last pass
+  // trimmed.
   const cv::Rect& box = kept_box_;
   if (box.empty()) return;
   cv::Mat inner = Head(before_, box.size());

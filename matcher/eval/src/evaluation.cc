@@ -22,15 +22,15 @@
 namespace handpose {
 namespace {
 
-// What one run over a clip gives: the pose of every frame pair with a hand,
-// the masks' agreement with the true masks, and the hands found where there is
-// none (the truth has no hand).
+// What one run over a clip gives: the pose of every frame pair with a hand;
+// with `judge_masks`, also the masks' agreement with the true masks and the
+// hands found where there is none (the truth has no hand).
 class ClipRecorder : public FrameSink {
  public:
-  explicit ClipRecorder(const std::string& dir) : dir_(dir) {}
+  ClipRecorder(const std::string& dir, bool judge_masks) : dir_(dir), judge_masks_(judge_masks) {}
   void Consume(FrameResult* r) override {
     if (r->estimate.hand) poses[r->input->index] = r->estimate.pose;
-    if (r->masks == nullptr) return;
+    if (!judge_masks_ || r->masks == nullptr) return;
     bool any_truth = false, truth_has_hand = false;
     for (int cam = 0; cam < 2; ++cam) {
       const std::string path = fmt::format("{}/masks/cam{}/{:06d}.png", dir_, cam, r->input->index);
@@ -62,20 +62,21 @@ class ClipRecorder : public FrameSink {
 
  private:
   std::string dir_;
+  bool judge_masks_;
   cv::Mat both_, either_;
 };
 
 // Runs the pipeline over one clip: the background from its first hand-free
-// frames, then every frame pair.
+// frames, then every frame pair; the masks judged when asked (once a clip is enough).
 ClipRecorder RunClip(const PoseDatabase& db, const HandModel& model,
                      const EstimatorOptions& options, const std::string& dir, int background_frames,
-                     double* seconds, int* pairs) {
+                     bool judge_masks, double* seconds, int* pairs) {
   CameraSourceOptions source_options;
   source_options.background_frames = background_frames;
   CameraStereoSource source(dir + "/cam0.avi", dir + "/cam1.avi", source_options);
   PoseEstimator estimator(db, options);
   Pipeline pipeline(&source, &estimator, model, PipelineOptions{});
-  ClipRecorder recorder(dir);
+  ClipRecorder recorder(dir, judge_masks);
   pipeline.AddSink(&recorder);
   const PipelineSummary summary = pipeline.Run();
   *seconds = summary.latency_us * 1e-6;
@@ -210,10 +211,10 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
     const std::string dir = testset_dir + "/" + clip.dir;
     const int k = c.value("background_frames", 10);
     const auto truth = ReadGroundTruth(dir + "/ground_truth.jsonl");
-    const ClipRecorder ours = RunClip(db, model, options, dir, k, &clip.seconds, &clip.pairs);
+    const ClipRecorder ours = RunClip(db, model, options, dir, k, true, &clip.seconds, &clip.pairs);
     double unused_s;
     int unused_n;
-    const ClipRecorder theirs = RunClip(db, model, paper, dir, k, &unused_s, &unused_n);
+    const ClipRecorder theirs = RunClip(db, model, paper, dir, k, false, &unused_s, &unused_n);
     for (const auto& [frame, pose] : truth) {
       const auto a = ours.poses.find(frame), b = theirs.poses.find(frame);
       clip.ours.Add(pose, a == ours.poses.end() ? nullptr : &a->second);
