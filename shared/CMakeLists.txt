@@ -43,6 +43,7 @@ handpose_library(NAME features INCLUDE ${inc}
 handpose_library(NAME database INCLUDE ${inc}
   SOURCES src/database/database_format.cc src/database/hdf5_schema.cc src/database/mapped_file.cc
           src/database/pose_database.cc src/database/pose_database_writer.cc
+          src/database/cell_index.cc
   PUBLIC handpose_features handpose_hand handpose_rig
   PRIVATE fmt::fmt PkgConfig::XXHASH hdf5::hdf5)
 

@@ -19,6 +19,7 @@
 #include "handpose/builder/progress_bar.h"
 #include "handpose/core/error.h"
 #include "handpose/core/fnv1a.h"
+#include "handpose/core/log.h"
 #include "handpose/database/pose_database_writer.h"
 #include "handpose/features/feature_extractor.h"
 #include "handpose/rig/camera_rig.h"
@@ -155,6 +156,8 @@ void RenderIntoJournal(const BuildOptions& options, const RenderJob& job,
 void WriteFromJournal(const BuildOptions& options, DatabaseHeader header, uint64_t n,
                       internal::BuildJournal* journal) {
   header.created_utc = CreationTimeUtc();
+  // The cell index takes about half a minute for 771k entries, after the bar.
+  if (options.progress) LogInfo("writing {} and its indexes", options.out_path);
   PoseDatabaseWriter writer(options.out_path, header, n);
   std::vector<DatabaseEntry> buffer;
   for (uint64_t done = 0; done < n;) {

@@ -3,7 +3,8 @@
 //   build/bin/bench_search --db DB.h5 [--queries 1000] [--seed 99]
 // Queries are natural poses (a seed the database does not use) rendered from both
 // cameras of the database's rig. Prints queries per second, the ratio to the
-// linear scan of the same rule, agreement, and the mean absolute finger-angle
+// linear scan of the same rule, agreement (for the graph and hnswlib: recall of
+// the exact nearest, at k = 1 and k = 10), and the mean absolute finger-angle
 // error of the best entry (which stage-2 cells give better angles).
 #ifdef HANDPOSE_WITH_FAISS
 #include <faiss/IndexFlat.h>
@@ -13,6 +14,7 @@
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -22,6 +24,7 @@
 #include "handpose/builder/natural_pose_prior.h"
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
+#include "handpose/database/cell_index.h"
 #include "handpose/matcher/pose_search.h"
 
 using namespace handpose;
@@ -64,13 +67,26 @@ void Print(const std::vector<Row>& rows, double baseline_qps) {
   }
 }
 
+// The share of the exact 10 nearest entries found, over all queries.
+double RecallOfTen(const std::vector<std::vector<uint32_t>>& found,
+                   const std::vector<std::vector<uint32_t>>& exact) {
+  size_t hits = 0, total = 0;
+  for (size_t q = 0; q < found.size(); ++q) {
+    for (const uint32_t e : exact[q]) hits += std::count(found[q].begin(), found[q].end(), e);
+    total += exact[q].size();
+  }
+  return total > 0 ? static_cast<double>(hits) / total : 0;
+}
+
 }  // namespace
 
 #ifdef HANDPOSE_WITH_FAISS
 // The peers search the same 128 cells (both cameras) of the entries with both views.
 template <typename Agree>
 void RunPeers(const PoseDatabase& db, const std::vector<Query>& queries,
-              const std::vector<uint32_t>& exact_best, Agree agree, std::vector<Row>* out) {
+              const std::vector<uint32_t>& exact_best,
+              const std::vector<std::vector<uint32_t>>& exact_ten, Agree agree,
+              std::vector<Row>* out) {
   std::vector<Row>& rows = *out;
   std::vector<uint32_t> ids;
   std::vector<float> data;
@@ -128,10 +144,24 @@ void RunPeers(const PoseDatabase& db, const std::vector<Query>& queries,
   mae = 0;
   for (size_t q = 0; q < queries.size(); ++q)
     mae += FingerError(db, hnsw_best[q], queries[q].truth);
-  rows.push_back({fmt::format("hnswlib M=16 ef={}, 128 cells", ef), qps, recall,
-                  mae / queries.size(),
+  rows.push_back({fmt::format("hnswlib M=16 ef={}, k=1", ef), qps, recall, mae / queries.size(),
                   fmt::format("recall of the exact best; index built in {:.0f} s, {:.0f} MB",
                               build_s, ids.size() * (dim * 4.0 + 16 * 2 * 4 + 8) / 1e6)});
+  // k = 10: the smallest ef whose recall of the exact 10 reaches 0.99.
+  for (ef = 16; ef <= 4096; ef *= 2) {
+    hnsw.setEf(ef);
+    std::vector<std::vector<uint32_t>> found(queries.size());
+    t0 = Clock::now();
+    for (size_t q = 0; q < queries.size(); ++q) {
+      auto top = hnsw.searchKnn(qdata.data() + q * dim, 10);
+      for (; !top.empty(); top.pop()) found[q].push_back(ids[top.top().second]);
+    }
+    qps = queries.size() / Seconds(t0);
+    recall = RecallOfTen(found, exact_ten);
+    if (recall >= 0.99) break;
+  }
+  rows.push_back({fmt::format("hnswlib M=16 ef={}, k=10", ef), qps, recall, -1,
+                  "recall of the exact 10 nearest"});
 }
 #endif
 
@@ -171,6 +201,23 @@ int main(int argc, char** argv) {
         "checksums and values checked in %.1f ms more\n",
         db_path.c_str(), static_cast<unsigned long long>(db.size()),
         load ? "read into memory" : "mapped", open_ms, check_ms);
+
+    {  // The index's build cost, and that it is the same bytes as the stored one.
+      const auto t_index = Clock::now();
+      const CellIndexArrays a =
+          BuildCellIndex(db.cells(0), db.cells(1), db.status(0), db.status(1), db.size());
+      const double index_s = Seconds(t_index);
+      const CellIndex& stored = db.cell_index();
+      const bool same =
+          std::equal(a.fine.begin(), a.fine.end(), stored.fine) &&
+          std::equal(a.list_entries.begin(), a.list_entries.end(), stored.list_entries) &&
+          std::equal(a.neighbors.begin(), a.neighbors.end(), stored.neighbors);
+      std::printf(
+          "cell index rebuilt from the cells in %.1f s (one thread), %s the stored one; "
+          "%.0f MB mapped (graph, lists, centroids)\n",
+          index_s, same ? "identical to" : "DIFFERENT from",
+          (a.neighbors.size() * 4.0 + a.list_entries.size() * 4.0 + a.fine.size()) / 1e6);
+    }
 
     BuildContext context = ContextFromHeader(db.header(), mesh, db_path);
     EntryRenderer renderer(*context.model, context.rig, context.extractor, context.hand);
@@ -229,10 +276,45 @@ int main(int argc, char** argv) {
     std::vector<uint32_t> other_best;
     run("index, two-stage rule, other camera (paper)", TwoStageSearch(db, other), &other_best);
     run("exact scan, 128 cells, no stage 1", ExhaustiveSearch(db, both), &exact_best, 0);
+    // The exact 10 nearest, for the recall at k = 10.
+    SearchOptions ten = both;
+    ten.k = 10;
+    std::vector<std::vector<uint32_t>> exact_ten(queries.size());
+    {
+      const ExhaustiveSearch exact(db, ten);
+      SearchResult r;
+      for (size_t q = 0; q < queries.size(); ++q) {
+        exact.Search(queries[q].views, &r);
+        for (const Neighbor& n : r.neighbors) exact_ten[q].push_back(n.entry);
+      }
+    }
+    // The cell index's graph at a series of ef, for k = 1 and k = 10.
+    for (const int ef : {16, 24, 32, 48, 64, 96}) {
+      SearchOptions g = both;
+      g.ef = ef;
+      std::vector<uint32_t> best;
+      run(fmt::format("graph (cell index) ef={}, k=1{}", ef,
+                      ef == SearchOptions{}.ef ? " (default ef)" : ""),
+          GraphSearch(db, g), &best);
+      rows.back().agreement = agree(best, exact_best);
+      rows.back().note += "; recall of the exact best";
+      g.k = 10;
+      const GraphSearch search(db, g);
+      std::vector<std::vector<uint32_t>> found(queries.size());
+      SearchResult r;
+      const auto t0 = Clock::now();
+      for (size_t q = 0; q < queries.size(); ++q) {
+        search.Search(queries[q].views, &r);
+        for (const Neighbor& n : r.neighbors) found[q].push_back(n.entry);
+      }
+      rows.push_back({fmt::format("graph (cell index) ef={}, k=10", ef),
+                      queries.size() / Seconds(t0), RecallOfTen(found, exact_ten), -1,
+                      "recall of the exact 10 nearest"});
+    }
 
     if (peers) {
 #ifdef HANDPOSE_WITH_FAISS
-      RunPeers(db, queries, exact_best, agree, &rows);
+      RunPeers(db, queries, exact_best, exact_ten, agree, &rows);
 #else
       std::printf("(FAISS and hnswlib not built in: configure with -DHANDPOSE_WITH_FAISS=ON)\n");
 #endif

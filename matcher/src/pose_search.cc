@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "handpose/core/error.h"
 
@@ -139,6 +140,9 @@ bool Begin(const QueryViews& q, const SearchOptions& o, SearchResult* r, Plan* p
 }  // namespace
 
 void SearchOptions::Check() const {
+  if (ef < k || ef > 10000) {
+    throw InputError("ef", fmt::format("{} is not in [k = {}, 10000]", ef, k));
+  }
   for (float t : thresholds) {
     if (!(t > 0 && t <= 1))
       throw InputError("search thresholds", fmt::format("{} is not in (0, 1]", t));
@@ -199,6 +203,92 @@ void TwoStageSearch::Search(const QueryViews& q, SearchResult* r) const {
     }
   };
   TwoStageRule(db_, options_, q, plan, screen, r);
+}
+
+GraphSearch::GraphSearch(const PoseDatabase& db, const SearchOptions& options)
+    : db_(db), options_(options), one_view_(db, options), seen_(db.size(), 0) {
+  options_.Check();
+}
+
+void GraphSearch::Measure(const uint8_t* query, const uint32_t* entries, int count,
+                          SearchResult* r) const {
+  // In three passes, so that the memory reads of a pass overlap rather than
+  // wait one after another: the marks, then the cells of the entries not yet
+  // measured, then the distances. An entry number beyond the database only
+  // comes from a damaged file (CheckContent reports it): skipped, never read.
+  const uint32_t n = static_cast<uint32_t>(seen_.size());
+  for (int j = 0; j < count; ++j) {
+    if (entries[j] < n) __builtin_prefetch(&seen_[entries[j]]);
+  }
+  fresh_.clear();
+  for (int j = 0; j < count; ++j) {
+    const uint32_t e = entries[j];
+    if (e >= n || seen_[e] == query_number_) continue;
+    seen_[e] = query_number_;
+    fresh_.push_back(e);
+    __builtin_prefetch(db_.cells(0) + size_t{e} * kNumCells);
+    __builtin_prefetch(db_.cells(1) + size_t{e} * kNumCells);
+  }
+  const size_t ef = static_cast<size_t>(options_.ef);
+  for (const uint32_t e : fresh_) {
+    const Ranked d{CellDistance(query, db_.cells(0) + size_t{e} * kNumCells,
+                                db_.cells(1) + size_t{e} * kNumCells),
+                   e};
+    if (nearest_.size() == ef && d >= nearest_.back()) continue;
+    nearest_.insert(std::lower_bound(nearest_.begin(), nearest_.end(), d), d);
+    if (nearest_.size() > ef) nearest_.pop_back();
+    frontier_.push_back(d);
+    std::push_heap(frontier_.begin(), frontier_.end(), std::greater<>());
+  }
+  r->candidates += fresh_.size();
+}
+
+void GraphSearch::Search(const QueryViews& q, SearchResult* r) const {
+  Plan plan;
+  if (!Begin(q, options_, r, &plan)) return;
+  if (!plan.use[0] || !plan.use[1]) {
+    one_view_.Search(q, r);
+    return;
+  }
+  std::array<uint8_t, kQueryCells> query;
+  std::copy(q[0].cells.begin(), q[0].cells.end(), query.begin());
+  std::copy(q[1].cells.begin(), q[1].cells.end(), query.begin() + kNumCells);
+  if (++query_number_ == 0) {  // the counter wrapped: forget every mark
+    std::fill(seen_.begin(), seen_.end(), 0);
+    query_number_ = 1;
+  }
+  nearest_.clear();
+  frontier_.clear();
+  const CellIndex& index = db_.cell_index();
+  constexpr int kStartCoarseProbes = 2;  // coarse centroids searched for the start list
+  NearestLists(index, query.data(), kStartCoarseProbes, 1, &lists_);
+  const uint32_t first = index.list_start[lists_[0]], last = index.list_start[lists_[0] + 1];
+  Measure(query.data(), index.list_entries + first, static_cast<int>(last - first), r);
+  const size_t ef = static_cast<size_t>(options_.ef);
+  while (!frontier_.empty()) {
+    std::pop_heap(frontier_.begin(), frontier_.end(), std::greater<>());
+    const Ranked next = frontier_.back();
+    frontier_.pop_back();
+    if (nearest_.size() == ef && next > nearest_.back()) break;
+    Measure(query.data(), index.neighbors + size_t{next.second} * kGraphDegree, kGraphDegree, r);
+  }
+  const size_t k = std::min<size_t>(options_.k, nearest_.size());
+  r->neighbors.clear();
+  for (size_t i = 0; i < k; ++i) {
+    r->neighbors.push_back({nearest_[i].second, std::sqrt(static_cast<float>(nearest_[i].first))});
+  }
+}
+
+std::unique_ptr<PoseSearch> MakeSearch(const PoseDatabase& db, const SearchOptions& options) {
+  switch (options.method) {
+    case SearchMethod::kPaper:
+      return std::make_unique<TwoStageSearch>(db, options);
+    case SearchMethod::kExact:
+      return std::make_unique<ExhaustiveSearch>(db, options);
+    case SearchMethod::kGraph:
+      break;
+  }
+  return std::make_unique<GraphSearch>(db, options);
 }
 
 LinearTwoStageSearch::LinearTwoStageSearch(const PoseDatabase& db, const SearchOptions& options)

@@ -22,6 +22,7 @@ Action AddEvalCommand(CLI::App& app) {
   cmd->add_option("--threshold", *threshold, "stage-1 threshold on each proportion")
       ->capture_default_str();
   cmd->add_option("--min-candidates", options->search.min_candidates)->capture_default_str();
+  AddSearchOptions(cmd, &options->search);
   cmd->add_option("--k", options->search.k, "entries blended")->capture_default_str();
   cmd->add_option("--prior-weight", options->prior_weight,
                   "re-rank candidates towards the previous pose (0: off)")

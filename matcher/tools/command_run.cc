@@ -249,6 +249,7 @@ Action AddRunCommand(CLI::App& app) {
   cmd->add_flag("!--no-gates", o.plausibility.enabled,
                 "take any mask as a hand (no plausibility gates)");
   SearchOptions& s = o.search;
+  AddSearchOptions(cmd, &s);
   cmd->add_option("--k", s.k, "entries blended")->capture_default_str();
   cmd->add_option("--th-tall", s.thresholds[0], "stage-1 threshold on R_tall")
       ->capture_default_str();

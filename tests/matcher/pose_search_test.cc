@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <random>
 
+#include "handpose/database/cell_index.h"
 #include "handpose/database/pose_database_writer.h"
 #include "test_paths.h"
 
@@ -21,14 +24,20 @@ StoredView RandomView(std::mt19937& rng) {
   return v;
 }
 
+// Writes `entries` as a database at `path` and opens it.
+PoseDatabase* WriteAndOpen(const std::string& path, const std::vector<DatabaseEntry>& entries) {
+  PoseDatabaseWriter writer(path, DatabaseHeader{}, entries.size());
+  writer.Append(entries);
+  writer.Finish();
+  return new PoseDatabase(PoseDatabase::Open(path));
+}
+
 class PoseSearchTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     path_ = new std::string(test::TempPath("search_test.h5"));
     std::mt19937 rng(3);
-    DatabaseHeader header;
     const int n = 20000;
-    PoseDatabaseWriter writer(*path_, header, n);
     std::vector<DatabaseEntry> entries(n);
     for (int i = 0; i < n; ++i) {
       for (int d = 0; d < kNumDofs; ++d) {
@@ -38,9 +47,7 @@ class PoseSearchTest : public ::testing::Test {
       }
       entries[i].views = {RandomView(rng), RandomView(rng)};
     }
-    writer.Append(entries);
-    writer.Finish();
-    db_ = new PoseDatabase(PoseDatabase::Open(*path_));
+    db_ = WriteAndOpen(*path_, entries);
   }
   static void TearDownTestSuite() {
     delete db_;
@@ -132,6 +139,116 @@ TEST_F(PoseSearchTest, ExhaustiveFindsNoWorseThanTheTwoStageRule) {
     all.Search(q, &b);
     EXPECT_LE(b.neighbors[0].distance, a.neighbors[0].distance);
   }
+}
+
+// Cells on a smooth 4-dimensional family, as rendered silhouettes lie on the
+// pose space's few dimensions (a uniform random cloud in 128 dimensions has
+// no neighbourhoods for any index to find). Every 40th entry lacks a view.
+class ManifoldCells {
+ public:
+  ManifoldCells() {
+    std::mt19937 rng(11);
+    std::normal_distribution<double> w(0, 1.2);
+    std::uniform_real_distribution<double> phase(0, 6.3);
+    for (auto& row : weights_)
+      for (double& x : row) x = w(rng);
+    for (double& b : phases_) b = phase(rng);
+  }
+  QueryViews At(const std::array<double, 4>& z) const {
+    QueryViews v;
+    for (int c = 0; c < kQueryCells; ++c) {
+      double t = phases_[c];
+      for (int k = 0; k < 4; ++k) t += weights_[c][k] * z[k];
+      v[c / kNumCells].cells[c % kNumCells] =
+          static_cast<uint8_t>(std::lround(127.5 + 127.5 * std::sin(t)));
+    }
+    for (StoredView& view : v) {
+      view.proportions = {0.5f, 0.5f, 0.5f};
+      view.hand_area = 2000;
+    }
+    return v;
+  }
+
+ private:
+  std::array<std::array<double, 4>, kQueryCells> weights_;
+  std::array<double, kQueryCells> phases_;
+};
+
+std::array<double, 4> RandomLatent(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0, 3);
+  return {u(rng), u(rng), u(rng), u(rng)};
+}
+
+class GraphSearchTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    path_ = new std::string(test::TempPath("graph_search_test.h5"));
+    std::mt19937 rng(4);
+    const int n = 30000;
+    std::vector<DatabaseEntry> entries(n);
+    for (int i = 0; i < n; ++i) {
+      entries[i].views = cells_.At(RandomLatent(rng));
+      if (i % 40 == 7) entries[i].views[i % 2] = StoredView{{}, {}, 0, 1};
+    }
+    db_ = WriteAndOpen(*path_, entries);
+  }
+  static void TearDownTestSuite() {
+    delete db_;
+    delete path_;
+  }
+  static const ManifoldCells cells_;
+  static std::string* path_;
+  static PoseDatabase* db_;
+};
+const ManifoldCells GraphSearchTest::cells_;
+std::string* GraphSearchTest::path_ = nullptr;
+PoseDatabase* GraphSearchTest::db_ = nullptr;
+
+TEST_F(GraphSearchTest, FindsTheExactNearestEntriesAlmostAlways) {
+  SearchOptions o;
+  o.k = 10;
+  const GraphSearch graph(*db_, o);
+  const ExhaustiveSearch exact(*db_, o);
+  std::mt19937 rng(9);
+  int first = 0, of_ten = 0;
+  const int queries = 200;
+  for (int q = 0; q < queries; ++q) {
+    const QueryViews query = cells_.At(RandomLatent(rng));
+    SearchResult a, b;
+    graph.Search(query, &a);
+    exact.Search(query, &b);
+    ASSERT_EQ(a.neighbors.size(), 10u);
+    ASSERT_EQ(b.neighbors.size(), 10u);
+    EXPECT_LT(a.candidates, db_->size() / 10);  // a small part of the database was measured
+    first += a.neighbors[0].entry == b.neighbors[0].entry;
+    for (const Neighbor& n : a.neighbors) {
+      const DatabaseEntry e = db_->Entry(n.entry);
+      EXPECT_TRUE(e.views[0].status == 0 && e.views[1].status == 0);
+      for (const Neighbor& m : b.neighbors) of_ten += m.entry == n.entry;
+    }
+    for (size_t i = 1; i < a.neighbors.size(); ++i) {
+      EXPECT_LE(a.neighbors[i - 1].distance, a.neighbors[i].distance);
+    }
+  }
+  EXPECT_GE(first, queries * 97 / 100);
+  EXPECT_GE(of_ten, queries * 10 * 95 / 100);
+}
+
+TEST_F(GraphSearchTest, AnEntryFindsItselfAndOneViewFallsBackToTheTwoStageRule) {
+  const GraphSearch search(*db_, SearchOptions{});
+  SearchResult r;
+  for (uint32_t e : {0u, 123u, 29999u}) {
+    search.Search(db_->Entry(e).views, &r);
+    ASSERT_FALSE(r.neighbors.empty());
+    EXPECT_EQ(r.neighbors[0].entry, e);
+    EXPECT_EQ(r.neighbors[0].distance, 0.0f);
+  }
+  QueryViews one = db_->Entry(5).views;
+  one[0] = StoredView{{}, {}, 0, 1};
+  search.Search(one, &r);
+  EXPECT_TRUE(r.hand);
+  EXPECT_EQ(r.stage1_camera, 1);
+  EXPECT_FALSE(r.neighbors.empty());
 }
 
 }  // namespace

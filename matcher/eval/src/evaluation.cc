@@ -199,6 +199,7 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
   }
   for (double& a : mean_pose.deg) a /= std::max<uint64_t>(1, db.size());
   EstimatorOptions paper = options;
+  paper.search.method = SearchMethod::kPaper;
   paper.search.cells = Stage2Cells::kOtherCamera;
   paper.blend = false;
   paper.filter.enabled = false;

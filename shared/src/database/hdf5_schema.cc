@@ -4,6 +4,8 @@
 #include <vector>
 
 #include "handpose/core/error.h"
+#include "handpose/database/cell_index.h"
+#include "handpose/database/database_format.h"
 
 namespace handpose::internal {
 
@@ -46,8 +48,39 @@ const std::array<DatasetSpec, kNumDatasets>& DatasetSpecs() {
           "floor(bins * R) of R_tall, R_topheavy, R_rightbiased; bucket "
           "bins^3 holds the views without a hand (bins: root attribute index_bins)",
           "position in order",
-          true};
+          kIndexBuckets + 2};
     }
+    const std::string c = "/cell_index/";
+    s[kCellIndex + kCoarse] = {c + "coarse_centroids",
+                               ElementType::kUint8,
+                               kQueryCells,
+                               "the coarse k-means centroids over both cameras' cells (camera "
+                               "0's 64, then camera 1's)",
+                               "1/255",
+                               kCoarseLists};
+    s[kCellIndex + kFine] = {c + "fine_centroids",
+                             ElementType::kUint8,
+                             kQueryCells,
+                             "the fine centroids, 64 under each coarse one: fine list "
+                             "c * 64 + f belongs to coarse centroid c",
+                             "1/255",
+                             kCellLists};
+    s[kCellIndex + kListStart] = {c + "list_start",
+                                  ElementType::kUint32,
+                                  0,
+                                  "list l is list_entries[list_start[l] .. list_start[l+1]); "
+                                  "the last range holds the entries without a hand in both views",
+                                  "position in list_entries",
+                                  kCellLists + 2};
+    s[kCellIndex + kListEntries] = {c + "list_entries", ElementType::kUint32, 0,
+                                    "entry numbers by the fine list of their cells (ascending "
+                                    "within a list)",
+                                    "entry"};
+    s[kCellIndex + kNeighbors] = {c + "neighbors", ElementType::kUint32, kGraphDegree,
+                                  "the entry's graph neighbours: its 16 nearest on the cells, "
+                                  "then the entries that have it among theirs, the last "
+                                  "repeated; an entry without a hand in both views lists itself",
+                                  "entry"};
     return s;
   }();
   return specs;

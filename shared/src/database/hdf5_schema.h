@@ -17,16 +17,24 @@ struct DatasetSpec {
   int columns;  // 0: a 1-D dataset
   std::string description;
   std::string units;
-  bool per_bucket = false;  // rows: one per index bucket (plus 2), else one per entry
+  uint64_t rows = 0;  // a fixed number of rows (the index's tables); 0: one per entry
 };
 
-inline constexpr int kNumDatasets = 15;
-// A camera's 4 feature datasets follow its first; its 3 index datasets likewise.
+inline constexpr int kNumDatasets = 20;
+// A camera's 4 feature datasets follow its first; its 3 index datasets
+// likewise; the cell index's 5 follow kCellIndex.
 enum DatasetId { kAngles = 0, kCamera0 = 1, kCamera1 = 5, kIndex0 = 9, kIndex1 = 12 };
+inline constexpr int kCellIndex = 15;
 enum CameraDataset { kProportions = 0, kCells = 1, kHandArea = 2, kStatus = 3 };
 enum IndexDataset { kOrder = 0, kSortedProportions = 1, kBucketStart = 2 };
+enum CellIndexDataset { kCoarse = 0, kFine = 1, kListStart = 2, kListEntries = 3, kNeighbors = 4 };
 
 const std::array<DatasetSpec, kNumDatasets>& DatasetSpecs();
+
+// The rows of dataset `spec` in a database of `entries` entries.
+inline uint64_t Rows(const DatasetSpec& spec, uint64_t entries) {
+  return spec.rows > 0 ? spec.rows : entries;
+}
 
 // Every dataset's attribute holding the checksum of its bytes (ChecksumString).
 inline constexpr const char* kChecksumAttribute = "checksum";

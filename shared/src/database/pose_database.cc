@@ -140,7 +140,7 @@ uint64_t ReadChecksum(hid_t ds, const std::string& name, const std::string& path
 // Checks one dataset against the schema and returns where its bytes are.
 DatasetLocation CheckDataset(hid_t file, const internal::DatasetSpec& spec, uint64_t entries,
                              uint64_t file_size, const std::string& path) {
-  const uint64_t n = spec.per_bucket ? kIndexBuckets + 2 : entries;
+  const uint64_t n = internal::Rows(spec, entries);
   RequireDatasetExists(file, spec.path, path);
   H5Handle ds(H5Dopen2(file, spec.path.c_str(), H5P_DEFAULT));
   if (!ds.valid()) throw InputError(path, fmt::format("dataset {} cannot be opened", spec.path));
@@ -255,6 +255,12 @@ void PoseDatabase::PointAtDatasets() {
         reinterpret_cast<const float*>(data[ibase + internal::kSortedProportions]);
     index.bucket_start = reinterpret_cast<const uint32_t*>(data[ibase + internal::kBucketStart]);
   }
+  const auto u32 = [&](int part) {
+    return reinterpret_cast<const uint32_t*>(data[internal::kCellIndex + part]);
+  };
+  cell_index_ = {data[internal::kCellIndex + internal::kCoarse],
+                 data[internal::kCellIndex + internal::kFine], u32(internal::kListStart),
+                 u32(internal::kListEntries), u32(internal::kNeighbors)};
 }
 
 // The search trusts these as array positions, from the first query on, so they
@@ -278,6 +284,23 @@ void PoseDatabase::CheckIndexBounds() const {
       throw InputError(path_, fmt::format("camera {} index: order is corrupt", cam));
     }
   }
+  // The cell index's lists likewise; its graph (32 numbers an entry, too many
+  // to read at every open) is checked by CheckContent, and the search skips a
+  // number out of range, so that a damaged graph cannot read outside the file.
+  uint32_t previous = 0;
+  for (int l = 0; l < kCellLists + 2; ++l) {
+    const uint32_t start = cell_index_.list_start[l];
+    if (start < previous || start > size_) {
+      throw InputError(path_, "cell index: list_start is corrupt");
+    }
+    previous = start;
+  }
+  if (previous != size_ || cell_index_.list_start[0] != 0) {
+    throw InputError(path_, "cell index: the lists do not cover the entries");
+  }
+  uint32_t worst = 0;
+  for (uint64_t i = 0; i < size_; ++i) worst = std::max(worst, cell_index_.list_entries[i]);
+  if (size_ > 0 && worst >= size_) throw InputError(path_, "cell index: list_entries is corrupt");
 }
 
 // Collects problems up to a limit; Full() stops the scans early.
@@ -326,6 +349,7 @@ std::vector<std::string> PoseDatabase::ContentProblems(size_t max_problems) cons
     CheckViews(cam, &p);
     CheckIndexContent(cam, &p);
   }
+  CheckCellIndexContent(&p);
   return p.lines;
 }
 
@@ -388,6 +412,34 @@ void PoseDatabase::CheckIndexContent(int cam, Problems* p) const {
   if (listed != entries) {
     p->Add("dataset /index/camera{}/sorted_proportions: not the proportions of the entries listed",
            cam);
+  }
+}
+
+// The lists must hold every entry once, those with a hand in both views in
+// the lists and the others last; the graph only entry numbers.
+void PoseDatabase::CheckCellIndexContent(Problems* p) const {
+  const CellIndex& index = cell_index_;
+  std::vector<bool> seen(size_);
+  const uint32_t rest = index.list_start[kCellLists];
+  for (uint64_t k = 0; k < size_ && !p->Full(); ++k) {
+    const uint32_t e = index.list_entries[k];  // below size_: CheckIndexBounds
+    const bool both = status_[0][e] == 0 && status_[1][e] == 0;
+    if (seen[e]) {
+      p->Add("dataset /cell_index/list_entries: entry {} is listed twice", e);
+      return;
+    }
+    seen[e] = true;
+    if (both != (k < rest)) {
+      p->Add("dataset /cell_index/list_entries: entry {} is {} the lists", e,
+             both ? "not in" : "wrongly in");
+    }
+  }
+  uint32_t worst = 0;
+  for (uint64_t i = 0; i < size_ * kGraphDegree; ++i) {
+    worst = std::max(worst, index.neighbors[i]);
+  }
+  if (size_ > 0 && worst >= size_) {
+    p->Add("dataset /cell_index/neighbors: entry number {} of {} entries", worst, size_);
   }
 }
 

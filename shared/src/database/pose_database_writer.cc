@@ -12,6 +12,7 @@
 
 #include "handpose/core/checksum.h"
 #include "handpose/core/error.h"
+#include "handpose/database/cell_index.h"
 #include "hdf5_schema.h"
 #include "mapped_file.h"
 
@@ -47,7 +48,7 @@ void RefuseIfInUse(const std::string& path) {
 uint64_t DatabaseFileBytes(uint64_t num_entries, const DatabaseHeader& header) {
   uint64_t bytes = 0;
   for (const internal::DatasetSpec& spec : DatasetSpecs()) {
-    const uint64_t rows = spec.per_bucket ? kIndexBuckets + 2 : num_entries;
+    const uint64_t rows = internal::Rows(spec, num_entries);
     bytes += rows * std::max(1, spec.columns) * internal::ElementSize(spec.type) + 4096;
   }
   constexpr uint64_t kMetadata = 64 << 10;  // groups, attributes, superblock: a generous bound
@@ -85,9 +86,10 @@ struct PoseDatabaseWriter::Handles {
   H5Handle file;
   std::array<H5Handle, kNumDatasets> datasets;
   std::array<Xxh3Stream, kNumDatasets> checksums;
-  // What the proportion index is built from in Finish().
+  // What the indexes are built from in Finish().
   std::array<std::vector<std::array<float, kNumProportions>>, 2> proportions;
   std::array<std::vector<uint8_t>, 2> status;
+  std::array<std::vector<uint8_t>, 2> cells;  // n x kNumCells
 
   // Writes rows [first, first + count) of dataset d from `data` (file layout);
   // rows come in order, so the checksum is of the whole dataset in the end.
@@ -139,6 +141,7 @@ PoseDatabaseWriter::PoseDatabaseWriter(const std::string& path, const DatabaseHe
   for (int cam = 0; cam < 2; ++cam) {
     h_->proportions[cam].reserve(num_entries);
     h_->status[cam].reserve(num_entries);
+    h_->cells[cam].reserve(num_entries * kNumCells);
   }
 }
 
@@ -197,15 +200,17 @@ void PoseDatabaseWriter::CreateDatasets() {
   // gives the same bytes.
   H5Handle gcpl(H5Pcreate(H5P_GROUP_CREATE));
   H5Pset_obj_track_times(gcpl.get(), false);
-  for (const char* g : {"/camera0", "/camera1", "/index", "/index/camera0", "/index/camera1"}) {
-    H5Handle group(H5Gcreate2(root, g, H5P_DEFAULT, gcpl.get(), H5P_DEFAULT));
+  const std::pair<const char*, const char*> groups[] = {
+      {"/camera0", "camera 0 of the rig"},
+      {"/camera1", "camera 1 of the rig"},
+      {"/index", "the proportion index of stage 1 of the search, per camera"},
+      {"/index/camera0", "camera 0 of the rig"},
+      {"/index/camera1", "camera 1 of the rig"},
+      {"/cell_index", "lists and a graph for the nearest entries on both cameras' cells"}};
+  for (const auto& [name, description] : groups) {
+    H5Handle group(H5Gcreate2(root, name, H5P_DEFAULT, gcpl.get(), H5P_DEFAULT));
     if (!group.valid()) WriteFailed(partial_path_, "creating a group");
-    const std::string name = g;
-    internal::WriteStringAttribute(group.get(), "description",
-                                   name == "/index"
-                                       ? "the proportion index of stage 1 of the search, per camera"
-                                   : name.back() == '0' ? "camera 0 of the rig"
-                                                        : "camera 1 of the rig");
+    internal::WriteStringAttribute(group.get(), "description", description);
   }
   H5Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
   H5Pset_layout(dcpl.get(), H5D_CONTIGUOUS);
@@ -214,7 +219,7 @@ void PoseDatabaseWriter::CreateDatasets() {
   H5Pset_obj_track_times(dcpl.get(), false);
   const auto& specs = DatasetSpecs();
   for (int d = 0; d < kNumDatasets; ++d) {
-    const hsize_t rows = specs[d].per_bucket ? kIndexBuckets + 2 : num_entries_;
+    const hsize_t rows = internal::Rows(specs[d], num_entries_);
     const hsize_t dims[2] = {rows, static_cast<hsize_t>(specs[d].columns)};
     H5Handle space(H5Screate_simple(specs[d].columns > 0 ? 2 : 1, dims, nullptr));
     errno = 0;
@@ -278,6 +283,8 @@ void PoseDatabaseWriter::Append(std::span<const DatabaseEntry> entries) {
     for (int cam = 0; cam < 2; ++cam) {
       h_->proportions[cam].push_back(e.views[cam].proportions);
       h_->status[cam].push_back(e.views[cam].status);
+      h_->cells[cam].insert(h_->cells[cam].end(), e.views[cam].cells.begin(),
+                            e.views[cam].cells.end());
     }
   }
   written_ += n;
@@ -310,11 +317,28 @@ void PoseDatabaseWriter::WriteIndex() {
   }
 }
 
+void PoseDatabaseWriter::WriteCellIndex() {
+  const CellIndexArrays a =
+      BuildCellIndex(h_->cells[0].data(), h_->cells[1].data(), h_->status[0].data(),
+                     h_->status[1].data(), num_entries_);
+  const auto write = [&](int part, const auto& rows) {
+    h_->WriteRows(internal::kCellIndex + part, 0,
+                  internal::Rows(DatasetSpecs()[internal::kCellIndex + part], num_entries_),
+                  rows.data(), partial_path_);
+  };
+  write(internal::kCoarse, a.coarse);
+  write(internal::kFine, a.fine);
+  write(internal::kListStart, a.list_start);
+  write(internal::kListEntries, a.list_entries);
+  write(internal::kNeighbors, a.neighbors);
+}
+
 void PoseDatabaseWriter::Finish() {
   HANDPOSE_CHECK(h_ != nullptr);
   HANDPOSE_CHECK(written_ == num_entries_);
   try {
     WriteIndex();
+    WriteCellIndex();
     for (int d = 0; d < kNumDatasets; ++d) {
       internal::WriteStringAttribute(h_->datasets[d].get(), internal::kChecksumAttribute,
                                      ChecksumString(h_->checksums[d].Digest()));

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -326,6 +328,63 @@ TEST(PoseDatabase, DamagedDataIsListedByContentProblems) {
   const std::vector<std::string> problems = db.ContentProblems();
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_NE(problems[0].find("the data is damaged"), std::string::npos);
+}
+
+// The graph is not checked at every open (32 numbers an entry): the content
+// check names a neighbour that is no entry, besides the checksum.
+TEST(PoseDatabase, DamagedGraphIsListedByContentProblems) {
+  const std::string path = WriteDatabase("graph.h5", 60);
+  WithFile(path, [](hid_t file) {
+    const hid_t ds = H5Dopen2(file, "/cell_index/neighbors", H5P_DEFAULT);
+    std::vector<uint32_t> neighbors(60 * kGraphDegree);
+    H5Dread(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, neighbors.data());
+    neighbors[5] = 999999;
+    H5Dwrite(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, neighbors.data());
+    H5Dclose(ds);
+  });
+  const PoseDatabase db =
+      PoseDatabase::Open(path, PoseDatabase::Access::kMap, PoseDatabase::Content::kLater);
+  const std::vector<std::string> problems = db.ContentProblems();
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_NE(problems[0].find("/cell_index/neighbors: checksum"), std::string::npos);
+  EXPECT_NE(problems[1].find("/cell_index/neighbors: entry number 999999 of 60"),
+            std::string::npos);
+}
+
+// Every entry with both views is in one list, the others after the lists, and
+// each indexed entry's graph row starts with its nearest other entry.
+TEST(PoseDatabase, CellIndexListsAndGraph) {
+  const std::string path = WriteDatabase("cell_index.h5", 300);
+  const PoseDatabase db = PoseDatabase::Open(path);
+  const CellIndex& index = db.cell_index();
+  std::vector<int> seen(db.size());
+  const uint32_t rest = index.list_start[kCellLists];
+  for (uint32_t pos = 0; pos < db.size(); ++pos) {
+    const uint32_t e = index.list_entries[pos];
+    ++seen[e];
+    EXPECT_EQ(pos < rest, db.status(0)[e] == 0 && db.status(1)[e] == 0) << "entry " << e;
+  }
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(db.size()));
+  for (uint32_t e = 0; e < db.size(); ++e) {
+    const uint32_t* row = index.neighbors + size_t{e} * kGraphDegree;
+    if (db.status(0)[e] != 0 || db.status(1)[e] != 0) {
+      EXPECT_EQ(row[0], e);
+      continue;
+    }
+    std::array<uint8_t, kQueryCells> q;
+    std::copy_n(db.cells(0) + size_t{e} * kNumCells, kNumCells, q.begin());
+    std::copy_n(db.cells(1) + size_t{e} * kNumCells, kNumCells, q.begin() + kNumCells);
+    uint32_t nearest = UINT32_MAX;
+    for (uint32_t f = 0; f < db.size(); ++f) {
+      if (f == e || db.status(0)[f] != 0 || db.status(1)[f] != 0) continue;
+      nearest = std::min(nearest, CellDistance(q.data(), db.cells(0) + size_t{f} * kNumCells,
+                                               db.cells(1) + size_t{f} * kNumCells));
+    }
+    EXPECT_EQ(CellDistance(q.data(), db.cells(0) + size_t{row[0]} * kNumCells,
+                           db.cells(1) + size_t{row[0]} * kNumCells),
+              nearest)
+        << "entry " << e;
+  }
 }
 
 TEST(PoseDatabase, WritersRefuseADatabaseThatIsOpen) {

@@ -1,4 +1,4 @@
-// The pose database file format, version 2. docs/database-format.md is the
+// The pose database file format, version 3. docs/database-format.md is the
 // specification; these are its names and sizes in code.
 #pragma once
 
@@ -15,8 +15,8 @@
 namespace handpose {
 
 inline constexpr const char* kDatabaseFormatName = "handpose-pose-database";
-// 2: every dataset carries the checksum of its bytes.
-inline constexpr int kDatabaseFormatVersion = 2;
+// 2: every dataset carries the checksum of its bytes. 3: the cell index.
+inline constexpr int kDatabaseFormatVersion = 3;
 
 // The proportion index: each camera's entries bucketed on a grid of
 // kIndexBins^3 cells over its three proportions, so that stage 1 of the search

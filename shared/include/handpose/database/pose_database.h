@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "handpose/database/cell_index.h"
 #include "handpose/database/database_format.h"
 
 namespace handpose {
@@ -56,8 +57,8 @@ class PoseDatabase {
   // dataset whose checksum differs from the stored one, and values no builder
   // writes (angles outside the DOF table's ranges, non-finite floats,
   // proportions outside [0, 1], unknown status codes, an index that is not a
-  // permutation of the entries). Empty: the data is as the builder wrote it.
-  // Reads every byte once: about 20 ms for 771k entries in the page cache.
+  // permutation of the entries, a graph neighbour that is no entry). Empty: the data is as the
+  // builder wrote it. Reads every byte once: about 20 ms for 771k entries in the page cache.
   std::vector<std::string> ContentProblems(size_t max_problems = 10) const;
   // Throws InputError with the first of ContentProblems().
   void CheckContent() const;
@@ -79,6 +80,7 @@ class PoseDatabase {
   const uint32_t* hand_area(int cam) const { return area_[cam]; }
   const uint8_t* status(int cam) const { return status_[cam]; }
   const ProportionIndex& index(int cam) const { return index_[cam]; }
+  const CellIndex& cell_index() const { return cell_index_; }
 
   HandPose Pose(uint64_t i) const;
   DatabaseEntry Entry(uint64_t i) const;
@@ -91,6 +93,7 @@ class PoseDatabase {
   void CheckAngles(Problems* p) const;
   void CheckViews(int cam, Problems* p) const;
   void CheckIndexContent(int cam, Problems* p) const;
+  void CheckCellIndexContent(Problems* p) const;
   struct Storage;
   std::string path_;
   DatabaseHeader header_;
@@ -103,6 +106,7 @@ class PoseDatabase {
   const uint32_t* area_[2] = {nullptr, nullptr};
   const uint8_t* status_[2] = {nullptr, nullptr};
   ProportionIndex index_[2];
+  CellIndex cell_index_;
 };
 
 }  // namespace handpose

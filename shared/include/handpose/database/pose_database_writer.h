@@ -35,7 +35,8 @@ class PoseDatabaseWriter {
 
   // Writes the next entries, in order.
   void Append(std::span<const DatabaseEntry> entries);
-  // Writes the index and the checksums, flushes, closes and renames into place.
+  // Writes the indexes and the checksums, flushes, closes and renames into place
+  // (the cell index takes about 30 s for 771k entries).
   // All num_entries must have been appended. On any error the partial file is
   // removed and nothing is left open.
   void Finish();
@@ -47,8 +48,9 @@ class PoseDatabaseWriter {
  private:
   void CreateFile(const DatabaseHeader& header);
   void CreateDatasets();
-  void WriteIndex();
-  void Abandon();  // closes everything and removes the partial file
+  void WriteIndex();      // the proportion index
+  void WriteCellIndex();  // cell_index.h
+  void Abandon();         // closes everything and removes the partial file
   struct Handles;
   std::string path_, partial_path_;
   uint64_t num_entries_ = 0, written_ = 0;

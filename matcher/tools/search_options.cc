@@ -1,0 +1,21 @@
+#include <map>
+#include <string>
+
+#include "commands.h"
+
+namespace handpose::cli {
+
+void AddSearchOptions(CLI::App* cmd, SearchOptions* s) {
+  static const std::map<std::string, SearchMethod> kMethods{{"graph", SearchMethod::kGraph},
+                                                            {"paper", SearchMethod::kPaper},
+                                                            {"exact", SearchMethod::kExact}};
+  cmd->add_option("--search", s->method,
+                  "graph (the database's cell index: the nearest entries on both cameras' "
+                  "cells), paper (the two-stage rule of section 3.3) or exact (every entry)")
+      ->transform(CLI::CheckedTransformer(kMethods, CLI::ignore_case))
+      ->default_str("graph");
+  cmd->add_option("--ef", s->ef, "graph: entries kept while walking the graph (at least --k)")
+      ->capture_default_str();
+}
+
+}  // namespace handpose::cli
