@@ -42,7 +42,6 @@ PoseEstimator::PoseEstimator(const PoseDatabase& db, const EstimatorOptions& opt
   }
   SearchOptions search = options_.search;
   if (options_.prior_weight > 0) search.k = std::max(search.k, options_.prior_pool);
-  search.ef = std::max(search.ef, search.k);
   search_ = MakeSearch(db, search);
 }
 

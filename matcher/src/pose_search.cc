@@ -140,9 +140,7 @@ bool Begin(const QueryViews& q, const SearchOptions& o, SearchResult* r, Plan* p
 }  // namespace
 
 void SearchOptions::Check() const {
-  if (ef < k || ef > 10000) {
-    throw InputError("ef", fmt::format("{} is not in [k = {}, 10000]", ef, k));
-  }
+  if (ef < 1 || ef > 10000) throw InputError("ef", fmt::format("{} is not in [1, 10000]", ef));
   for (float t : thresholds) {
     if (!(t > 0 && t <= 1))
       throw InputError("search thresholds", fmt::format("{} is not in (0, 1]", t));
@@ -208,6 +206,7 @@ void TwoStageSearch::Search(const QueryViews& q, SearchResult* r) const {
 GraphSearch::GraphSearch(const PoseDatabase& db, const SearchOptions& options)
     : db_(db), options_(options), one_view_(db, options), seen_(db.size(), 0) {
   options_.Check();
+  options_.ef = std::max(options_.ef, options_.k);  // the k nearest are among those kept
 }
 
 void GraphSearch::Measure(const uint8_t* query, const uint32_t* entries, int count,

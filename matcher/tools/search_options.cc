@@ -14,7 +14,8 @@ void AddSearchOptions(CLI::App* cmd, SearchOptions* s) {
                   "cells), paper (the two-stage rule of section 3.3) or exact (every entry)")
       ->transform(CLI::CheckedTransformer(kMethods, CLI::ignore_case))
       ->default_str("graph");
-  cmd->add_option("--ef", s->ef, "graph: entries kept while walking the graph (at least --k)")
+  cmd->add_option("--ef", s->ef,
+                  "graph: entries kept while walking the graph (raised to --k when smaller)")
       ->capture_default_str();
 }
 

@@ -234,6 +234,15 @@ TEST_F(GraphSearchTest, FindsTheExactNearestEntriesAlmostAlways) {
   EXPECT_GE(of_ten, queries * 10 * 95 / 100);
 }
 
+TEST_F(GraphSearchTest, MoreNeighboursThanEfAreAllReturned) {
+  SearchOptions o;
+  o.k = 2 * o.ef;  // ef is raised to k
+  const GraphSearch search(*db_, o);
+  SearchResult r;
+  search.Search(db_->Entry(0).views, &r);
+  EXPECT_EQ(r.neighbors.size(), static_cast<size_t>(o.k));
+}
+
 TEST_F(GraphSearchTest, AnEntryFindsItselfAndOneViewFallsBackToTheTwoStageRule) {
   const GraphSearch search(*db_, SearchOptions{});
   SearchResult r;

@@ -36,9 +36,9 @@ enum class SearchMethod {
 
 struct SearchOptions {
   SearchMethod method = SearchMethod::kGraph;
-  // GraphSearch: the nearest entries kept while walking the graph (at least
-  // k). More finds the exact nearest more often and costs more: bench_search
-  // prints the trade-off.
+  // GraphSearch: the nearest entries kept while walking the graph (raised to
+  // k when smaller). More finds the exact nearest more often and costs more:
+  // bench_search prints the trade-off.
   int ef = 48;
   // Th_tall, Th_topheavy, Th_rightbiased. Wider is more accurate and slower: on
   // the natural database 0.015 keeps ~1,500 candidates (10k queries/s), 0.03
