@@ -18,12 +18,16 @@ Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& option
   p.mirror = options.mirror;
   std::array<int, 4> frames{};  // per candidate, the pairs with a match
   SearchResult result;
-  // The whole database, no stage-1 screening: a wrong flip must not be helped or
-  // hurt by where its proportions happen to fall (a one-time cost of a few
-  // seconds at most on a 770k database).
+  // The nearest entry in the whole database, no stage-1 screening: a wrong flip
+  // must not be helped or hurt by where its proportions happen to fall. Pairs
+  // with both views through the cell index's graph (the exact nearest for all
+  // 1,000 natural queries of bench_search; for a wrong flip's unlikely views it
+  // can only come out farther, which does not favour that flip), pairs with one
+  // view against every entry.
   SearchOptions search_options = options.search;
   search_options.k = 1;
-  const ExhaustiveSearch search(db, search_options);
+  const GraphSearch graph(db, search_options);
+  const ExhaustiveSearch every_entry(db, search_options);
   for (int combo = 0; combo < 4; ++combo) {
     EstimatorOptions o = options;
     o.mirror = MirrorOf(combo);
@@ -31,7 +35,9 @@ Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& option
     double sum = 0;
     for (const auto& pair : masks) {
       std::array<FeatureStatus, 2> status;
-      search.Search(estimator.Views(pair, &status), &result);
+      const QueryViews views = estimator.Views(pair, &status);
+      const bool both = views[0].status == 0 && views[1].status == 0;
+      (both ? static_cast<const PoseSearch&>(graph) : every_entry).Search(views, &result);
       if (!result.hand || result.neighbors.empty()) continue;
       sum += result.neighbors.front().distance;
       ++frames[combo];
