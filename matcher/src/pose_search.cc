@@ -259,10 +259,22 @@ void GraphSearch::Search(const QueryViews& q, SearchResult* r) const {
   nearest_.clear();
   frontier_.clear();
   const CellIndex& index = db_.cell_index();
-  constexpr int kStartCoarseProbes = 2;  // coarse centroids searched for the start list
-  NearestLists(index, query.data(), kStartCoarseProbes, 1, &lists_);
-  const uint32_t first = index.list_start[lists_[0]], last = index.list_start[lists_[0] + 1];
-  Measure(query.data(), index.list_entries + first, static_cast<int>(last - first), r);
+  // The start: the nearest list that holds entries (in a small database many
+  // lists are empty); with none near, every entry.
+  constexpr int kStartCoarseProbes = 2, kStartLists = 8;
+  NearestLists(index, query.data(), kStartCoarseProbes, kStartLists, &lists_);
+  for (size_t i = 0; i < lists_.size() && nearest_.empty(); ++i) {
+    const uint32_t first = index.list_start[lists_[i]], last = index.list_start[lists_[i] + 1];
+    Measure(query.data(), index.list_entries + first, static_cast<int>(last - first), r);
+  }
+  if (nearest_.empty()) {
+    TopK top(options_.k);
+    ExhaustiveStage2(db_, q, plan, &top);
+    r->exhaustive = true;
+    r->candidates = db_.size();
+    top.Into(&r->neighbors);
+    return;
+  }
   const size_t ef = static_cast<size_t>(options_.ef);
   while (!frontier_.empty()) {
     std::pop_heap(frontier_.begin(), frontier_.end(), std::greater<>());

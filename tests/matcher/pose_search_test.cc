@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "handpose/database/cell_index.h"
@@ -232,6 +233,26 @@ TEST_F(GraphSearchTest, FindsTheExactNearestEntriesAlmostAlways) {
   }
   EXPECT_GE(first, queries * 97 / 100);
   EXPECT_GE(of_ten, queries * 10 * 95 / 100);
+}
+
+// Twenty entries in 8,192 lists: most lists are empty, the start must skip them.
+TEST_F(GraphSearchTest, ATinyDatabaseIsSearchedWhole) {
+  std::mt19937 rng(6);
+  std::vector<DatabaseEntry> entries(20);
+  for (DatabaseEntry& e : entries) e.views = cells_.At(RandomLatent(rng));
+  const std::unique_ptr<PoseDatabase> tiny(WriteAndOpen(test::TempPath("tiny.h5"), entries));
+  SearchOptions o;
+  o.k = 3;
+  const GraphSearch graph(*tiny, o);
+  const ExhaustiveSearch exact(*tiny, o);
+  for (int q = 0; q < 50; ++q) {
+    const QueryViews query = cells_.At(RandomLatent(rng));
+    SearchResult a, b;
+    graph.Search(query, &a);
+    exact.Search(query, &b);
+    ASSERT_EQ(a.neighbors.size(), 3u);
+    for (size_t i = 0; i < 3; ++i) EXPECT_EQ(a.neighbors[i].entry, b.neighbors[i].entry);
+  }
 }
 
 TEST_F(GraphSearchTest, MoreNeighboursThanEfAreAllReturned) {
