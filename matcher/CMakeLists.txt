@@ -18,7 +18,7 @@ if(HANDPOSE_BUILD_MATCHER)
   add_subdirectory(eval)
   handpose_tool(handmatch
     SOURCES tools/handmatch.cc tools/command_eval.cc tools/command_eval_file.cc
-            tools/command_run.cc tools/extractor_options.cc tools/search_options.cc
+            tools/command_run.cc tools/extractor_options.cc tools/estimator_options.cc
     LIBS handpose_matcher handpose_eval handpose_robot fmt::fmt opencv_highgui ${CMAKE_DL_LIBS})
 
   if(HANDPOSE_BUILD_BENCHMARKS)

@@ -20,30 +20,37 @@ inline uint32_t SquaredDistance(const uint8_t* a, const uint8_t* b) {
   return sum;
 }
 
+using Ranked = std::pair<uint32_t, uint32_t>;  // (squared distance, entry): ties to the lower
+
+// Puts x into `items` (sorted, at most k) when it is among the k smallest;
+// false when it is not.
+bool KeepNearest(const Ranked& x, size_t k, std::vector<Ranked>* items) {
+  if (items->size() == k && x >= items->back()) return false;
+  items->insert(std::lower_bound(items->begin(), items->end(), x), x);
+  if (items->size() > k) items->pop_back();
+  return true;
+}
+
+// The first `count` of `items` as neighbours (Euclidean distances).
+void IntoNeighbors(const std::vector<Ranked>& items, size_t count, std::vector<Neighbor>* out) {
+  out->clear();
+  for (size_t i = 0; i < std::min(count, items.size()); ++i) {
+    out->push_back({items[i].second, std::sqrt(static_cast<float>(items[i].first))});
+  }
+}
+
 // The k smallest (distance, entry) pairs seen, kept sorted.
 class TopK {
  public:
   explicit TopK(int k) : k_(k) { items_.reserve(k + 1); }
-  uint32_t worst() const {
-    return items_.size() < static_cast<size_t>(k_) ? UINT32_MAX : items_.back().first;
-  }
-  void Add(uint32_t d2, uint32_t entry) {
-    if (items_.size() == static_cast<size_t>(k_) && std::pair(d2, entry) >= items_.back()) {
-      return;
-    }
-    const auto at = std::lower_bound(items_.begin(), items_.end(), std::pair(d2, entry));
-    items_.insert(at, {d2, entry});
-    if (items_.size() > static_cast<size_t>(k_)) items_.pop_back();
-  }
+  uint32_t worst() const { return items_.size() < k_ ? UINT32_MAX : items_.back().first; }
+  void Add(uint32_t d2, uint32_t entry) { KeepNearest({d2, entry}, k_, &items_); }
   void Clear() { items_.clear(); }
-  void Into(std::vector<Neighbor>* out) const {
-    out->clear();
-    for (const auto& [d2, e] : items_) out->push_back({e, std::sqrt(static_cast<float>(d2))});
-  }
+  void Into(std::vector<Neighbor>* out) const { IntoNeighbors(items_, k_, out); }
 
  private:
-  int k_;
-  std::vector<std::pair<uint32_t, uint32_t>> items_;
+  size_t k_;
+  std::vector<Ranked> items_;
 };
 
 // What the rule asks of one query: the screening camera and the stage-2 vectors.
@@ -96,6 +103,16 @@ void ExhaustiveStage2(const PoseDatabase& db, const QueryViews& q, const Plan& p
     uint32_t d2;
     if (Stage2(db, q, p, e, top->worst(), &d2)) top->Add(d2, e);
   }
+}
+
+// Every entry ranked (no screening), into *r.
+void RankEveryEntry(const PoseDatabase& db, const QueryViews& q, const Plan& p, int k,
+                    SearchResult* r) {
+  TopK top(k);
+  ExhaustiveStage2(db, q, p, &top);
+  r->exhaustive = true;
+  r->candidates = db.size();
+  top.Into(&r->neighbors);
 }
 
 // The rule around one way of screening: `screen(t, rank)` calls rank(e) for every
@@ -233,9 +250,7 @@ void GraphSearch::Measure(const uint8_t* query, const uint32_t* entries, int cou
     const Ranked d{CellDistance(query, db_.cells(0) + size_t{e} * kNumCells,
                                 db_.cells(1) + size_t{e} * kNumCells),
                    e};
-    if (nearest_.size() == ef && d >= nearest_.back()) continue;
-    nearest_.insert(std::lower_bound(nearest_.begin(), nearest_.end(), d), d);
-    if (nearest_.size() > ef) nearest_.pop_back();
+    if (!KeepNearest(d, ef, &nearest_)) continue;
     frontier_.push_back(d);
     std::push_heap(frontier_.begin(), frontier_.end(), std::greater<>());
   }
@@ -268,11 +283,7 @@ void GraphSearch::Search(const QueryViews& q, SearchResult* r) const {
     Measure(query.data(), index.list_entries + first, static_cast<int>(last - first), r);
   }
   if (nearest_.empty()) {
-    TopK top(options_.k);
-    ExhaustiveStage2(db_, q, plan, &top);
-    r->exhaustive = true;
-    r->candidates = db_.size();
-    top.Into(&r->neighbors);
+    RankEveryEntry(db_, q, plan, options_.k, r);
     return;
   }
   const size_t ef = static_cast<size_t>(options_.ef);
@@ -283,11 +294,7 @@ void GraphSearch::Search(const QueryViews& q, SearchResult* r) const {
     if (nearest_.size() == ef && next > nearest_.back()) break;
     Measure(query.data(), index.neighbors + size_t{next.second} * kGraphDegree, kGraphDegree, r);
   }
-  const size_t k = std::min<size_t>(options_.k, nearest_.size());
-  r->neighbors.clear();
-  for (size_t i = 0; i < k; ++i) {
-    r->neighbors.push_back({nearest_[i].second, std::sqrt(static_cast<float>(nearest_[i].first))});
-  }
+  IntoNeighbors(nearest_, options_.k, &r->neighbors);
 }
 
 std::unique_ptr<PoseSearch> MakeSearch(const PoseDatabase& db, const SearchOptions& options) {
@@ -329,11 +336,7 @@ ExhaustiveSearch::ExhaustiveSearch(const PoseDatabase& db, const SearchOptions& 
 void ExhaustiveSearch::Search(const QueryViews& q, SearchResult* r) const {
   Plan plan;
   if (!Begin(q, options_, r, &plan)) return;
-  r->exhaustive = true;
-  TopK top(options_.k);
-  ExhaustiveStage2(db_, q, plan, &top);
-  r->candidates = db_.size();
-  top.Into(&r->neighbors);
+  RankEveryEntry(db_, q, plan, options_.k, r);
 }
 
 }  // namespace handpose

@@ -23,15 +23,7 @@ Action AddEvalCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--min-candidates", options->search.min_candidates)->capture_default_str();
   AddSearchOptions(cmd, &options->search);
-  cmd->add_option("--k", options->search.k, "entries blended")->capture_default_str();
-  cmd->add_option("--prior-weight", options->prior_weight,
-                  "re-rank candidates towards the previous pose (0: off)")
-      ->capture_default_str();
-  cmd->add_option("--min-cutoff", options->filter.min_cutoff_hz,
-                  "One Euro filter cut-off at rest, Hz")
-      ->capture_default_str();
-  cmd->add_option("--beta", options->filter.beta, "One Euro filter speed coefficient")
-      ->capture_default_str();
+  AddTimeOptions(cmd, options.get());
   AddExtractorOptions(cmd, &options->extractor);
   auto no_placement = std::make_shared<bool>(false);
   cmd->add_flag("--no-placement-check", *no_placement,

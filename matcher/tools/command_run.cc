@@ -250,7 +250,6 @@ Action AddRunCommand(CLI::App& app) {
                 "take any mask as a hand (no plausibility gates)");
   SearchOptions& s = o.search;
   AddSearchOptions(cmd, &s);
-  cmd->add_option("--k", s.k, "entries blended")->capture_default_str();
   cmd->add_option("--th-tall", s.thresholds[0], "stage-1 threshold on R_tall")
       ->capture_default_str();
   cmd->add_option("--th-topheavy", s.thresholds[1], "stage-1 threshold on R_topheavy")
@@ -267,14 +266,8 @@ Action AddRunCommand(CLI::App& app) {
       ->check(CLI::IsMember({"both", "other"}))
       ->capture_default_str();
   cmd->add_flag("--nearest", a->nearest, "the best entry alone instead of a blend of the k best");
-  cmd->add_option("--prior-weight", o.prior_weight,
-                  "re-rank candidates towards the previous pose (0: off)")
-      ->capture_default_str();
   cmd->add_flag("--no-filter", a->no_filter, "no temporal filter");
-  cmd->add_option("--min-cutoff", o.filter.min_cutoff_hz, "One Euro filter cut-off at rest, Hz")
-      ->capture_default_str();
-  cmd->add_option("--beta", o.filter.beta, "One Euro filter speed coefficient")
-      ->capture_default_str();
+  AddTimeOptions(cmd, &o);
   AddExtractorOptions(cmd, &o.extractor);
   return [a]() { return Run(*a); };
 }

@@ -3,6 +3,7 @@
 
 #include "handpose/core/cli_main.h"
 #include "handpose/matcher/hand_extractor.h"
+#include "handpose/matcher/pose_estimator.h"
 #include "handpose/matcher/pose_search.h"
 
 namespace handpose::cli {
@@ -11,7 +12,9 @@ Action AddEvalFileCommand(CLI::App& app);
 Action AddEvalCommand(CLI::App& app);
 // --extractor and its thresholds, for every command that extracts hands.
 void AddExtractorOptions(CLI::App* cmd, ExtractorOptions* options);
-// --search and --ef, for every command that searches the database.
+// --search, --ef and --k, for every command that searches the database.
 void AddSearchOptions(CLI::App* cmd, SearchOptions* options);
+// --prior-weight, --min-cutoff and --beta: what the estimate takes from earlier frames.
+void AddTimeOptions(CLI::App* cmd, EstimatorOptions* options);
 
 }  // namespace handpose::cli

@@ -268,39 +268,34 @@ void PoseDatabase::PointAtDatasets() {
 void PoseDatabase::CheckIndexBounds() const {
   for (int cam = 0; cam < 2; ++cam) {
     const ProportionIndex& index = index_[cam];
-    uint32_t previous = 0;
-    for (int b = 0; b < kIndexBuckets + 2; ++b) {
-      if (index.bucket_start[b] < previous || index.bucket_start[b] > size_) {
-        throw InputError(path_, fmt::format("camera {} index: bucket_start is corrupt", cam));
-      }
-      previous = index.bucket_start[b];
-    }
-    if (previous != size_ || index.bucket_start[0] != 0) {
-      throw InputError(path_, fmt::format("camera {} index does not cover the entries", cam));
-    }
-    uint32_t worst = 0;
-    for (uint64_t i = 0; i < size_; ++i) worst = std::max(worst, index.order[i]);
-    if (size_ > 0 && worst >= size_) {
-      throw InputError(path_, fmt::format("camera {} index: order is corrupt", cam));
-    }
+    CheckStarts(index.bucket_start, kIndexBuckets + 2,
+                fmt::format("camera {} index: bucket_start is corrupt", cam),
+                fmt::format("camera {} index does not cover the entries", cam));
+    CheckEntryNumbers(index.order, size_, fmt::format("camera {} index: order is corrupt", cam));
   }
   // The cell index's lists likewise; its graph (32 numbers an entry, too many
   // to read at every open) is checked by CheckContent, and the search skips a
   // number out of range, so that a damaged graph cannot read outside the file.
+  CheckStarts(cell_index_.list_start, kCellLists + 2, "cell index: list_start is corrupt",
+              "cell index: the lists do not cover the entries");
+  CheckEntryNumbers(cell_index_.list_entries, size_, "cell index: list_entries is corrupt");
+}
+
+void PoseDatabase::CheckStarts(const uint32_t* starts, int count, const std::string& corrupt,
+                               const std::string& uncovered) const {
   uint32_t previous = 0;
-  for (int l = 0; l < kCellLists + 2; ++l) {
-    const uint32_t start = cell_index_.list_start[l];
-    if (start < previous || start > size_) {
-      throw InputError(path_, "cell index: list_start is corrupt");
-    }
-    previous = start;
+  for (int i = 0; i < count; ++i) {
+    if (starts[i] < previous || starts[i] > size_) throw InputError(path_, corrupt);
+    previous = starts[i];
   }
-  if (previous != size_ || cell_index_.list_start[0] != 0) {
-    throw InputError(path_, "cell index: the lists do not cover the entries");
-  }
+  if (previous != size_ || starts[0] != 0) throw InputError(path_, uncovered);
+}
+
+void PoseDatabase::CheckEntryNumbers(const uint32_t* values, uint64_t count,
+                                     const std::string& corrupt) const {
   uint32_t worst = 0;
-  for (uint64_t i = 0; i < size_; ++i) worst = std::max(worst, cell_index_.list_entries[i]);
-  if (size_ > 0 && worst >= size_) throw InputError(path_, "cell index: list_entries is corrupt");
+  for (uint64_t i = 0; i < count; ++i) worst = std::max(worst, values[i]);
+  if (count > 0 && worst >= size_) throw InputError(path_, corrupt);
 }
 
 // Collects problems up to a limit; Full() stops the scans early.

@@ -89,6 +89,12 @@ class PoseDatabase {
   PoseDatabase() = default;
   void PointAtDatasets();
   void CheckIndexBounds() const;
+  // Throws InputError(`corrupt`) unless starts[0, count) rise, within size();
+  // InputError(`uncovered`) unless they go from 0 to size().
+  void CheckStarts(const uint32_t* starts, int count, const std::string& corrupt,
+                   const std::string& uncovered) const;
+  // Throws InputError(`corrupt`) unless values[0, count) are all entry numbers.
+  void CheckEntryNumbers(const uint32_t* values, uint64_t count, const std::string& corrupt) const;
   struct Problems;
   void CheckAngles(Problems* p) const;
   void CheckViews(int cam, Problems* p) const;

@@ -17,6 +17,17 @@ void AddSearchOptions(CLI::App* cmd, SearchOptions* s) {
   cmd->add_option("--ef", s->ef,
                   "graph: entries kept while walking the graph (raised to --k when smaller)")
       ->capture_default_str();
+  cmd->add_option("--k", s->k, "entries blended")->capture_default_str();
+}
+
+void AddTimeOptions(CLI::App* cmd, EstimatorOptions* o) {
+  cmd->add_option("--prior-weight", o->prior_weight,
+                  "re-rank candidates towards the previous pose (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--min-cutoff", o->filter.min_cutoff_hz, "One Euro filter cut-off at rest, Hz")
+      ->capture_default_str();
+  cmd->add_option("--beta", o->filter.beta, "One Euro filter speed coefficient")
+      ->capture_default_str();
 }
 
 }  // namespace handpose::cli
