@@ -9,10 +9,12 @@ if(HANDPOSE_BUILD_MATCHER)
   handpose_library(NAME matcher INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
     SOURCES src/frame_source.cc src/image_sequence.cc src/hand_extractor.cc src/hsv_extractor.cc
             src/statistical_extractor.cc src/extraction_kernels.cc src/skin_colour.cc
-            src/view_plausibility.cc src/placement.cc src/pose_estimator.cc src/pose_search.cc
+            src/view_plausibility.cc src/placement.cc src/pose_estimator.cc src/pose_refiner.cc
+            src/pose_search.cc
             src/result_writer.cc src/temporal_filter.cc src/stereo_source.cc src/pipeline.cc
             src/robot_sink.cc
-    PUBLIC handpose_database handpose_features handpose_hand handpose_robot opencv_videoio
+    PUBLIC handpose_database handpose_features handpose_hand handpose_render handpose_robot
+           opencv_videoio
     PRIVATE fmt::fmt TBB::tbb nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
   add_subdirectory(eval)

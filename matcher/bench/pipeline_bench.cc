@@ -1,9 +1,10 @@
 // Two camera frames to joint angles, end to end, on a rendered clip decoded into
 // memory first (decoding is the camera's work, not ours): extraction, features,
-// search and filter, single-threaded and with the two cameras on two threads;
-// then extraction alone, for each extractor, in the same run.
+// search and filter, single-threaded and with the two cameras on two threads,
+// without and with the refinement (--refine); then extraction alone, for each
+// extractor, in the same run.
 //   build/bin/handdb clip --out CLIP --frames 300
-//   build/bin/bench_pipeline --db DB.h5 --clip CLIP [--repeat 5]
+//   build/bin/bench_pipeline --db DB.h5 --clip CLIP [--repeat 5] [--refine-repeat 1]
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -23,6 +24,9 @@ int main(int argc, char** argv) {
   app.add_option("--db", db_path)->required();
   app.add_option("--clip", clip, "folder written by handdb clip")->required();
   app.add_option("--repeat", repeat, "passes over the clip")->capture_default_str();
+  int refine_repeat = 1;
+  app.add_option("--refine-repeat", refine_repeat, "passes with --refine (0: none)")
+      ->capture_default_str();
   int background_frames = 10;
   app.add_option("--background", background_frames,
                  "the streams' first frames taken as the background (handdb clip writes 10)")
@@ -45,29 +49,37 @@ int main(int argc, char** argv) {
     cv::setNumThreads(1);
     const HandModel model =
         HandModel::Load(DefaultMeshPath(), HandShape::FromJson(db.header().hand_shape, db_path));
-    double single_fps = 0;
-    for (const bool parallel : {false, true}) {
-      // The same loop as handmatch run, on frames already decoded, with no sinks.
-      MemoryStereoSource source(frames, background, 30.0, repeat);
-      PoseEstimator estimator(db, EstimatorOptions{});
-      PipelineOptions o;
-      o.parallel = parallel;
-      Pipeline pipeline(&source, &estimator, model, o);
-      const auto t0 = std::chrono::steady_clock::now();
-      const PipelineSummary s = pipeline.Run();
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double n = static_cast<double>(s.frames);
-      const double fps = n / seconds;
-      if (!parallel) single_fps = fps;
-      std::printf("%-34s %7.0f frame pairs/s (%6.0f us each)%s\n",
-                  parallel ? "two threads (cameras in parallel)" : "one thread", fps, 1e6 / fps,
-                  parallel ? fmt::format(", {:.2f}x one thread", fps / single_fps).c_str() : "");
-      std::printf(
-          "   extraction %.0f us, features %.0f us, search %.0f us, filter %.0f us "
-          "(per pair; with two threads the camera stages overlap)\n",
-          s.stages.extraction_us / n, s.stages.features_us / n, s.stages.search_us / n,
-          s.stages.filter_us / n);
+    for (const bool refine : {false, true}) {
+      if (refine && refine_repeat == 0) break;
+      double single_fps = 0;
+      for (const bool parallel : {false, true}) {
+        // The same loop as handmatch run, on frames already decoded, with no sinks.
+        MemoryStereoSource source(frames, background, 30.0, refine ? refine_repeat : repeat);
+        EstimatorOptions eo;
+        eo.refine.enabled = refine;
+        PoseEstimator estimator(db, eo);
+        PipelineOptions o;
+        o.parallel = parallel;
+        Pipeline pipeline(&source, &estimator, model, o);
+        const auto t0 = std::chrono::steady_clock::now();
+        const PipelineSummary s = pipeline.Run();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double n = static_cast<double>(s.frames);
+        const double fps = n / seconds;
+        if (!parallel) single_fps = fps;
+        const std::string row =
+            fmt::format("{}{}", parallel ? "two threads (cameras in parallel)" : "one thread",
+                        refine ? ", refined" : "");
+        std::printf("%-44s %7.0f frame pairs/s (%6.0f us each)%s\n", row.c_str(), fps, 1e6 / fps,
+                    parallel ? fmt::format(", {:.2f}x one thread", fps / single_fps).c_str() : "");
+        std::printf(
+            "   extraction %.0f us, features %.0f us, search %.0f us, refine %.0f us, filter %.0f "
+            "us "
+            "(per pair; with two threads the camera stages overlap)\n",
+            s.stages.extraction_us / n, s.stages.features_us / n, s.stages.search_us / n,
+            s.stages.refine_us / n, s.stages.filter_us / n);
+      }
     }
     // Extraction alone: both cameras of every pair, one thread, each method.
     for (const auto& [name, method] :

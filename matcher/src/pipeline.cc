@@ -59,6 +59,7 @@ PipelineSummary Pipeline::Run(const std::atomic<int>* stop) {
     summary.stages.extraction_us += t.extraction_us;
     summary.stages.features_us += t.features_us;
     summary.stages.search_us += t.search_us;
+    summary.stages.refine_us += t.refine_us;
     summary.stages.filter_us += t.filter_us;
     summary.latency_us += result.latency_us;
     summary.with_hand += result.estimate.hand;

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 #include "handpose/matcher/skin_colour.h"
 
@@ -29,6 +30,7 @@ void EstimatorOptions::Check() const {
   }
   search.Check();
   filter.Check();
+  if (refine.enabled) refine.Check();
   if (!(prior_weight >= 0)) throw InputError("prior weight", "must not be negative");
   if (prior_pool < 1) throw InputError("prior pool", "must be positive");
 }
@@ -43,6 +45,20 @@ PoseEstimator::PoseEstimator(const PoseDatabase& db, const EstimatorOptions& opt
   SearchOptions search = options_.search;
   if (options_.prior_weight > 0) search.k = std::max(search.k, options_.prior_pool);
   search_ = MakeSearch(db, search);
+  if (options_.refine.enabled) {
+    const DatabaseHeader& h = db.header();
+    const std::string mesh =
+        options_.refine.mesh_path.empty() ? DefaultMeshPath() : options_.refine.mesh_path;
+    model_ = std::make_unique<HandModel>(
+        HandModel::Load(mesh, HandShape::FromJson(h.hand_shape, db.path() + " (hand_shape)")));
+    if (model_->mesh_digest() != h.mesh_digest) {
+      throw InputError(db.path(), fmt::format("built from mesh {}, but {} is {}; pass --mesh",
+                                              h.mesh_digest, mesh, model_->mesh_digest()));
+    }
+    refiner_ = std::make_unique<PoseRefiner>(
+        options_.refine, *model_, CameraRig::Parse(h.rig, db.path() + " (rig attribute)"),
+        h.handedness == "left" ? Handedness::kLeft : Handedness::kRight, features_.options());
+  }
 }
 
 PoseEstimator::~PoseEstimator() = default;
@@ -59,9 +75,14 @@ StoredView PoseEstimator::ViewOf(const cv::Mat& mask, int cam, const ViewEvidenc
     cv::flip(mask, flipped_[cam], 1);
     m = &flipped_[cam];
   }
-  const HandFeatures f = features_.Extract(*m);
+  cv::Rect cutout;
+  const HandFeatures f = features_.Extract(*m, &upright_[cam], &cutout);
   *status = f.status;
   *check = CheckView(f, evidence, options_.plausibility);
+  observed_[cam].clear();
+  if (refiner_ != nullptr && *check == ViewCheck::kPlausible) {
+    observed_[cam] = refiner_->Observe(upright_[cam], cutout);
+  }
   StoredView view = StoredView::From(f);
   // A view that is no hand must not be searched with.
   if (*check != ViewCheck::kPlausible) view = StoredView::From(HandFeatures{});
@@ -99,7 +120,7 @@ Estimate PoseEstimator::FromMasks(const std::array<cv::Mat, 2>& masks, double ti
   const auto t0 = std::chrono::steady_clock::now();
   const QueryViews views = Views(masks, &e.status, &e.checks);
   e.times.features_us = MicrosSince(t0);
-  return Finish(views, time_s, e);
+  return Finish(views, time_s, false, e);
 }
 
 Estimate PoseEstimator::FromFrames(const std::array<cv::Mat, 2>& frames, double time_s,
@@ -126,7 +147,7 @@ Estimate PoseEstimator::FromFrames(const std::array<cv::Mat, 2>& frames, double 
   }
   e.times.extraction_us = extract_us[0] + extract_us[1];
   e.times.features_us = feature_us[0] + feature_us[1];
-  return Finish(views, time_s, e);
+  return Finish(views, time_s, parallel, e);
 }
 
 std::string PoseEstimator::RefuseViews(const Estimate& e) const {
@@ -203,7 +224,18 @@ HandPose PoseEstimator::Blend(const std::vector<Neighbor>& best) const {
   return pose;
 }
 
-Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, Estimate e) {
+void PoseEstimator::Refine(bool parallel, Estimate* e) {
+  if (refiner_ == nullptr || observed_[0].empty() || observed_[1].empty()) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  const RefineResult r = refiner_->Refine(observed_, e->raw, parallel);
+  e->raw.deg = r.deg;
+  e->fit_before = r.cost_before;
+  e->fit_after = r.cost_after;
+  e->fit_evaluations = r.evaluations;
+  e->times.refine_us = MicrosSince(t0);
+}
+
+Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, bool parallel, Estimate e) {
   const auto t0 = std::chrono::steady_clock::now();
   e.note = RefuseViews(e);
   if (!e.note.empty()) return e;  // e.outcome is kRefusedViews
@@ -234,6 +266,9 @@ Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, Estimate 
     return e;
   }
   e.raw = Blend(best);
+  e.times.filter_us = MicrosSince(t1);
+  Refine(parallel, &e);
+  const auto t2 = std::chrono::steady_clock::now();
   e.pose = filter_.Filter(e.raw, time_s);
   // A non-finite angle (from a database that was not checked, or a filter fed
   // a bad time) must never reach the outputs or the robot.
@@ -244,14 +279,14 @@ Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, Estimate 
     filter_.Reset();
     e.outcome = Outcome::kNotFinite;
     e.note = "the estimate is not finite";
-    e.times.filter_us = MicrosSince(t1);
+    e.times.filter_us += MicrosSince(t2);
     return e;
   }
   e.hand = true;
   e.outcome = Outcome::kHand;
   previous_ = e.pose;
   have_previous_ = true;
-  e.times.filter_us = MicrosSince(t1);
+  e.times.filter_us += MicrosSince(t2);
   return e;
 }
 

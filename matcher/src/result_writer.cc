@@ -87,6 +87,11 @@ std::string ResultWriter::JsonLine(const FrameResult& r) const {
     j["distance"] = Round(e.distance, 100.0f);
     j["confidence"] = Round(e.confidence, 1e3f);
     j["area_ratio"] = Round(e.area_ratio, 1e3f);
+    if (e.fit_evaluations > 0) {
+      j["fit"] = {{"before", Round(e.fit_before, 1e3)},
+                  {"after", Round(e.fit_after, 1e3)},
+                  {"evaluations", e.fit_evaluations}};
+    }
   } else {
     j["angles"] = nullptr;
     j["joints"] = nullptr;

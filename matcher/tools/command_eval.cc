@@ -24,6 +24,7 @@ Action AddEvalCommand(CLI::App& app) {
   cmd->add_option("--min-candidates", options->search.min_candidates)->capture_default_str();
   AddSearchOptions(cmd, &options->search);
   AddTimeOptions(cmd, options.get());
+  AddRefineOptions(cmd, &options->refine);
   AddExtractorOptions(cmd, &options->extractor);
   auto no_placement = std::make_shared<bool>(false);
   cmd->add_flag("--no-placement-check", *no_placement,

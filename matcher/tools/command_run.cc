@@ -99,6 +99,7 @@ class ViewerSink : public FrameSink {
 EstimatorOptions EstimatorOptionsOf(const RunArgs& a) {
   EstimatorOptions o = a.options;
   o.search.cells = a.stage2 == "both" ? Stage2Cells::kBothCameras : Stage2Cells::kOtherCamera;
+  o.refine.mesh_path = a.mesh;
   o.blend = !a.nearest;
   o.filter.enabled = !a.no_filter;
   const bool left = a.hand == "left";
@@ -179,10 +180,12 @@ int Run(const RunArgs& a) {
   getrusage(RUSAGE_SELF, &usage);
   LogInfo(
       "{} frame pairs{}, hand found in {} ({:.1f}%); {:.0f} frame pairs/s (mean {:.0f} us: "
-      "extraction {:.0f}, features {:.0f}, search {:.0f}, filter {:.0f}); peak memory {:.0f} MB",
+      "extraction {:.0f}, features {:.0f}, search {:.0f}, refine {:.0f}, filter {:.0f}); peak "
+      "memory {:.0f} MB",
       s.frames, s.interrupted ? " (stopped by a signal)" : "", s.with_hand, 100.0 * s.with_hand / n,
       s.pairs_per_second(), s.latency_us / n, s.stages.extraction_us / n, s.stages.features_us / n,
-      s.stages.search_us / n, s.stages.filter_us / n, usage.ru_maxrss / 1024.0);
+      s.stages.search_us / n, s.stages.refine_us / n, s.stages.filter_us / n,
+      usage.ru_maxrss / 1024.0);
   if (!robot) return kExitOk;
   for (const std::string& line : robot->Summaries()) LogInfo("{}", line);
   // The estimate is complete, but a robot asked for was never reached.
@@ -268,6 +271,7 @@ Action AddRunCommand(CLI::App& app) {
   cmd->add_flag("--nearest", a->nearest, "the best entry alone instead of a blend of the k best");
   cmd->add_flag("--no-filter", a->no_filter, "no temporal filter");
   AddTimeOptions(cmd, &o);
+  AddRefineOptions(cmd, &o.refine);
   AddExtractorOptions(cmd, &o.extractor);
   return [a]() { return Run(*a); };
 }

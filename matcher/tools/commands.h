@@ -16,5 +16,7 @@ void AddExtractorOptions(CLI::App* cmd, ExtractorOptions* options);
 void AddSearchOptions(CLI::App* cmd, SearchOptions* options);
 // --prior-weight, --min-cutoff and --beta: what the estimate takes from earlier frames.
 void AddTimeOptions(CLI::App* cmd, EstimatorOptions* options);
+// --refine and its settings.
+void AddRefineOptions(CLI::App* cmd, RefineOptions* options);
 
 }  // namespace handpose::cli

@@ -30,4 +30,18 @@ void AddTimeOptions(CLI::App* cmd, EstimatorOptions* o) {
       ->capture_default_str();
 }
 
+void AddRefineOptions(CLI::App* cmd, RefineOptions* r) {
+  cmd->add_flag("--refine", r->enabled,
+                "fit the model to both views after the lookup (slower: docs/matcher.md)");
+  cmd->add_option("--refine-grid", r->grid, "refine: fine cells per side of the cutout")
+      ->capture_default_str();
+  cmd->add_option("--refine-steps", r->steps_deg, "refine: step sizes in degrees, largest first")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--refine-sweeps", r->sweeps, "refine: sweeps over the DOFs per step")
+      ->capture_default_str();
+  cmd->add_option("--refine-prior", r->prior_weight, "refine: pull towards the lookup's pose")
+      ->capture_default_str();
+}
+
 }  // namespace handpose::cli

@@ -4,9 +4,9 @@
 
 #include <filesystem>
 
-#include "handpose/builder/database_builder.h"
 #include "handpose/builder/natural_pose_prior.h"
 #include "handpose/builder/offscreen_renderer.h"
+#include "small_database.h"
 #include "test_paths.h"
 
 namespace handpose {
@@ -16,15 +16,7 @@ namespace {
 class PlacementTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    BuildOptions o;
-    o.grid_path = std::string(HANDPOSE_MODELS_DIR) + "/grids/small.yaml";
-    o.out_path = test::TempPath("placement_small.h5");
-    o.mesh_path = test::MeshPath();
-    o.rig_path = test::RigPath();
-    o.progress = false;
-    std::filesystem::remove(o.out_path + ".journal");
-    BuildDatabase(o);
-    db_ = new PoseDatabase(PoseDatabase::Open(o.out_path));
+    db_ = test::NewSmallDatabase("placement_small.h5");
     const HandModel model = HandModel::Load(test::MeshPath());
     const CameraRig rig = CameraRig::Load(test::RigPath());
     OffscreenRenderer renderer(320, 240);

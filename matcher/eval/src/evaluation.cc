@@ -203,6 +203,7 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
   paper.search.cells = Stage2Cells::kOtherCamera;
   paper.blend = false;
   paper.filter.enabled = false;
+  paper.refine.enabled = false;  // the paper has no fit
   for (const auto& c : index["clips"]) {
     ClipEvaluation clip;
     clip.dir = c.value("dir", "");

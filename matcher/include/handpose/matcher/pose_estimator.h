@@ -1,6 +1,7 @@
 // From two views to joint angles: features of both masks (the shared
-// FeatureExtractor), the two-stage search, a blend of the best entries, an
-// optional re-ranking towards the previous pose, the temporal filter.
+// FeatureExtractor), the search, a blend of the best entries, an optional
+// re-ranking towards the previous pose, the optional refinement (a fit of the
+// model to both views), the temporal filter.
 #pragma once
 
 #include <array>
@@ -10,6 +11,7 @@
 
 #include "handpose/features/feature_extractor.h"
 #include "handpose/matcher/hand_extractor.h"
+#include "handpose/matcher/pose_refiner.h"
 #include "handpose/matcher/pose_search.h"
 #include "handpose/matcher/temporal_filter.h"
 #include "handpose/matcher/view_plausibility.h"
@@ -21,6 +23,7 @@ struct EstimatorOptions {
   PlausibilityOptions plausibility;
   SearchOptions search;
   FilterOptions filter;
+  RefineOptions refine;
   // Views that must show a plausible hand; with 2 a frame where one camera
   // sees nothing usable is "no hand" (one view cannot tell depth).
   int min_views = 2;
@@ -40,7 +43,7 @@ struct EstimatorOptions {
 };
 
 struct StageTimes {
-  double extraction_us = 0, features_us = 0, search_us = 0, filter_us = 0;
+  double extraction_us = 0, features_us = 0, search_us = 0, refine_us = 0, filter_us = 0;
 };
 
 // What became of a frame pair.
@@ -70,13 +73,18 @@ struct Estimate {
   std::array<float, 2> skin_fraction{1, 1};     // ViewEvidence, per camera
   std::string note;  // when !hand: why, e.g. "camera 0: the mask covers too much ..."
   uint32_t best_entry = 0;
+  // With --refine, when both views have a hand: the fit's objective at the
+  // lookup's pose and at the refined one (raw), and the renders it took.
+  double fit_before = 0, fit_after = 0;
+  int fit_evaluations = 0;
   StageTimes times;
 };
 
 class PoseEstimator {
  public:
-  // `db` must outlive the estimator. Throws InputError when the options are bad
-  // or the database was built with other feature parameters than this program's.
+  // `db` must outlive the estimator. Throws InputError when the options are bad,
+  // the database was built with other feature parameters than this program's,
+  // or (with refine) the mesh is not the database's.
   PoseEstimator(const PoseDatabase& db, const EstimatorOptions& options);
   ~PoseEstimator();
 
@@ -104,7 +112,9 @@ class PoseEstimator {
   void Reset();  // forget the previous pose (a new clip)
 
  private:
-  Estimate Finish(const QueryViews& views, double time_s, Estimate e);
+  Estimate Finish(const QueryViews& views, double time_s, bool parallel, Estimate e);
+  // The refinement of e->raw, when on and both views have a hand.
+  void Refine(bool parallel, Estimate* e);
   HandExtractor& ExtractorOf(int cam);  // InputError before SetBackground
   StoredView ViewOf(const cv::Mat& mask, int cam, const ViewEvidence& evidence,
                     FeatureStatus* status, ViewCheck* check);
@@ -125,6 +135,10 @@ class PoseEstimator {
   bool have_previous_ = false;
   HandPose previous_;
   std::array<cv::Mat, 2> masks_, flipped_;
+  std::unique_ptr<HandModel> model_;      // with refine: the database's hand
+  std::unique_ptr<PoseRefiner> refiner_;  // with refine
+  std::array<cv::Mat, 2> upright_;        // with refine: ViewOf's upright hands
+  std::array<FineView, 2> observed_;      // with refine: their fine cells (empty: none)
   SearchResult result_;
 };
 

@@ -1,0 +1,90 @@
+// Refinement beyond the database (issue 13): from the lookup's pose, a
+// coordinate descent over the 21 angles that renders the model in both of the
+// database's cameras (the CPU SilhouetteRasterizer) and compares the renders'
+// upright cutouts with the observed ones on a fine grid (FineCells, through the
+// same FeatureExtractor), with a weak pull towards the start. The lookup can only
+// return poses the database holds; the fit moves between them. docs/matcher.md
+// has its figures and what limits it (two outlines admit many hands).
+#pragma once
+
+#include <array>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "handpose/features/feature_extractor.h"
+#include "handpose/hand/hand_model.h"
+#include "handpose/render/silhouette_rasterizer.h"
+#include "handpose/rig/camera_rig.h"
+
+namespace handpose {
+
+struct RefineOptions {
+  bool enabled = false;  // --refine
+  // Fine cells per side of the cutout: finer keeps more of the outline (on the
+  // tuning seed, with the first descent, 16, 24 and 32 took 7%, 7% and 10% off
+  // the finger error).
+  int grid = 32;
+  // The descent's step sizes in degrees, largest first; each is swept over the
+  // moves up to `sweeps` times. Small steps: the database's start is near, and
+  // from 8 degrees down the fit went astray more often (tuning seed).
+  std::vector<double> steps_deg{4, 2, 1};
+  int sweeps = 4;
+  // The pull towards the lookup's pose: this weight x the sum over DOFs of
+  // ((angle - start) / 10 degrees)^2, in units of the squared fine-cell
+  // difference (summed over both cameras' grid x grid cells). It holds the DOFs
+  // the outlines barely show (spreads, the palm's arch) where the lookup put them.
+  double prior_weight = 0.1;
+  std::string mesh_path;  // empty: the bundled mesh (it must be the database's)
+  void Check() const;     // throws InputError
+};
+
+// The observed side of the fit: one camera's fine cells (empty: not usable).
+using FineView = std::vector<float>;
+
+struct RefineResult {
+  std::array<double, kNumDofs> deg{};      // the refined angles
+  double cost_before = 0, cost_after = 0;  // the objective at the start and at the end
+  int evaluations = 0;                     // renders of both cameras
+};
+
+class PoseRefiner {
+ public:
+  // `rig`, `shape` and `hand`: the database's (its header), so that the fit
+  // renders in the world the database was rendered in.
+  PoseRefiner(const RefineOptions& options, const HandModel& model, const CameraRig& rig,
+              Handedness hand, const FeatureOptions& features);
+  // The observed fine cells of a view whose features are kOk.
+  FineView Observe(const cv::Mat& upright, const cv::Rect& cutout) const;
+  // From `start` towards the poses whose renders match `observed` (both
+  // cameras). With `parallel`, the two cameras render on two threads.
+  RefineResult Refine(const std::array<FineView, 2>& observed, const HandPose& start,
+                      bool parallel);
+  const RefineOptions& options() const { return options_; }
+
+ private:
+  // One camera's renderer and buffers (one each, so they can run at once).
+  struct CameraWork {
+    SilhouetteRasterizer rasterizer;
+    cv::Mat mask, upright;
+    FineView fine;
+  };
+  // The objective of `pose`: the fine cells' squared differences over both
+  // cameras plus the pull towards `start`; +infinity when a render has no hand.
+  double Cost(const HandPose& pose, const HandPose& start, bool parallel);
+  // One camera's squared difference of the render of mesh_ (or +infinity).
+  double ViewCost(int cam);
+
+  RefineOptions options_;
+  const HandModel& model_;
+  CameraRig rig_;
+  Handedness hand_;
+  FeatureExtractor features_;
+  PosedMesh mesh_;
+  std::array<CameraWork, 2> work_;
+  const std::array<FineView, 2>* observed_ = nullptr;  // during Refine
+  int evaluations_ = 0;
+};
+
+}  // namespace handpose

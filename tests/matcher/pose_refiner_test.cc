@@ -1,0 +1,150 @@
+#include "handpose/matcher/pose_refiner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "handpose/builder/offscreen_renderer.h"
+#include "handpose/builder/synergy_motion.h"
+#include "handpose/core/error.h"
+#include "handpose/matcher/pose_estimator.h"
+#include "small_database.h"
+#include "test_paths.h"
+
+namespace handpose {
+namespace {
+
+double FingerMae(const HandPose& a, const HandPose& b) {
+  double sum = 0;
+  for (int d = 0; d < kNumFingerDofs; ++d) sum += std::abs(a.deg[d] - b.deg[d]);
+  return sum / kNumFingerDofs;
+}
+
+// The small database, and OSMesa masks of poses from the second natural-motion
+// model (not the database's generator), as a camera would give them.
+class PoseRefinerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    db_ = test::NewSmallDatabase("refiner_small.h5");
+    const HandModel model = HandModel::Load(test::MeshPath());
+    const CameraRig rig = CameraRig::Load(test::RigPath());
+    OffscreenRenderer renderer(320, 240);
+    cases_ = new std::vector<Case>();
+    PosedMesh mesh;
+    for (int k = 0; k < 10; ++k) {
+      const HandPose pose = SynergyKeyPose(4242, k);
+      model.Pose(pose, Handedness::kRight, &mesh);
+      Case c{pose, {}};
+      for (int cam = 0; cam < 2; ++cam) {
+        renderer.RenderMask(mesh, rig.cameras[cam], &c.masks[cam]);
+        c.masks[cam] = c.masks[cam].clone();
+      }
+      cases_->push_back(c);
+    }
+  }
+  static void TearDownTestSuite() {
+    delete cases_;
+    delete db_;
+  }
+  struct Case {
+    HandPose truth;
+    std::array<cv::Mat, 2> masks;
+  };
+  static PoseDatabase* db_;
+  static std::vector<Case>* cases_;
+};
+PoseDatabase* PoseRefinerTest::db_ = nullptr;
+std::vector<PoseRefinerTest::Case>* PoseRefinerTest::cases_ = nullptr;
+
+TEST_F(PoseRefinerTest, BringsTheLookupCloserToPosesTheDatabaseDoesNotHold) {
+  EstimatorOptions lookup_only;
+  lookup_only.filter.enabled = false;
+  EstimatorOptions refined = lookup_only;
+  refined.refine.enabled = true;
+  PoseEstimator a(*db_, lookup_only), b(*db_, refined);
+  double before = 0, after = 0;
+  int n = 0;
+  for (const Case& c : *cases_) {
+    const Estimate ea = a.FromMasks(c.masks, 0), eb = b.FromMasks(c.masks, 0);
+    ASSERT_TRUE(ea.hand && eb.hand) << ea.note << eb.note;
+    EXPECT_GT(eb.fit_evaluations, 1);
+    EXPECT_LE(eb.fit_after, eb.fit_before);
+    EXPECT_EQ(ea.fit_evaluations, 0);
+    before += FingerMae(ea.raw, c.truth);
+    after += FingerMae(eb.raw, c.truth);
+    ++n;
+  }
+  before /= n, after /= n;
+  // The small database's nearest entries are far from these poses (12 degrees),
+  // farther than the descent reaches well: it must still gain (1.4 here).
+  EXPECT_LT(after, before - 0.7) << "finger MAE " << before << " -> " << after;
+}
+
+TEST_F(PoseRefinerTest, FindsThePoseFromAStartNearIt) {
+  // The fit as a local method: from the true pose put off by up to 8 degrees a
+  // finger DOF, against the OSMesa masks, the CPU renders must lead back
+  // towards it (3.4 -> 2.5 degrees here).
+  const HandModel model = HandModel::Load(test::MeshPath());
+  const CameraRig rig = CameraRig::Load(test::RigPath());
+  PoseRefiner refiner(RefineOptions{}, model, rig, Handedness::kRight, FeatureOptions{});
+  const FeatureExtractor features;
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> offset(-8, 8);
+  double before = 0, after = 0;
+  for (const Case& c : *cases_) {
+    std::array<FineView, 2> observed;
+    for (int cam = 0; cam < 2; ++cam) {
+      cv::Mat upright;
+      cv::Rect cutout;
+      ASSERT_TRUE(features.Extract(c.masks[cam], &upright, &cutout).ok());
+      observed[cam] = refiner.Observe(upright, cutout);
+    }
+    HandPose start = c.truth;
+    for (int d = 0; d < kNumFingerDofs; ++d) start.deg[d] += offset(random);
+    start = start.Clamped();
+    HandPose refined;
+    refined.deg = refiner.Refine(observed, start, /*parallel=*/false).deg;
+    before += FingerMae(start, c.truth);
+    after += FingerMae(refined, c.truth);
+  }
+  EXPECT_LT(after, 0.8 * before) << "finger MAE " << before << " -> " << after;
+}
+
+TEST_F(PoseRefinerTest, ARenderOfTheStartIsAFixedPoint) {
+  // Observed = the refiner's own render of the start: nothing can do better.
+  const HandModel model = HandModel::Load(test::MeshPath());
+  const CameraRig rig = CameraRig::Load(test::RigPath());
+  PoseRefiner refiner(RefineOptions{}, model, rig, Handedness::kRight, FeatureOptions{});
+  const HandPose start = cases_->front().truth;
+  PosedMesh mesh;
+  model.Pose(start, Handedness::kRight, &mesh);
+  const FeatureExtractor features;
+  std::array<FineView, 2> observed;
+  SilhouetteRasterizer rasterizer;
+  for (int cam = 0; cam < 2; ++cam) {
+    cv::Mat mask, upright;
+    cv::Rect cutout;
+    rasterizer.Render(mesh, rig.cameras[cam], &mask);
+    ASSERT_TRUE(features.Extract(mask, &upright, &cutout).ok());
+    observed[cam] = refiner.Observe(upright, cutout);
+  }
+  const RefineResult r = refiner.Refine(observed, start, /*parallel=*/true);
+  EXPECT_EQ(r.cost_before, 0.0);
+  EXPECT_EQ(r.cost_after, 0.0);
+  for (int d = 0; d < kNumDofs; ++d) EXPECT_DOUBLE_EQ(r.deg[d], start.Clamped().deg[d]) << d;
+}
+
+TEST_F(PoseRefinerTest, RefusesAMeshThatIsNotTheDatabases) {
+  EstimatorOptions o;
+  o.refine.enabled = true;
+  o.refine.mesh_path = std::string(HANDPOSE_MODELS_DIR) + "/webxr-generic-hand/left.glb";
+  EXPECT_THROW(PoseEstimator(*db_, o), InputError);
+  o.refine.mesh_path.clear();
+  o.refine.grid = 1;
+  EXPECT_THROW(PoseEstimator(*db_, o), InputError);
+}
+
+}  // namespace
+}  // namespace handpose
