@@ -66,7 +66,7 @@ find_package(fmt REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 # The tools' and the optional parts'.
 if(HANDPOSE_BUILD_BUILDER OR HANDPOSE_BUILD_MATCHER OR HANDPOSE_BUILD_SIMULATOR)
-  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui calib3d)
   find_package(CLI11 REQUIRED)
 endif()
 if(HANDPOSE_BUILD_BUILDER OR HANDPOSE_BUILD_MATCHER)

@@ -23,7 +23,7 @@ handpose_library(NAME hand INCLUDE ${inc}
 
 # The two-camera rig, as data.
 handpose_library(NAME rig INCLUDE ${inc}
-  SOURCES src/rig/camera_rig.cc
+  SOURCES src/rig/camera_rig.cc src/rig/calibration_board.cc
   PUBLIC handpose_core Eigen3::Eigen
   PRIVATE fmt::fmt yaml-cpp)
 

@@ -78,7 +78,9 @@ endif()
 if(HANDPOSE_BUILD_MATCHER AND HANDPOSE_BUILD_BUILDER)
   set(HANDMATCH $<TARGET_FILE:handmatch>)
   # Tests that need both rendering and matching (the libraries never depend on each other).
-  handpose_gtest(matcher_builder_tests SOURCES matcher/placement_test.cc matcher/pose_refiner_test.cc
+  handpose_gtest(matcher_builder_tests
+                 SOURCES matcher/placement_test.cc matcher/pose_refiner_test.cc
+                         matcher/calibration_test.cc
                  LIBS handpose_matcher handpose_builder)
   add_test(NAME handmatch_run_cli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/handmatch_cli_test.sh ${HANDDB} ${HANDMATCH}

@@ -17,6 +17,7 @@ inline void AddMaxPosesOption(CLI::App* cmd, uint64_t* max_poses) {
 
 Action AddFeaturesCommand(CLI::App& app);
 Action AddRenderCommand(CLI::App& app);
+Action AddBoardViewsCommand(CLI::App& app);
 Action AddGridCommand(CLI::App& app);
 Action AddBuildCommand(CLI::App& app);
 Action AddMergeCommand(CLI::App& app);

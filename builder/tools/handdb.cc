@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
        handpose::cli::AddMergeCommand, handpose::cli::AddInspectCommand,
        handpose::cli::AddDiffCommand, handpose::cli::AddVerifyCommand,
        handpose::cli::AddClipCommand, handpose::cli::AddTestSetCommand,
-       handpose::cli::AddFeaturesCommand, handpose::cli::AddRenderCommand},
+       handpose::cli::AddFeaturesCommand, handpose::cli::AddRenderCommand,
+       handpose::cli::AddBoardViewsCommand},
       argc, argv);
 }

@@ -10,6 +10,7 @@ namespace handpose::cli {
 Action AddRunCommand(CLI::App& app);
 Action AddEvalFileCommand(CLI::App& app);
 Action AddEvalCommand(CLI::App& app);
+Action AddCalibrateCommand(CLI::App& app);
 // --extractor and its thresholds, for every command that extracts hands.
 void AddExtractorOptions(CLI::App* cmd, ExtractorOptions* options);
 // --search, --ef and --k, for every command that searches the database.

@@ -8,6 +8,6 @@ int main(int argc, char** argv) {
   return handpose::cli::RunTool(
       "handmatch", "handmatch: two-camera hand pose estimation against a pose database",
       {handpose::cli::AddRunCommand, handpose::cli::AddEvalCommand,
-       handpose::cli::AddEvalFileCommand},
+       handpose::cli::AddEvalFileCommand, handpose::cli::AddCalibrateCommand},
       argc, argv);
 }

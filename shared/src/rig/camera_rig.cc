@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fmt/format.h>
+#include <cmath>
 
 #include "handpose/core/error.h"
 #include "handpose/core/text_file.h"
@@ -46,6 +47,11 @@ CameraRig CameraRig::Parse(const std::string& yaml_text, const std::string& sour
   } catch (const YAML::Exception& e) {
     throw InputError(source, fmt::format("line {}: {}", e.mark.line + 1, e.msg));
   }
+  if (root["version"] &&
+      (root["version"].as<std::string>() != "1" && root["version"].as<std::string>() != "2")) {
+    throw InputError(source, fmt::format("rig version {} is not one this program reads (1, 2)",
+                                         root["version"].as<std::string>()));
+  }
   const YAML::Node cams = root["cameras"];
   if (!cams || !cams.IsSequence() || cams.size() != kNumCameras) {
     throw InputError(source, "a rig needs a 'cameras' list of exactly 2 cameras");
@@ -69,6 +75,19 @@ CameraRig CameraRig::Parse(const std::string& yaml_text, const std::string& sour
       }
       if (!(cam.fx > 0 && cam.fy > 0)) {
         throw InputError(source, fmt::format("{}: focal lengths must be positive", where));
+      }
+      if (const YAML::Node d = c["distortion"]) {
+        if (!d.IsSequence() || d.size() != cam.distortion.size()) {
+          throw InputError(source, fmt::format("{}: distortion must be 5 numbers (k1, k2, p1, "
+                                               "p2, k3)",
+                                               where));
+        }
+        for (size_t k = 0; k < cam.distortion.size(); ++k) {
+          cam.distortion[k] = d[k].as<double>();
+          if (!std::isfinite(cam.distortion[k]) || std::abs(cam.distortion[k]) > 100) {
+            throw InputError(source, fmt::format("{}: distortion is out of range", where));
+          }
+        }
       }
       if (c["rotation"]) {
         // Canonical form: row-major camera_from_hand rotation and translation.
@@ -113,7 +132,7 @@ CameraRig CameraRig::Load(const std::string& path) {
 }
 
 std::string CameraRig::ToYaml() const {
-  std::string out = "format: handpose-rig\nversion: 1\ncameras:\n";
+  std::string out = "format: handpose-rig\nversion: 2\ncameras:\n";
   for (const PinholeCamera& c : cameras) {
     const Eigen::Matrix3d& r = c.camera_from_hand.linear();
     const Eigen::Vector3d& t = c.camera_from_hand.translation();
@@ -125,6 +144,9 @@ std::string CameraRig::ToYaml() const {
         "{:.17g}]\n",
         r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2));
     out += fmt::format("    translation: [{:.17g}, {:.17g}, {:.17g}]\n", t.x(), t.y(), t.z());
+    const auto& d = c.distortion;
+    out += fmt::format("    distortion: [{:.17g}, {:.17g}, {:.17g}, {:.17g}, {:.17g}]\n", d[0],
+                       d[1], d[2], d[3], d[4]);
   }
   return out;
 }

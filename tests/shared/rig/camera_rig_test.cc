@@ -61,6 +61,25 @@ TEST(CameraRig, BadRigsAreClearErrors) {
   negative.replace(negative.find("fx: 600"), 7, "fx: -1");
   EXPECT_NE(error("cameras:\n" + negative + one).find("focal"), std::string::npos);
   EXPECT_THROW(CameraRig::Load("/nonexistent/rig.yaml"), InputError);
+  std::string distorted = one;
+  distorted.replace(distorted.find("position"), 8, "distortion: [0.1, 0.2], position");
+  EXPECT_NE(error("cameras:\n" + distorted + one).find("distortion must be 5 numbers"),
+            std::string::npos);
+  EXPECT_NE(error("version: 3\ncameras:\n" + one + one).find("rig version 3"), std::string::npos);
+}
+
+TEST(CameraRig, DistortionRoundTripsAndVersionOneRigsStillRead) {
+  const std::string one =
+      "  - {width: 320, height: 240, fx: 600, fy: 600, cx: 160, cy: 120, position: [0, 0, 1], "
+      "look_at: [0, 0, 0], up: [0, 1, 0], distortion: [-0.25, 0.07, 0.001, -0.002, 0]}\n";
+  const CameraRig rig = CameraRig::Parse("version: 2\ncameras:\n" + one + one, "rig.yaml");
+  EXPECT_DOUBLE_EQ(rig.cameras[1].distortion[0], -0.25);
+  EXPECT_DOUBLE_EQ(rig.cameras[1].distortion[3], -0.002);
+  const CameraRig again = CameraRig::Parse(rig.ToYaml(), "canonical");
+  EXPECT_EQ(again.cameras[0].distortion, rig.cameras[0].distortion);
+  // The bundled rig is version 1, without distortion: an ideal pinhole.
+  const CameraRig old = CameraRig::Load(test::RigPath());
+  EXPECT_EQ(old.cameras[0].distortion, (std::array<double, 5>{}));
 }
 
 }  // namespace
