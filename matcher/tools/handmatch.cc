@@ -2,6 +2,7 @@
 //   handmatch run --db DB.h5 --cam0 SRC --cam1 SRC [--out FILE.jsonl]
 //   handmatch eval --db DB.h5 --testset DIR [--out REPORT_DIR]
 //   handmatch eval-file --estimate FILE.jsonl --truth ground_truth.jsonl
+//   handmatch calibrate --cam0 SRC --cam1 SRC --board 9x6 --square MM --out RIG.yaml
 #include "commands.h"
 
 int main(int argc, char** argv) {
