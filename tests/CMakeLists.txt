@@ -81,7 +81,7 @@ if(HANDPOSE_BUILD_MATCHER AND HANDPOSE_BUILD_BUILDER)
   handpose_gtest(matcher_builder_tests
                  SOURCES matcher/placement_test.cc matcher/pose_refiner_test.cc
                          matcher/calibration_test.cc
-                 LIBS handpose_matcher handpose_builder)
+                 LIBS handpose_matcher handpose_builder opencv_calib3d)
   add_test(NAME handmatch_run_cli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/handmatch_cli_test.sh ${HANDDB} ${HANDMATCH}
             ${grids}/small.yaml)

@@ -1,5 +1,8 @@
 #include "handpose/matcher/stereo_source.h"
 
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <fmt/format.h>
 #include <chrono>
 #include <thread>
@@ -7,6 +10,7 @@
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
 #include "handpose/core/log.h"
+#include "handpose/rig/camera_rig.h"
 
 namespace handpose {
 namespace {
@@ -38,8 +42,39 @@ CameraStereoSource::CameraStereoSource(const std::string& cam0, const std::strin
                                        s1.native_size().width, s1.native_size().height,
                                        s0.native_size().width, s0.native_size().height));
   }
+  PrepareUndistortion();
   TakeBackground();
   next_index_ = s0.frames_read();
+}
+
+void CameraStereoSource::PrepareUndistortion() {
+  if (options_.cameras_rig.empty()) return;
+  const CameraRig rig = CameraRig::Load(options_.cameras_rig);
+  for (int cam = 0; cam < 2; ++cam) {
+    const PinholeCamera& c = rig.cameras[cam];
+    const cv::Size native = streams_[cam].native_size(), used = size();
+    if (native.width * c.height != native.height * c.width) {
+      throw InputError(
+          options_.cameras_rig,
+          fmt::format("camera {} was calibrated at {}x{}, but {} is {}x{}: another "
+                      "aspect ratio",
+                      cam, c.width, c.height, streams_[cam].spec(), native.width, native.height));
+    }
+    // The calibration's intrinsics at the working size (frames may be scaled down).
+    const double s = static_cast<double>(used.width) / c.width;
+    const cv::Matx33d k(c.fx * s, 0, (c.cx + 0.5) * s - 0.5, 0, c.fy * s, (c.cy + 0.5) * s - 0.5, 0,
+                        0, 1);
+    cv::initUndistortRectifyMap(k, c.distortion, cv::noArray(), k, used, CV_16SC2,
+                                undistort_x_[cam], undistort_y_[cam]);
+  }
+}
+
+void CameraStereoSource::Undistort(int cam, cv::Mat* image) const {
+  if (undistort_x_[cam].empty() || image->empty() || image->size() != size()) return;
+  cv::Mat straight;
+  cv::remap(*image, straight, undistort_x_[cam], undistort_y_[cam], cv::INTER_LINEAR,
+            cv::BORDER_REPLICATE);
+  *image = straight;
 }
 
 void CameraStereoSource::TakeBackground() {
@@ -52,6 +87,7 @@ void CameraStereoSource::TakeBackground() {
         throw InputError(paths[cam], fmt::format("the background is {}x{}, the camera frames {}x{}",
                                                  bg.cols, bg.rows, size().width, size().height));
       }
+      Undistort(cam, &bg);
       background_[cam].Add(bg);
     }
     return;
@@ -66,7 +102,9 @@ void CameraStereoSource::TakeBackground() {
                                                "leaves none to estimate",
                                                s.frames_read(), k));
       }
-      if (!frame.empty() && frame.size() == s.size()) background_[cam].Add(frame);
+      if (frame.empty() || frame.size() != s.size()) continue;
+      Undistort(cam, &frame);
+      background_[cam].Add(frame);
     }
     if (background_[cam].empty()) {
       throw InputError(s.spec(), "no readable frame for the background model");
@@ -107,6 +145,9 @@ bool CameraStereoSource::Read(StereoFrame* f) {
   const bool decoded = !f->images[0].empty() && !f->images[1].empty();
   f->usable = decoded && f->images[0].size() == size() && f->images[1].size() == size();
   f->problem = f->usable ? "" : decoded ? "the frame size changed" : "a frame could not be decoded";
+  if (f->usable) {
+    for (int cam = 0; cam < 2; ++cam) Undistort(cam, &f->images[cam]);
+  }
   return true;
 }
 

@@ -28,7 +28,7 @@ namespace handpose::cli {
 namespace {
 
 struct RunArgs {
-  std::string db, cam0, cam1, bg0, bg1, out = "-", masks;
+  std::string db, cam0, cam1, bg0, bg1, out = "-", masks, cameras;
   int background = -1;
   std::string mesh = DefaultMeshPath();
   std::string hand = "right";
@@ -127,6 +127,7 @@ CameraSourceOptions SourceOptionsOf(const RunArgs& a, const PoseDatabase& db) {
   o.bg0 = a.bg0;
   o.bg1 = a.bg1;
   o.realtime = a.realtime;
+  o.cameras_rig = a.cameras;
   return o;
 }
 
@@ -209,6 +210,8 @@ Action AddRunCommand(CLI::App& app) {
       ->check(CLI::Range(1, 10000));
   cmd->add_option("--bg0", a->bg0, "background image of camera 0");
   cmd->add_option("--bg1", a->bg1, "background image of camera 1");
+  cmd->add_option("--cameras", a->cameras,
+                  "the cameras' calibration (handmatch calibrate): frames are undistorted");
   cmd->add_option("--fps", a->fps,
                   fmt::format("frame rate of sources without one (image sequences: default {}); "
                               "overrides a video's",

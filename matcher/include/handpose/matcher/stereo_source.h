@@ -40,7 +40,12 @@ struct CameraSourceOptions {
   int background_frames = 10;
   std::string bg0, bg1;
   bool realtime = false;  // pace recorded streams at their rate, as cameras deliver
-  void Check() const;     // throws InputError
+  // The cameras' calibration (a rig file, docs/rig.md; "" for none): every
+  // frame, background ones too, is undistorted with its lens model (the
+  // intrinsics scaled when the frames are scaled), so that straight lines are
+  // straight as in the database's renders.
+  std::string cameras_rig;
+  void Check() const;  // throws InputError
 };
 
 class CameraStereoSource : public StereoSource {
@@ -62,7 +67,9 @@ class CameraStereoSource : public StereoSource {
 
  private:
   void TakeBackground();
-  bool Read(StereoFrame* frame);  // from the streams, unpaced
+  bool Read(StereoFrame* frame);                  // from the streams, unpaced
+  void PrepareUndistortion();                     // the maps of options_.cameras_rig
+  void Undistort(int cam, cv::Mat* image) const;  // in place; nothing without a rig
 
   CameraSourceOptions options_;
   std::array<FrameSource, 2> streams_;
@@ -74,6 +81,7 @@ class CameraStereoSource : public StereoSource {
   bool started_ = false;
   double first_time_ = 0;
   int64_t start_ns_ = 0;
+  std::array<cv::Mat, 2> undistort_x_, undistort_y_;  // cv::remap's maps (empty: none)
 };
 
 class MemoryStereoSource : public StereoSource {
