@@ -48,6 +48,7 @@ void RefineOptions::Check() const {
     if (!(s > 0 && s <= 45)) throw InputError("--refine-steps", "steps must be in (0, 45] degrees");
   }
   if (sweeps < 1) throw InputError("--refine-sweeps", "must be at least 1");
+  if (!(scale >= 0.25 && scale <= 1)) throw InputError("--refine-scale", "must be in [0.25, 1]");
   if (!(prior_weight >= 0)) throw InputError("--refine-prior", "must not be negative");
 }
 
@@ -55,6 +56,7 @@ PoseRefiner::PoseRefiner(const RefineOptions& options, const HandModel& model, c
                          Handedness hand, const FeatureOptions& features)
     : options_(options), model_(model), rig_(rig), hand_(hand), features_(features) {
   options_.Check();
+  for (PinholeCamera& c : rig_.cameras) c = Scaled(c, options_.scale);
 }
 
 FineView PoseRefiner::Observe(const cv::Mat& upright, const cv::Rect& cutout) const {

@@ -60,10 +60,9 @@ void CameraStereoSource::PrepareUndistortion() {
                       "aspect ratio",
                       cam, c.width, c.height, streams_[cam].spec(), native.width, native.height));
     }
-    // The calibration's intrinsics at the working size (frames may be scaled down).
-    const double s = static_cast<double>(used.width) / c.width;
-    const cv::Matx33d k(c.fx * s, 0, (c.cx + 0.5) * s - 0.5, 0, c.fy * s, (c.cy + 0.5) * s - 0.5, 0,
-                        0, 1);
+    // The calibration at the working size (frames may be scaled down).
+    const PinholeCamera w = Scaled(c, static_cast<double>(used.width) / c.width);
+    const cv::Matx33d k(w.fx, 0, w.cx, 0, w.fy, w.cy, 0, 0, 1);
     cv::initUndistortRectifyMap(k, c.distortion, cv::noArray(), k, used, CV_16SC2,
                                 undistort_x_[cam], undistort_y_[cam]);
   }

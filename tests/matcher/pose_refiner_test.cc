@@ -144,6 +144,9 @@ TEST_F(PoseRefinerTest, RefusesAMeshThatIsNotTheDatabases) {
   o.refine.mesh_path.clear();
   o.refine.grid = 1;
   EXPECT_THROW(PoseEstimator(*db_, o), InputError);
+  o.refine.grid = 32;
+  o.refine.scale = 0.1;
+  EXPECT_THROW(PoseEstimator(*db_, o), InputError);
 }
 
 }  // namespace

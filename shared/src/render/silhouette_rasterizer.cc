@@ -50,18 +50,6 @@ void FillTriangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eige
 
 }  // namespace
 
-PinholeCamera Scaled(const PinholeCamera& camera, double scale) {
-  PinholeCamera c = camera;
-  c.width = std::max(1, static_cast<int>(std::lround(camera.width * scale)));
-  c.height = std::max(1, static_cast<int>(std::lround(camera.height * scale)));
-  // Pixel centres sit at integer coordinates: the image's corner is at -0.5.
-  c.fx = camera.fx * scale;
-  c.fy = camera.fy * scale;
-  c.cx = (camera.cx + 0.5) * scale - 0.5;
-  c.cy = (camera.cy + 0.5) * scale - 0.5;
-  return c;
-}
-
 void SilhouetteRasterizer::Render(const PosedMesh& mesh, const PinholeCamera& camera,
                                   cv::Mat* mask) {
   mask->create(camera.height, camera.width, CV_8UC1);

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <cmath>
 
 #include "handpose/core/error.h"
@@ -26,6 +27,18 @@ Eigen::Isometry3d PinholeCamera::LookAt(const Eigen::Vector3d& position,
   camera_from_hand.linear().row(2) = z;
   camera_from_hand.translation() = -(camera_from_hand.linear() * position);
   return camera_from_hand;
+}
+
+PinholeCamera Scaled(const PinholeCamera& camera, double scale) {
+  PinholeCamera c = camera;
+  c.width = std::max(1, static_cast<int>(std::lround(camera.width * scale)));
+  c.height = std::max(1, static_cast<int>(std::lround(camera.height * scale)));
+  // Pixel centres sit at integer coordinates: the image's corner is at -0.5.
+  c.fx = camera.fx * scale;
+  c.fy = camera.fy * scale;
+  c.cx = (camera.cx + 0.5) * scale - 0.5;
+  c.cy = (camera.cy + 0.5) * scale - 0.5;
+  return c;
 }
 
 namespace {

@@ -26,6 +26,9 @@ struct RefineOptions {
   // tuning seed, with the first descent, 16, 24 and 32 took 7%, 7% and 10% off
   // the finger error).
   int grid = 32;
+  // The renders' resolution, as a fraction of the database's: less is faster
+  // and coarser (the cutouts are compared normalised, so any scale compares).
+  double scale = 1.0;
   // The descent's step sizes in degrees, largest first; each is swept over the
   // moves up to `sweeps` times. Small steps: the database's start is near, and
   // from 8 degrees down the fit went astray more often (tuning seed).

@@ -15,10 +15,6 @@
 
 namespace handpose {
 
-// The camera at a working resolution: `scale` times its width and height
-// (0.5: a quarter of the pixels), the same view.
-PinholeCamera Scaled(const PinholeCamera& camera, double scale);
-
 class SilhouetteRasterizer {
  public:
   // 255 where a front face of the mesh covers a pixel centre, 0 elsewhere

@@ -29,6 +29,10 @@ struct PinholeCamera {
                                   const Eigen::Vector3d& up);
 };
 
+// The camera at another resolution: `scale` times its width and height (0.5:
+// a quarter of the pixels), the same view and lens.
+PinholeCamera Scaled(const PinholeCamera& camera, double scale);
+
 struct CameraRig {
   static constexpr int kNumCameras = 2;
   std::array<PinholeCamera, kNumCameras> cameras;
