@@ -10,7 +10,8 @@
 #  - --background out of range, CLI errors, --show without a display, a
 #    GStreamer pipeline with a missing element (the backend's reason shown);
 #  - SIGINT: the last line complete, the summary printed, exit 0; a pipe gets
-#    each line as it is made.
+#    each line as it is made;
+#  - handmatch calibrate on streams without a board, and a malformed --board.
 set -euo pipefail
 handdb=$1
 handmatch=$2
@@ -88,6 +89,14 @@ if gst-inspect-1.0 videotestsrc > /dev/null 2>&1; then
   [ "$(wc -l < "$dir/gst.jsonl")" -eq 10 ] || fail "the GStreamer test source did not run"
 fi
 expect 2 "no element \"nosuchsrc\"" run --cam0 "nosuchsrc ! appsink" --cam1 "$dir/clip/cam1.avi"
+
+# Calibration from streams that show no board: one line naming them, exit 2,
+# and no rig file left behind.
+expect 2 "camera 0 never shows the whole 9x6 board (12 frames)" "$handmatch" calibrate \
+  --cam0 "$dir/clip/cam0.avi" --cam1 "$dir/clip/cam1.avi" --out "$dir/rig.yaml" --max-frames 12
+[ ! -e "$dir/rig.yaml" ] && [ ! -e "$dir/rig.yaml.partial" ] || fail "a rig file was left behind"
+expect 2 "--board: '9by6' is not COLSxROWS" "$handmatch" calibrate --cam0 "$dir/clip/cam0.avi" \
+  --cam1 "$dir/clip/cam1.avi" --out "$dir/rig.yaml" --board 9by6
 
 # SIGINT while running: complete lines, a summary, exit 0; lines reach a pipe at once.
 "$handdb" clip --out "$dir/long" --frames 150 --seed 4 > /dev/null
