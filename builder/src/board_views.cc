@@ -129,10 +129,13 @@ void RenderBoardViews(const BoardViewsOptions& o) {
   const double den = std::max(1e-9, 1 - b * b);
   const Eigen::Vector3d centre =
       0.5 * (position[0] + axis[0] * (b * e - d) / den + position[1] + axis[1] * (e - b * d) / den);
-  // A fifth of the distance to the nearer camera: about the field's half-width
-  // for a webcam's 60-70 degrees.
+  // About a third of the field's half-width at the board, so that the board
+  // reaches the image's edges and mostly stays in view.
+  double half_width = 1e9;  // at unit distance
+  for (const PinholeCamera& c : rig.cameras)
+    half_width = std::min(half_width, c.width / (2 * c.fx));
   const double spread =
-      0.2 * std::min((position[0] - centre).norm(), (position[1] - centre).norm());
+      0.35 * half_width * std::min((position[0] - centre).norm(), (position[1] - centre).norm());
   for (int i = 0; i < o.views; ++i) {
     CounterRandom r(o.seed, static_cast<uint64_t>(i));
     // Two views in three face both cameras (the stereo pose), the rest one of
