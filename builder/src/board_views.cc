@@ -11,6 +11,7 @@
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
 #include "handpose/core/log.h"
+#include "handpose/core/text_file.h"
 
 namespace handpose {
 namespace {
@@ -150,20 +151,15 @@ void RenderBoardViews(const BoardViewsOptions& o) {
       cv::Mat image = RenderBoard(rig.cameras[cam],
                                   rig.cameras[cam].camera_from_hand * rig_from_board, o.board);
       cv::Mat noise(image.size(), CV_16SC1);
-      cv::theRNG().state = o.seed * 1000003u + static_cast<uint64_t>(i * 2 + cam);
-      cv::randn(noise, 0, o.noise_sigma);
+      cv::RNG noise_random(o.seed * 1000003u + static_cast<uint64_t>(i * 2 + cam));
+      noise_random.fill(noise, cv::RNG::NORMAL, 0, o.noise_sigma);
       cv::Mat noisy;
       cv::add(image, noise, noisy, cv::noArray(), CV_8U);
       WriteImage(fmt::format("{}/cam{}/{:06d}.png", tmp, cam, i), noisy);
     }
   }
-  std::FILE* f = std::fopen((tmp + "/rig.yaml").c_str(), "w");
-  if (f == nullptr) throw InputError(tmp + "/rig.yaml", "cannot be written");
-  const std::string yaml =
-      "# The rig these board views were rendered through (the truth).\n" + rig.ToYaml();
-  const bool ok = std::fwrite(yaml.data(), 1, yaml.size(), f) == yaml.size();
-  if (std::fclose(f) != 0 || !ok)
-    throw InputError(tmp + "/rig.yaml", "cannot be written (disk full?)");
+  WriteTextFile(tmp + "/rig.yaml",
+                "# The rig these board views were rendered through (the truth).\n" + rig.ToYaml());
   std::filesystem::rename(tmp, o.out_dir);
   LogInfo("wrote {} board view pairs to {}", o.views, o.out_dir);
 }

@@ -36,14 +36,9 @@ DatabaseEntry EntryRenderer::Render(const HandPose& pose,
 BuildContext ContextFromHeader(const DatabaseHeader& header, const std::string& mesh_path,
                                const std::string& db_path) {
   BuildContext c;
-  const HandShape shape = HandShape::FromJson(header.hand_shape, db_path + " (hand_shape)");
-  c.model = std::make_unique<HandModel>(HandModel::Load(mesh_path, shape));
-  if (c.model->mesh_digest() != header.mesh_digest) {
-    throw InputError(db_path, fmt::format("built from mesh {}, but {} is {}; pass --mesh",
-                                          header.mesh_digest, mesh_path, c.model->mesh_digest()));
-  }
+  c.model = std::make_unique<HandModel>(LoadDatabaseHand(header, mesh_path, db_path));
   c.rig = CameraRig::Parse(header.rig, db_path + " (rig attribute)");
-  c.hand = header.handedness == "left" ? Handedness::kLeft : Handedness::kRight;
+  c.hand = DatabaseHandedness(header);
   if (c.extractor.options().ToJson() != header.feature_params) {
     throw InputError(db_path, "built with other feature parameters than this program's");
   }

@@ -17,6 +17,40 @@
 
 using namespace handpose;
 
+// The same loop as handmatch run, on frames already decoded, with no sinks:
+// one thread, then the cameras on two; a row each, with the time per stage.
+void PrintPipelineRows(const PoseDatabase& db, const std::vector<std::array<cv::Mat, 2>>& frames,
+                       const std::array<BackgroundModel, 2>& background, const HandModel& model,
+                       bool refine, int repeat) {
+  double single_fps = 0;
+  for (const bool parallel : {false, true}) {
+    MemoryStereoSource source(frames, background, 30.0, repeat);
+    EstimatorOptions eo;
+    eo.refine.enabled = refine;
+    PoseEstimator estimator(db, eo);
+    PipelineOptions o;
+    o.parallel = parallel;
+    Pipeline pipeline(&source, &estimator, model, o);
+    const auto t0 = std::chrono::steady_clock::now();
+    const PipelineSummary s = pipeline.Run();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double n = static_cast<double>(s.frames);
+    const double fps = n / seconds;
+    if (!parallel) single_fps = fps;
+    const std::string row =
+        fmt::format("{}{}", parallel ? "two threads (cameras in parallel)" : "one thread",
+                    refine ? ", refined" : "");
+    std::printf("%-44s %7.0f frame pairs/s (%6.0f us each)%s\n", row.c_str(), fps, 1e6 / fps,
+                parallel ? fmt::format(", {:.2f}x one thread", fps / single_fps).c_str() : "");
+    std::printf(
+        "   extraction %.0f us, features %.0f us, search %.0f us, refine %.0f us, filter %.0f us "
+        "(per pair; with two threads the camera stages overlap)\n",
+        s.stages.extraction_us / n, s.stages.features_us / n, s.stages.search_us / n,
+        s.stages.refine_us / n, s.stages.filter_us / n);
+  }
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"bench_pipeline: frames to angles"};
   std::string db_path, clip;
@@ -47,40 +81,9 @@ int main(int argc, char** argv) {
     std::printf("%zu frame pairs of %dx%d, database %llu entries\n", frames.size(),
                 frames[0][0].cols, frames[0][0].rows, static_cast<unsigned long long>(db.size()));
     cv::setNumThreads(1);
-    const HandModel model =
-        HandModel::Load(DefaultMeshPath(), HandShape::FromJson(db.header().hand_shape, db_path));
-    for (const bool refine : {false, true}) {
-      if (refine && refine_repeat == 0) break;
-      double single_fps = 0;
-      for (const bool parallel : {false, true}) {
-        // The same loop as handmatch run, on frames already decoded, with no sinks.
-        MemoryStereoSource source(frames, background, 30.0, refine ? refine_repeat : repeat);
-        EstimatorOptions eo;
-        eo.refine.enabled = refine;
-        PoseEstimator estimator(db, eo);
-        PipelineOptions o;
-        o.parallel = parallel;
-        Pipeline pipeline(&source, &estimator, model, o);
-        const auto t0 = std::chrono::steady_clock::now();
-        const PipelineSummary s = pipeline.Run();
-        const double seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double n = static_cast<double>(s.frames);
-        const double fps = n / seconds;
-        if (!parallel) single_fps = fps;
-        const std::string row =
-            fmt::format("{}{}", parallel ? "two threads (cameras in parallel)" : "one thread",
-                        refine ? ", refined" : "");
-        std::printf("%-44s %7.0f frame pairs/s (%6.0f us each)%s\n", row.c_str(), fps, 1e6 / fps,
-                    parallel ? fmt::format(", {:.2f}x one thread", fps / single_fps).c_str() : "");
-        std::printf(
-            "   extraction %.0f us, features %.0f us, search %.0f us, refine %.0f us, filter %.0f "
-            "us "
-            "(per pair; with two threads the camera stages overlap)\n",
-            s.stages.extraction_us / n, s.stages.features_us / n, s.stages.search_us / n,
-            s.stages.refine_us / n, s.stages.filter_us / n);
-      }
-    }
+    const HandModel model = LoadDatabaseHand(db.header(), DefaultMeshPath(), db_path);
+    PrintPipelineRows(db, frames, background, model, false, repeat);
+    if (refine_repeat > 0) PrintPipelineRows(db, frames, background, model, true, refine_repeat);
     // Extraction alone: both cameras of every pair, one thread, each method.
     for (const auto& [name, method] :
          {std::pair{"statistical (default)", ExtractionMethod::kStatistical},

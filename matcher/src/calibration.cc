@@ -12,16 +12,24 @@
 namespace handpose {
 namespace {
 
-// The pose (camera from board) of a view from OpenCV's rotation vector and translation.
-Eigen::Isometry3d PoseOf(const cv::Mat& rvec, const cv::Mat& tvec) {
-  cv::Mat r;
-  cv::Rodrigues(rvec, r);
+// A transform from OpenCV's 3x3 rotation matrix and translation.
+Eigen::Isometry3d IsometryOf(const cv::Mat& rotation, const cv::Mat& translation) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) pose.linear()(i, j) = r.at<double>(i, j);
-    pose.translation()(i) = tvec.at<double>(i);
+    for (int j = 0; j < 3; ++j) pose.linear()(i, j) = rotation.at<double>(i, j);
+    pose.translation()(i) = translation.at<double>(i);
   }
   return pose;
+}
+
+// The board's pose in a camera (camera from board), from its corners.
+Eigen::Isometry3d BoardPose(const std::vector<cv::Point3f>& board,
+                            const std::vector<cv::Point2f>& corners, const cv::Mat& k,
+                            const cv::Mat& d) {
+  cv::Mat rvec, tvec, r;
+  cv::solvePnP(board, corners, k, d, rvec, tvec);
+  cv::Rodrigues(rvec, r);
+  return IsometryOf(r, tvec);
 }
 
 // The largest set of relative poses within 2 degrees and 2% of the baseline
@@ -149,17 +157,13 @@ RigCalibration CalibrateRig(const std::vector<std::array<BoardDetection, 2>>& vi
   // board numbered from the other end in one camera, frames not taken at once)
   // is left out of the joint fit.
   std::vector<size_t> shared;
-  std::vector<Eigen::Isometry3d> relative;
+  std::vector<Eigen::Isometry3d> in_camera0, relative;  // per shared view
   for (size_t i = 0; i < views.size(); ++i) {
     if (!views[i][0].found() || !views[i][1].found()) continue;
-    std::array<Eigen::Isometry3d, 2> pose;
-    for (int cam = 0; cam < 2; ++cam) {
-      cv::Mat rvec, tvec;
-      cv::solvePnP(board, views[i][cam].corners, k[cam], d[cam], rvec, tvec);
-      pose[cam] = PoseOf(rvec, tvec);
-    }
     shared.push_back(i);
-    relative.push_back(pose[1] * pose[0].inverse());
+    in_camera0.push_back(BoardPose(board, views[i][0].corners, k[0], d[0]));
+    relative.push_back(BoardPose(board, views[i][1].corners, k[1], d[1]) *
+                       in_camera0.back().inverse());
   }
   const std::vector<size_t> agreeing = AgreeingViews(relative);
   std::vector<std::vector<cv::Point3f>> object;
@@ -182,15 +186,9 @@ RigCalibration CalibrateRig(const std::vector<std::array<BoardDetection, 2>>& vi
   out.stereo_rms_px = cv::stereoCalibrate(object, image[0], image[1], k[0], d[0], k[1], d[1],
                                           image_size, r, t, e, f, cv::CALIB_FIX_INTRINSIC);
   // The rig's origin: the board in the first view both cameras see, placed by camera 0.
-  cv::Mat rvec, tvec;
-  cv::solvePnP(board, image[0].front(), k[0], d[0], rvec, tvec);
-  Eigen::Isometry3d camera1_from_camera0 = Eigen::Isometry3d::Identity();
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) camera1_from_camera0.linear()(i, j) = r.at<double>(i, j);
-    camera1_from_camera0.translation()(i) = t.at<double>(i);
-  }
-  out.rig.cameras[0].camera_from_hand = PoseOf(rvec, tvec);
-  out.rig.cameras[1].camera_from_hand = camera1_from_camera0 * PoseOf(rvec, tvec);
+  const Eigen::Isometry3d origin = in_camera0[agreeing.front()];
+  out.rig.cameras[0].camera_from_hand = origin;
+  out.rig.cameras[1].camera_from_hand = IsometryOf(r, t) * origin;
   return out;
 }
 

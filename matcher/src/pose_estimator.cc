@@ -49,15 +49,10 @@ PoseEstimator::PoseEstimator(const PoseDatabase& db, const EstimatorOptions& opt
     const DatabaseHeader& h = db.header();
     const std::string mesh =
         options_.refine.mesh_path.empty() ? DefaultMeshPath() : options_.refine.mesh_path;
-    model_ = std::make_unique<HandModel>(
-        HandModel::Load(mesh, HandShape::FromJson(h.hand_shape, db.path() + " (hand_shape)")));
-    if (model_->mesh_digest() != h.mesh_digest) {
-      throw InputError(db.path(), fmt::format("built from mesh {}, but {} is {}; pass --mesh",
-                                              h.mesh_digest, mesh, model_->mesh_digest()));
-    }
+    model_ = std::make_unique<HandModel>(LoadDatabaseHand(h, mesh, db.path()));
     refiner_ = std::make_unique<PoseRefiner>(
         options_.refine, *model_, CameraRig::Parse(h.rig, db.path() + " (rig attribute)"),
-        h.handedness == "left" ? Handedness::kLeft : Handedness::kRight, features_.options());
+        DatabaseHandedness(h), features_.options());
   }
 }
 

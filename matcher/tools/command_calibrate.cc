@@ -12,6 +12,7 @@
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
 #include "handpose/core/log.h"
+#include "handpose/core/text_file.h"
 #include "handpose/matcher/calibration.h"
 #include "handpose/matcher/frame_source.h"
 
@@ -62,16 +63,7 @@ void WriteRig(const std::string& path, const RigCalibration& c, const CalibrateA
           a.board, a.square_mm, c.cameras[0].views, c.cameras[1].views, c.shared_views,
           c.cameras[0].rms_px, c.cameras[1].rms_px, c.stereo_rms_px, c.origin_view) +
       c.rig.ToYaml();
-  // Whole or not at all: a rig file half-written by a full disk must not stay.
-  const std::string tmp = path + ".partial";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (f == nullptr) throw InputError(path, "cannot be written");
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) {
-    std::filesystem::remove(tmp);
-    throw EnvironmentError(path, "cannot be written (disk full?)");
-  }
-  std::filesystem::rename(tmp, path);
+  WriteTextFile(path, text);  // a rig half-written by a full disk must not stay
 }
 
 int Calibrate(const CalibrateArgs& a) {

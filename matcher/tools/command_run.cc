@@ -107,16 +107,6 @@ EstimatorOptions EstimatorOptionsOf(const RunArgs& a) {
   return o;
 }
 
-// The database's hand: its mesh (which must be the one the database names) and shape.
-HandModel ModelOf(const PoseDatabase& db, const std::string& mesh) {
-  HandModel model = HandModel::Load(mesh, HandShape::FromJson(db.header().hand_shape, db.path()));
-  if (model.mesh_digest() != db.header().mesh_digest) {
-    throw InputError(db.path(), fmt::format("built from mesh {}, but {} is {}; pass --mesh",
-                                            db.header().mesh_digest, mesh, model.mesh_digest()));
-  }
-  return model;
-}
-
 CameraSourceOptions SourceOptionsOf(const RunArgs& a, const PoseDatabase& db) {
   CameraSourceOptions o;
   o.frames.fps = a.fps;
@@ -143,7 +133,7 @@ int Run(const RunArgs& a) {
       PoseDatabase::Open(a.db, PoseDatabase::Access::kMapOrRead, PoseDatabase::Content::kLater);
   std::future<void> content_check;
   if (!a.no_verify) content_check = std::async(std::launch::async, [&db] { db.CheckContent(); });
-  const HandModel model = ModelOf(db, a.mesh);
+  const HandModel model = LoadDatabaseHand(db.header(), a.mesh, db.path());
   CameraStereoSource source(a.cam0, a.cam1, SourceOptionsOf(a, db));
   std::unique_ptr<RobotSink> robot;
   if (!a.robots.empty())

@@ -6,7 +6,24 @@
 #include <cstdlib>
 #include <ctime>
 
+#include "handpose/core/error.h"
+
 namespace handpose {
+
+HandModel LoadDatabaseHand(const DatabaseHeader& header, const std::string& mesh_path,
+                           const std::string& db_path) {
+  HandModel model =
+      HandModel::Load(mesh_path, HandShape::FromJson(header.hand_shape, db_path + " (hand_shape)"));
+  if (model.mesh_digest() != header.mesh_digest) {
+    throw InputError(db_path, fmt::format("built from mesh {}, but {} is {}; pass --mesh",
+                                          header.mesh_digest, mesh_path, model.mesh_digest()));
+  }
+  return model;
+}
+
+Handedness DatabaseHandedness(const DatabaseHeader& header) {
+  return header.handedness == "left" ? Handedness::kLeft : Handedness::kRight;
+}
 
 StoredView StoredView::From(const HandFeatures& f) {
   StoredView v;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "handpose/features/hand_features.h"
+#include "handpose/hand/hand_model.h"
 #include "handpose/hand/hand_pose.h"
 #include "handpose/rig/camera_rig.h"
 
@@ -65,6 +66,13 @@ struct DatabaseEntry {
   std::array<float, kNumDofs> angles{};  // degrees, DofTable() order
   std::array<StoredView, CameraRig::kNumCameras> views;
 };
+
+// The hand a database was rendered with: the mesh at `mesh_path` (it must be
+// the one the header names) in the header's hand shape. Throws InputError
+// naming `db_path`.
+HandModel LoadDatabaseHand(const DatabaseHeader& header, const std::string& mesh_path,
+                           const std::string& db_path);
+Handedness DatabaseHandedness(const DatabaseHeader& header);
 
 // The current time as ISO 8601 UTC, or SOURCE_DATE_EPOCH's when that is set.
 std::string CreationTimeUtc();
