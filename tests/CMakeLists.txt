@@ -59,6 +59,12 @@ if(HANDPOSE_BUILD_BUILDER)
   add_test(NAME handdb_build_kill_resume_shards
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/builder/build_cli_test.sh ${HANDDB} ${grids}/small.yaml)
   set_tests_properties(handdb_build_kill_resume_shards PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  # scripts/cluster/ on a real one-node Slurm (munged, slurmctld, slurmd started here).
+  add_test(NAME slurm_cluster_build_and_merge
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/slurm_cluster_test.sh ${HANDDB}
+            ${grids}/small.yaml ${CMAKE_SOURCE_DIR}/scripts/cluster)
+  set_tests_properties(slurm_cluster_build_and_merge PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+                       SKIP_RETURN_CODE 77 LABELS slow)
 endif()
 
 if(HANDPOSE_BUILD_MATCHER)
