@@ -18,6 +18,9 @@ if(HANDPOSE_BUILD_MATCHER)
     PRIVATE fmt::fmt TBB::tbb nlohmann_json::nlohmann_json opencv_calib3d ${CMAKE_DL_LIBS})
 
   add_subdirectory(eval)
+  if(HANDPOSE_BUILD_PYTHON)
+    add_subdirectory(python)
+  endif()
   handpose_tool(handmatch
     SOURCES tools/handmatch.cc tools/command_eval.cc tools/command_eval_file.cc
             tools/command_run.cc tools/extractor_options.cc tools/estimator_options.cc

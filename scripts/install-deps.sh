@@ -21,6 +21,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev          # simulated Barrett hand
   libfaiss-dev libhnswlib-dev # benchmark peers for the search
+  pybind11-dev python3-dev python3-numpy # the Python module
   slurm-wlm munge        # the cluster scripts' test on a one-node Slurm
 )
 

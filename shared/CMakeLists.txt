@@ -8,12 +8,16 @@ handpose_library(NAME core INCLUDE ${inc}
           src/core/log.cc src/core/text_file.cc
   # fmt: log.h formats its messages in the caller.
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt
-  PRIVATE PkgConfig::XXHASH)
+  PRIVATE PkgConfig::XXHASH ${CMAKE_DL_LIBS})
 target_include_directories(handpose_core PUBLIC $<BUILD_INTERFACE:${HANDPOSE_GENERATED_DIR}>)
 add_dependencies(handpose_core handpose_version_header)
+# Installed, the models are found relative to this library (whatever loaded
+# it: a tool, Python) or to the program.
+file(RELATIVE_PATH models_from_libdir /${CMAKE_INSTALL_LIBDIR} /${HANDPOSE_INSTALL_MODELS_DIR})
 target_compile_definitions(handpose_core PRIVATE
   HANDPOSE_SOURCE_MODELS_DIR="${HANDPOSE_MODELS_DIR}"
-  HANDPOSE_INSTALL_MODELS_DIR="${HANDPOSE_INSTALL_MODELS_DIR}")
+  HANDPOSE_INSTALL_MODELS_DIR="${HANDPOSE_INSTALL_MODELS_DIR}"
+  HANDPOSE_MODELS_FROM_LIBDIR="${models_from_libdir}")
 
 # The hand: the 21-DOF pose, the rigged mesh (glTF through assimp), forward kinematics.
 handpose_library(NAME hand INCLUDE ${inc}

@@ -110,6 +110,14 @@ if(HANDPOSE_BUILD_MATCHER AND HANDPOSE_BUILD_BUILDER)
             ${grids}/small.yaml ${robots}/bh8_direct.yaml
             ${CMAKE_CURRENT_SOURCE_DIR}/matcher/check_camera_failures.py)
   set_tests_properties(handmatch_camera_failures_never_close_the_robot PROPERTIES TIMEOUT 300)
+  if(HANDPOSE_BUILD_PYTHON)
+    # The Python module against handmatch run and handdb on the same files.
+    add_test(NAME python_module_matches_the_tools
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/matcher/python/handpose_module_test.py
+              ${HANDDB} ${HANDMATCH} ${grids}/small.yaml ${HANDPOSE_MODELS_DIR}/clips/demo)
+    set_tests_properties(python_module_matches_the_tools PROPERTIES TIMEOUT 300
+                         ENVIRONMENT PYTHONPATH=${CMAKE_BINARY_DIR}/python)
+  endif()
   add_test(NAME handdb_bad_input_and_damage
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/builder/handdb_input_test.sh ${HANDDB} ${HANDMATCH}
             ${grids}/small.yaml)

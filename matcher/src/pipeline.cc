@@ -8,8 +8,14 @@ namespace handpose {
 
 Pipeline::Pipeline(StereoSource* source, PoseEstimator* estimator, const HandModel& model,
                    const PipelineOptions& options)
-    : source_(source), estimator_(estimator), model_(model), options_(options) {
-  estimator_->SetBackground(source_->background());
+    : Pipeline(source->background(), estimator, model, options) {
+  source_ = source;
+}
+
+Pipeline::Pipeline(const std::array<BackgroundModel, 2>& background, PoseEstimator* estimator,
+                   const HandModel& model, const PipelineOptions& options)
+    : estimator_(estimator), model_(model), options_(options) {
+  estimator_->SetBackground(background);
 }
 
 void Pipeline::AddSink(FrameSink* sink) { sinks_.push_back(sink); }
@@ -38,35 +44,40 @@ void Pipeline::Process(const StereoFrame& input, FrameResult* r) {
   }
 }
 
-PipelineSummary Pipeline::Run(const std::atomic<int>* stop) {
-  PipelineSummary summary;
-  StereoFrame input;
+FrameResult Pipeline::Step(const StereoFrame& input) {
   const PoseDatabase& db = estimator_->database();
-  while (options_.max_frames < 0 || summary.frames < options_.max_frames) {
+  if (summary_.frames % options_.database_check_frames == 0 && !db.Unchanged()) {
+    throw InputError(db.path(),
+                     "the database file was rewritten while in use; replace a "
+                     "database by renaming a new file over it, never in place");
+  }
+  FrameResult result;
+  Process(input, &result);
+  const StageTimes& t = result.estimate.times;
+  summary_.stages.extraction_us += t.extraction_us;
+  summary_.stages.features_us += t.features_us;
+  summary_.stages.search_us += t.search_us;
+  summary_.stages.refine_us += t.refine_us;
+  summary_.stages.filter_us += t.filter_us;
+  summary_.latency_us += result.latency_us;
+  summary_.with_hand += result.estimate.hand;
+  ++summary_.frames;
+  for (FrameSink* sink : sinks_) sink->Consume(&result);
+  return result;
+}
+
+PipelineSummary Pipeline::Run(const std::atomic<int>* stop) {
+  HANDPOSE_CHECK(source_ != nullptr);  // Run needs the source constructor
+  StereoFrame input;
+  while (options_.max_frames < 0 || summary_.frames < options_.max_frames) {
     if (stop != nullptr && stop->load() != 0) {
-      summary.interrupted = true;
+      summary_.interrupted = true;
       break;
     }
     if (!source_->Next(&input)) break;
-    if (summary.frames % options_.database_check_frames == 0 && !db.Unchanged()) {
-      throw InputError(db.path(),
-                       "the database file was rewritten while in use; replace a "
-                       "database by renaming a new file over it, never in place");
-    }
-    FrameResult result;
-    Process(input, &result);
-    const StageTimes& t = result.estimate.times;
-    summary.stages.extraction_us += t.extraction_us;
-    summary.stages.features_us += t.features_us;
-    summary.stages.search_us += t.search_us;
-    summary.stages.refine_us += t.refine_us;
-    summary.stages.filter_us += t.filter_us;
-    summary.latency_us += result.latency_us;
-    summary.with_hand += result.estimate.hand;
-    ++summary.frames;
-    for (FrameSink* sink : sinks_) sink->Consume(&result);
+    Step(input);
   }
-  return summary;
+  return summary_;
 }
 
 }  // namespace handpose

@@ -31,6 +31,19 @@ cmake --build "$dir/example" > /dev/null || fail "the example does not build"
 "$dir/example/estimate_one" "$dir/db.h5" "$dir/clip" 20 > "$dir/one.txt" || fail "$(cat "$dir/one.txt")"
 grep -q "frame 20: hand yes" "$dir/one.txt" && grep -q "index_pip_flexion" "$dir/one.txt" \
   || fail "the example's estimate: $(cat "$dir/one.txt")"
+# The Python module, installed beside the libraries, in Debian's python3.
+if [ -n "$(ls "$dir"/prefix/lib/python3/dist-packages/handpose*.so 2> /dev/null)" ]; then
+  env -u HANDPOSE_MODELS PYTHONPATH="$dir/prefix/lib/python3/dist-packages" /usr/bin/python3 -c "
+import numpy as np, handpose
+assert handpose.models_dir().startswith('$dir/prefix/share/handpose/models'), handpose.models_dir()
+db = handpose.Database('$dir/db.h5')
+pairs = list(zip(handpose.FrameSource('$dir/clip/cam0.avi'), handpose.FrameSource('$dir/clip/cam1.avi')))
+bg = (np.stack([p[0][0] for p in pairs[:10]]), np.stack([p[1][0] for p in pairs[:10]]))
+r = handpose.Estimator(db, bg).estimate(pairs[20][0][0], pairs[20][1][0], pairs[20][0][1])
+assert r['hand'] and r['angles'].shape == (21,), r
+print('python: frame 20 hand', r['hand'])
+" > "$dir/python.txt" 2>&1 || fail "the installed Python module: $(cat "$dir/python.txt")"
+fi
 # A Debian package of the same tree.
 (cd "$build" && cpack -G DEB > "$dir/cpack.txt") || fail "cpack: $(cat "$dir/cpack.txt")"
 deb=$(ls "$build"/handpose_*_amd64.deb)

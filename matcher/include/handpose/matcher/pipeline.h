@@ -1,7 +1,8 @@
 // The one frame loop: a stereo source -> the estimator -> a frame result ->
 // the sinks registered on it (the results writer, the robot, a masks folder, a
-// viewer; later ROS). `handmatch run`, `handmatch eval` and bench_pipeline all
-// run this loop.
+// viewer). `handmatch run`, `handmatch eval` and bench_pipeline run this loop;
+// the Python module and the ROS node, whose frames arrive from elsewhere, push
+// each pair through the same step.
 #pragma once
 
 #include <Eigen/Core>
@@ -58,19 +59,28 @@ class Pipeline {
   // takes the source's background.
   Pipeline(StereoSource* source, PoseEstimator* estimator, const HandModel& model,
            const PipelineOptions& options);
+  // For frames pushed with Step (no source): the estimator takes `background`.
+  Pipeline(const std::array<BackgroundModel, 2>& background, PoseEstimator* estimator,
+           const HandModel& model, const PipelineOptions& options);
   void AddSink(FrameSink* sink);
   // Runs until the source ends, max_frames, or *stop becomes non-zero (checked
   // between pairs: the pair in hand is finished and reaches every sink).
   PipelineSummary Run(const std::atomic<int>* stop = nullptr);
+  // One pair through the estimator and every sink; `input` must outlive the
+  // result (it points at it). Throws InputError when the database file was
+  // rewritten under the run, and whatever a sink throws.
+  FrameResult Step(const StereoFrame& input);
+  const PipelineSummary& summary() const { return summary_; }
 
  private:
   void Process(const StereoFrame& input, FrameResult* result);
 
-  StereoSource* source_;
+  StereoSource* source_ = nullptr;
   PoseEstimator* estimator_;
   const HandModel& model_;
   PipelineOptions options_;
   std::vector<FrameSink*> sinks_;
+  PipelineSummary summary_;
 };
 
 }  // namespace handpose
