@@ -21,6 +21,9 @@ if(HANDPOSE_BUILD_MATCHER)
   if(HANDPOSE_BUILD_PYTHON)
     add_subdirectory(python)
   endif()
+  if(HANDPOSE_BUILD_ROS)
+    add_subdirectory(ros)
+  endif()
   handpose_tool(handmatch
     SOURCES tools/handmatch.cc tools/command_eval.cc tools/command_eval_file.cc
             tools/command_run.cc tools/extractor_options.cc tools/estimator_options.cc

@@ -140,6 +140,15 @@ if(HANDPOSE_BUILD_SIMULATOR AND HANDPOSE_BUILD_MATCHER)
               ${HANDMATCH} $<TARGET_FILE:handrobot-sim> ${grids}/small.yaml
               ${robots}/bh8_direct.yaml)
     set_tests_properties(robot_drive_end_to_end PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+    if(HANDPOSE_BUILD_ROS)
+      # Both ROS nodes under a real roscore against the simulated hand.
+      add_test(NAME ros_nodes_against_the_simulated_hand
+        COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/ros/ros_nodes_test.sh ${HANDDB} ${HANDMATCH}
+                $<TARGET_FILE:handrobot-sim> ${grids}/small.yaml ${CMAKE_BINARY_DIR}/ros
+                ${CMAKE_BINARY_DIR}/python)
+      set_tests_properties(ros_nodes_against_the_simulated_hand PROPERTIES TIMEOUT 300
+                           RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS slow)
+    endif()
   endif()
 endif()
 

@@ -65,7 +65,7 @@ std::string ResultWriter::CsvRow(const FrameResult& r) const {
   return line + "," + CsvField(e.note);
 }
 
-std::string ResultWriter::JsonLine(const FrameResult& r) const {
+std::string ResultJsonLine(const FrameResult& r) {
   const Estimate& e = r.estimate;
   nlohmann::ordered_json j;
   j["frame"] = r.input->index;
@@ -109,7 +109,7 @@ std::string ResultWriter::JsonLine(const FrameResult& r) const {
 }
 
 void ResultWriter::Consume(FrameResult* r) {
-  std::fprintf(out_, "%s\n", (csv_ ? CsvRow(*r) : JsonLine(*r)).c_str());
+  std::fprintf(out_, "%s\n", (csv_ ? CsvRow(*r) : ResultJsonLine(*r)).c_str());
   // Each line as it is made: a reader on a pipe sees every frame at once, and a
   // stopped run leaves no half line.
   errno = 0;

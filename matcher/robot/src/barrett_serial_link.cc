@@ -39,7 +39,7 @@ void BarrettLinkOptions::Check() const {
     throw InputError("--baud", fmt::format("{} is not a standard rate (1200 to 230400)", baud));
   }
   if (deadband_counts < 0 || max_step_counts < 1 || !(reply_timeout_s > 0) || !(retry_s > 0) ||
-      !(keepalive_s > 0)) {
+      !(keepalive_s > 0) || !(read_back_s >= 0)) {
     throw InputError("barrett link", "deadband >= 0, step >= 1, timeouts > 0");
   }
 }
@@ -127,6 +127,27 @@ void BarrettSerialLink::Send(const std::string& command) {
   if (spent < budget) std::this_thread::sleep_for(budget - spent);
 }
 
+MotorCounts BarrettSerialLink::ReadPositions() {
+  const BarrettReply reply = Exchange(&port_, "FGET P", 2.0);
+  MotorCounts actual{};
+  std::istringstream in(reply.lines.empty() ? "" : reply.lines.front());
+  for (int& c : actual) in >> c;
+  if (!in || reply.error != kErrNone)
+    throw LinkError(options_.device + ": cannot read the motor positions");
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++commands_;
+  actual_ = actual;
+  read_at_ = Clock::now();
+  return actual;
+}
+
+bool BarrettSerialLink::Positions(MotorCounts* actual) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!ever_connected_) return false;
+  *actual = actual_;
+  return true;
+}
+
 bool BarrettSerialLink::Connect() {
   try {
     port_.Open(options_.device, options_.baud);
@@ -138,14 +159,9 @@ bool BarrettSerialLink::Connect() {
     port_.ReadUntil(kBarrettPrompt, 2.0);
     if (options_.initialise && !ever_connected_) Send("HI");
     if (options_.home && !ever_connected_) Send("GHOME");
-    const BarrettReply reply = Exchange(&port_, "FGET P", 2.0);
-    MotorCounts actual{};
-    std::istringstream in(reply.lines.empty() ? "" : reply.lines.front());
-    for (int& c : actual) in >> c;
-    if (!in || reply.error != kErrNone)
-      throw LinkError(options_.device + ": cannot read the motor positions");
+    const MotorCounts actual = ReadPositions();
     std::lock_guard<std::mutex> lock(mutex_);
-    actual_ = sent_ = actual;
+    sent_ = actual;
     reconnected_ = true;
     ever_connected_ = true;
     connected_ = true;
@@ -226,7 +242,10 @@ void BarrettSerialLink::Worker() {
     bool idle = false;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      const bool woken = wake_.wait_for(lock, std::chrono::duration<double>(options_.keepalive_s),
+      const double wait_s = options_.read_back_s > 0
+                                ? std::min(options_.keepalive_s, options_.read_back_s)
+                                : options_.keepalive_s;
+      const bool woken = wake_.wait_for(lock, std::chrono::duration<double>(wait_s),
                                         [&] { return stop_ || fresh_ || short_of_target_; });
       if (stop_) break;
       idle = !woken;
@@ -237,10 +256,14 @@ void BarrettSerialLink::Worker() {
       if (idle) {
         // Nothing to send for a while: ask where the motors are, so a line that
         // died while idle is noticed now and not at the next move.
-        Send("FGET P");
+        ReadPositions();
         continue;
       }
       const bool short_of_target = SendMoves(target);
+      if (options_.read_back_s > 0 &&
+          Clock::now() - read_at_ >= std::chrono::duration<double>(options_.read_back_s)) {
+        ReadPositions();
+      }
       std::lock_guard<std::mutex> lock(mutex_);
       short_of_target_ = short_of_target;
     } catch (const LinkError& e) {

@@ -10,6 +10,9 @@
 
 namespace handpose {
 
+// One frame pair's JSON line (no newline), as ResultWriter writes it.
+std::string ResultJsonLine(const FrameResult& r);
+
 class ResultWriter : public FrameSink {
  public:
   explicit ResultWriter(const std::string& path);  // throws InputError
@@ -22,7 +25,6 @@ class ResultWriter : public FrameSink {
 
  private:
   std::string CsvRow(const FrameResult& r) const;
-  std::string JsonLine(const FrameResult& r) const;
 
   std::string path_;
   std::FILE* out_ = nullptr;

@@ -23,6 +23,28 @@ namespace handpose::cli {
 using Action = std::function<int()>;
 using AddCommand = Action (*)(CLI::App&);
 
+// One line on stderr, "<name>: <what>"; returns `code`.
+inline int ReportFailure(const char* name, const std::string& what, int code) {
+  std::fprintf(stderr, "%s: %s\n", name, what.c_str());
+  return code;
+}
+
+// Runs `action`; an error it throws becomes one line and its tier's exit code
+// (also for programs without subcommands: the ROS nodes).
+inline int RunReportingErrors(const char* name, const Action& action) {
+  try {
+    return action();
+  } catch (const InputError& e) {
+    return ReportFailure(name, e.what(), kExitBadInput);
+  } catch (const EnvironmentError& e) {
+    return ReportFailure(name, e.what(), kExitEnvironment);
+  } catch (const std::bad_alloc&) {
+    return ReportFailure(name, "out of memory", kExitEnvironment);
+  } catch (const std::exception& e) {
+    return ReportFailure(name, std::string("internal error: ") + e.what(), kExitInternal);
+  }
+}
+
 // Runs the action chosen on the command line. `top_level`, when given, registers
 // options on the tool itself and runs when no subcommand is named.
 inline int RunTool(const char* name, const char* description,
@@ -50,32 +72,20 @@ inline int RunTool(const char* name, const char* description,
   } else {
     app.require_subcommand(1);
   }
-  const auto fail = [name](const char* what, int code) {
-    std::fprintf(stderr, "%s: %s\n", name, what);
-    return code;
-  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
     return app.exit(e);  // --help, --version
   } catch (const CLI::ParseError& e) {
-    return fail((std::string(e.what()) + " (see --help)").c_str(), kExitBadInput);
+    return ReportFailure(name, std::string(e.what()) + " (see --help)", kExitBadInput);
   }
-  try {
+  return RunReportingErrors(name, [&]() {
     for (auto& [command, action] : actions) {
       if (command->parsed()) return action();
     }
     if (default_action) return default_action();
-  } catch (const InputError& e) {
-    return fail(e.what(), kExitBadInput);
-  } catch (const EnvironmentError& e) {
-    return fail(e.what(), kExitEnvironment);
-  } catch (const std::bad_alloc&) {
-    return fail("out of memory", kExitEnvironment);
-  } catch (const std::exception& e) {
-    return fail((std::string("internal error: ") + e.what()).c_str(), kExitInternal);
-  }
-  return fail("no command given (see --help)", kExitBadInput);
+    return ReportFailure(name, "no command given (see --help)", kExitBadInput);
+  });
 }
 
 }  // namespace handpose::cli

@@ -34,7 +34,10 @@ struct BarrettLinkOptions {
   double reply_timeout_s = 5.0;  // a motion command may take this long (a full close is ~1 s)
   double retry_s = 1.0;          // reconnect attempts after a drop
   double keepalive_s = 0.5;      // idle this long: query the positions (notices a dead line)
-  void Check() const;            // throws InputError
+  // > 0: also read the positions back (FGET P) at least this often while moving,
+  // for Positions() (a ROS joint state); 0: only when idle.
+  double read_back_s = 0;
+  void Check() const;  // throws InputError
 };
 
 // One exchange's outcome, for tests and the log.
@@ -56,6 +59,9 @@ class BarrettSerialLink : public RobotOutput {
   // True once after each (re)connection, with the motor positions read back
   // then: the caller's safety guard moves on from there.
   bool TakeReconnected(MotorCounts* actual);
+  // The motor positions last read back from the hand (at connection, when idle,
+  // every read_back_s); false before the first.
+  bool Positions(MotorCounts* actual) const;
 
   // One command on an open port, the way the worker sends it: write, check the
   // echo, collect the reply, decode ERR. Throws LinkError.
@@ -66,6 +72,7 @@ class BarrettSerialLink : public RobotOutput {
   bool Connect();
   // Sends one round of steps towards `target`; true when motors are still short of it.
   bool SendMoves(const MotorCounts& target);
+  MotorCounts ReadPositions();  // FGET P; throws LinkError
   void Send(const std::string& command);
   void Report(const std::string& line);
 
@@ -79,7 +86,8 @@ class BarrettSerialLink : public RobotOutput {
   MotorCounts target_{};
   std::atomic<bool> connected_{false};
   bool reconnected_ = false;
-  MotorCounts actual_{};
+  MotorCounts actual_{};  // read back last
+  std::chrono::steady_clock::time_point read_at_;
   bool ever_connected_ = false;
   bool short_of_target_ = false;
   MotorCounts sent_{};
