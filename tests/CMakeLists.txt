@@ -132,6 +132,12 @@ endif()
 if(HANDPOSE_BUILD_SIMULATOR AND HANDPOSE_BUILD_MATCHER)
   # The driver against the simulated hand over a real pseudo-terminal; real
   # time, so kept off the cores the other tests load.
+  # The BH8's URDF against its MJCF (urdfdom parses the URDF as ROS tools do).
+  pkg_check_modules(URDFDOM IMPORTED_TARGET urdfdom)
+  if(URDFDOM_FOUND)
+    handpose_gtest(robot_model_tests SOURCES matcher/robot_sim/urdf_matches_mjcf_test.cc
+                   LIBS handpose_mujoco PkgConfig::URDFDOM Eigen3::Eigen)
+  endif()
   handpose_gtest(robot_sim_tests SOURCES matcher/robot_sim/barrett_serial_server_test.cc
                  LIBS handpose_robot handpose_robot_sim PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   if(HANDPOSE_BUILD_BUILDER)
