@@ -111,7 +111,8 @@ endif()
 if(HANDPOSE_BUILD_ROS AND HANDPOSE_BUILD_MATCHER)
   pkg_check_modules(ROSCPP IMPORTED_TARGET roscpp)
   if(NOT ROSCPP_FOUND OR NOT EXISTS /usr/include/sensor_msgs/JointState.h
-     OR NOT EXISTS /usr/include/tf2_msgs/TFMessage.h)
+     OR NOT EXISTS /usr/include/tf2_msgs/TFMessage.h OR NOT EXISTS /usr/lib/gencpp/gen_cpp.py
+     OR NOT EXISTS /usr/lib/genpy/gensrv_py.py)
     message(WARNING "ROS (libroscpp-dev, libsensor-msgs-dev, libtf2-msgs-dev) not found: the ROS nodes are not built")
     set(HANDPOSE_BUILD_ROS OFF)
   endif()

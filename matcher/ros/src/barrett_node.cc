@@ -6,12 +6,17 @@
 //                                ~barrett_command, or any), names matched, others kept
 //   publishes   ~joint_states    sensor_msgs/JointState: the eight joints of
 //                                barrett_bh8.urdf, radians, at ~rate
+//   serves      ~move            handpose_ros/MoveHand (srv/MoveHand.srv): joint
+//                                angles to go to, optionally waiting until there
 //   parameters  ~device (required), ~baud (9600), ~rate (20 Hz), ~home (true)
 // The link reconnects by itself after a drop (BarrettSerialLink); while it is
 // down the joint state is not published.
 #include <atomic>
 #include <cmath>
 #include <cstring>
+
+#include <fmt/format.h>
+#include <algorithm>
 
 #include "barrett_names.h"
 #include "handpose/core/error.h"
@@ -52,6 +57,107 @@ JointState JointStateOf(const MotorCounts& counts) {
   return m;
 }
 
+// Degrees of every motor's read-back position from its target, the largest.
+double WorstErrorDeg(const MotorCounts& actual, const MotorCounts& target) {
+  double worst = 0;
+  for (int motor = 0; motor < kBarrettMotors; ++motor) {
+    const double per_deg =
+        motor == kSpread ? BarrettSpec{}.spread_counts_per_deg : BarrettSpec{}.inner_counts_per_deg;
+    worst = std::max(worst, std::abs(actual[motor] - target[motor]) / per_deg);
+  }
+  return worst;
+}
+
+// The node's state: the link, the newest target, the joint-state publisher.
+class BarrettNode {
+ public:
+  BarrettNode(ros::NodeHandle* node, ros::NodeHandle* private_node, const BarrettLinkOptions& o)
+      : link_(o), state_(private_node->advertise<JointState>("joint_states", 100)) {
+    const boost::function<void(const JointStatePtr&)> on_command = [this](const JointStatePtr& m) {
+      Send(CountsOf(*m, Commanded()));
+    };
+    command_ = node->subscribe<JointState>("command", 10, on_command);
+    move_ = private_node->advertiseService("move", &BarrettNode::OnMove, this);
+  }
+  void PublishState() {
+    MotorCounts actual;
+    if (link_.connected() && link_.Positions(&actual)) state_.publish(JointStateOf(actual));
+  }
+  const BarrettSerialLink& link() const { return link_; }
+
+ private:
+  // The last target, or where the hand is before the first (so that motors a
+  // command does not name stay put).
+  MotorCounts Commanded() {
+    if (!have_command_) link_.Positions(&commanded_);
+    return commanded_;
+  }
+  void Send(const MotorCounts& counts) {
+    commanded_ = counts;
+    have_command_ = true;
+    RobotFrame f;
+    f.hand = true;
+    f.command.counts = counts;
+    link_.Publish(f);
+  }
+  bool OnMove(MoveHand::Request& request, MoveHand::Response& response);
+
+  BarrettSerialLink link_;
+  ros::Publisher state_;
+  ros::Subscriber command_;
+  ros::ServiceServer move_;
+  MotorCounts commanded_{};
+  bool have_command_ = false;
+};
+
+bool BarrettNode::OnMove(MoveHand::Request& request, MoveHand::Response& response) {
+  const double angles[kBarrettMotors] = {request.f1_inner, request.f2_inner, request.f3_inner,
+                                         request.spread};
+  const BarrettSpec spec;
+  const double inner_min = spec.inner_offset_deg;
+  const double inner_max =
+      spec.inner_offset_deg + spec.finger_max_counts / spec.inner_counts_per_deg;
+  const double spread_max = spec.spread_max_counts / spec.spread_counts_per_deg;
+  response.accepted = false;
+  JointState target;
+  for (int motor = 0; motor < kBarrettMotors; ++motor) {
+    if (std::isnan(angles[motor])) continue;  // keep this motor's target
+    const double deg = angles[motor] * kDegPerRad;
+    const bool in_range = motor == kSpread ? deg >= -1e-6 && deg <= spread_max + 1e-6
+                                           : deg >= inner_min - 1e-6 && deg <= inner_max + 1e-6;
+    if (!in_range) {
+      response.message = fmt::format("{} = {:.1f} deg is outside the hand's range",
+                                     kBarrettCommandNames[motor], deg);
+      return true;
+    }
+    target.name.push_back(kBarrettCommandNames[motor]);
+    target.position.push_back(angles[motor]);
+  }
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(request.timeout_s);
+  while (request.wait && !link_.connected() && ros::WallTime::now() < until && !g_stop) {
+    ros::WallDuration(0.02).sleep();  // (re)connecting: HI and GHOME take a few seconds
+  }
+  if (!link_.connected()) {
+    response.message = "the serial line to the hand is down";
+    return true;
+  }
+  const MotorCounts counts = CountsOf(target, Commanded());
+  Send(counts);
+  response.accepted = true;
+  MotorCounts actual{};
+  while (request.wait && ros::WallTime::now() < until && !g_stop) {
+    if (link_.Positions(&actual) && WorstErrorDeg(actual, counts) <= 2.0) break;
+    PublishState();  // the joint state goes on while the service waits
+    ros::WallDuration(0.02).sleep();
+  }
+  link_.Positions(&actual);
+  response.reached = WorstErrorDeg(actual, counts) <= 2.0;
+  const JointState now = JointStateOf(actual);
+  std::copy(now.position.begin(), now.position.end(), response.position.begin());
+  response.message = response.reached ? "reached" : request.wait ? "not reached in time" : "sent";
+  return true;
+}
+
 int Run() {
   ros::NodeHandle node, private_node("~");
   BarrettLinkOptions o;
@@ -64,29 +170,15 @@ int Run() {
   private_node.getParam("rate", rate);
   if (!(rate > 0 && rate <= 1000)) throw InputError("~rate", "must be in (0, 1000] Hz");
   o.read_back_s = 1.0 / rate;
-  BarrettSerialLink link(o);
-  MotorCounts commanded{};
-  bool have_command = false;
-  ros::Publisher state = private_node.advertise<JointState>("joint_states", 100);
-  const boost::function<void(const JointStatePtr&)> on_command = [&](const JointStatePtr& m) {
-    if (!have_command) link.Positions(&commanded);  // unnamed motors stay where they are
-    commanded = CountsOf(*m, commanded);
-    have_command = true;
-    RobotFrame f;
-    f.hand = true;
-    f.command.counts = commanded;
-    link.Publish(f);
-  };
-  ros::Subscriber command = node.subscribe<JointState>("command", 10, on_command);
+  BarrettNode barrett(&node, &private_node, o);
   ros::Rate loop(rate);
   while (ros::ok() && !g_stop) {
     ros::spinOnce();
-    MotorCounts actual;
-    if (link.connected() && link.Positions(&actual)) state.publish(JointStateOf(actual));
+    barrett.PublishState();
     loop.sleep();
   }
-  LogInfo("{}", link.Summary());
-  return link.ok() ? kExitOk : kExitRobotUnreachable;
+  LogInfo("{}", barrett.link().Summary());
+  return barrett.link().ok() ? kExitOk : kExitRobotUnreachable;
 }
 
 }  // namespace

@@ -5,7 +5,8 @@
 # grasping clip; a rospy recorder takes every topic, and check_ros_topics.py
 # compares them with handmatch run's JSON lines of the same clip. Then the
 # estimator node alone on sensor_msgs/Image topics that a rospy publisher fills
-# with the same clip, against the same lines. Everything
+# with the same clip, against the same lines. Last, barrett_ros's ~move service
+# from a rospy client. Everything
 # is stopped at the end. Exits 77 (skipped) without ROS.
 set -euo pipefail
 handdb=$1
@@ -93,6 +94,17 @@ echo "on topics: $(cat "$dir/publish.log"), $(cat "$dir/record.log")"
 # The robot is not driven here: the read-back is not checked, the rest is.
 /usr/bin/python3 "$here/check_ros_topics.py" "$dir/record_topics.json" "$dir/run.jsonl" --no-robot || { cat "$dir/node.log"; exit 1; } ||
   { show; exit 1; }
+
+# The Barrett node's service, from a rospy client, on the same simulated hand.
+rosparam delete /barrett
+"$nodes/barrett_ros" __name:=barrett _device:="$(head -1 "$dir/sim.pty")" > "$dir/barrett.log" 2>&1 &
+barrett=$!
+pids+=("$barrett")
+PYTHONPATH=$ros_package_path/python /usr/bin/python3 "$here/call_move.py" > "$dir/move.log" 2>&1 ||
+  { cat "$dir/move.log" "$dir/barrett.log"; fail "the move service"; }
+cat "$dir/move.log"
+kill "$barrett"
+wait "$barrett" || { cat "$dir/barrett.log"; fail "barrett_ros exited $? on SIGTERM"; }
 
 # Bad parameters: one line naming the parameter, exit 2.
 expect 2 "~db: the pose database is required" "$nodes/handpose_ros" __name:=bad1
