@@ -23,6 +23,7 @@ packages=(
   libfaiss-dev libhnswlib-dev # benchmark peers for the search
   pybind11-dev python3-dev python3-numpy # the Python module
   ros-base libroscpp-dev libsensor-msgs-dev libtf2-msgs-dev # the ROS nodes
+  python3-gencpp python3-genpy # ... their service's generated C++ and Python
   liburdfdom-dev         # the BH8's URDF checked against its MJCF
   python3-rospy python3-sensor-msgs python3-std-msgs python3-tf2-msgs # ... and their test
   slurm-wlm munge        # the cluster scripts' test on a one-node Slurm
