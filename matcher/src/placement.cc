@@ -74,6 +74,11 @@ Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& option
   return DetectPlacement(db, options, masks);
 }
 
+std::array<bool, 2> CameraFlips(const std::array<bool, 2>& far_side, Handedness hand) {
+  const bool left = hand == Handedness::kLeft;
+  return {far_side[0] != left, far_side[1] != left};
+}
+
 std::string DescribePlacement(const std::array<bool, 2>& mirror) {
   return std::string("camera 0 ") +
          (mirror[0] ? "mirrored (back of the hand)" : "as the database (palm)") + ", camera 1 " +

@@ -102,8 +102,7 @@ EstimatorOptions EstimatorOptionsOf(const RunArgs& a) {
   o.refine.mesh_path = a.mesh;
   o.blend = !a.nearest;
   o.filter.enabled = !a.no_filter;
-  const bool left = a.hand == "left";
-  o.mirror = {a.mirror0 != left, a.mirror1 != left};
+  o.mirror = CameraFlips({a.mirror0, a.mirror1}, ParseHandedness(a.hand, "--hand"));
   return o;
 }
 
@@ -124,7 +123,7 @@ CameraSourceOptions SourceOptionsOf(const RunArgs& a, const PoseDatabase& db) {
 int Run(const RunArgs& a) {
   EstimatorOptions options = EstimatorOptionsOf(a);
   options.Check();
-  const Handedness hand = a.hand == "left" ? Handedness::kLeft : Handedness::kRight;
+  const Handedness hand = ParseHandedness(a.hand, "--hand");
   if (a.show) RequireDisplay();
   // The structure is checked now; the checksums and values (a full read) on
   // another thread while the mesh loads and the background is taken, and

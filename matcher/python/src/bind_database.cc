@@ -32,6 +32,13 @@ int CameraArg(int cam) {
   return cam;
 }
 
+// One camera's per-entry array of the database `self`, as View.
+template <typename T, const T* (PoseDatabase::*Column)(int) const, int Columns>
+py::array CameraColumns(py::object self, int cam) {
+  const auto& db = self.cast<const PoseDatabase&>();
+  return View((db.*Column)(CameraArg(cam)), db.size(), Columns, self);
+}
+
 py::dict HeaderDict(const DatabaseHeader& h) {
   py::dict d;
   d["grid_spec"] = h.grid_spec;
@@ -74,34 +81,14 @@ void BindDatabase(py::module_& m) {
             return View(db.angles(), db.size(), kNumDofs, self);
           },
           "float32 (N, 21): degrees, in handpose.DOF_NAMES order")
-      .def(
-          "proportions",
-          [](py::object self, int cam) {
-            const auto& db = self.cast<const PoseDatabase&>();
-            return View(db.proportions(CameraArg(cam)), db.size(), kNumProportions, self);
-          },
-          py::arg("camera"), "float32 (N, 3): R_tall, R_topheavy, R_rightbiased of a camera")
-      .def(
-          "cells",
-          [](py::object self, int cam) {
-            const auto& db = self.cast<const PoseDatabase&>();
-            return View(db.cells(CameraArg(cam)), db.size(), kNumCells, self);
-          },
-          py::arg("camera"), "uint8 (N, 64): the 8x8 cells of a camera, 255 = full")
-      .def(
-          "hand_area",
-          [](py::object self, int cam) {
-            const auto& db = self.cast<const PoseDatabase&>();
-            return View(db.hand_area(CameraArg(cam)), db.size(), 1, self);
-          },
-          py::arg("camera"), "uint32 (N,): foreground pixels in the cutout")
-      .def(
-          "status",
-          [](py::object self, int cam) {
-            const auto& db = self.cast<const PoseDatabase&>();
-            return View(db.status(CameraArg(cam)), db.size(), 1, self);
-          },
-          py::arg("camera"), "uint8 (N,): 0 ok, 1 no hand, 2 too small");
+      .def("proportions", &CameraColumns<float, &PoseDatabase::proportions, kNumProportions>,
+           py::arg("camera"), "float32 (N, 3): R_tall, R_topheavy, R_rightbiased of a camera")
+      .def("cells", &CameraColumns<uint8_t, &PoseDatabase::cells, kNumCells>, py::arg("camera"),
+           "uint8 (N, 64): the 8x8 cells of a camera, 255 = full")
+      .def("hand_area", &CameraColumns<uint32_t, &PoseDatabase::hand_area, 1>, py::arg("camera"),
+           "uint32 (N,): foreground pixels in the cutout")
+      .def("status", &CameraColumns<uint8_t, &PoseDatabase::status, 1>, py::arg("camera"),
+           "uint8 (N,): 0 ok, 1 no hand, 2 too small");
 }
 
 }  // namespace handpose::python

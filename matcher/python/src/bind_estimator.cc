@@ -28,25 +28,19 @@ using Image = py::array_t<uint8_t, py::array::c_style>;
 // frames (N, H, W, 3), averaged as handmatch run averages its first frames.
 BackgroundModel BackgroundOf(const Image& frames, int cam) {
   const std::string what = fmt::format("background[{}]", cam);
-  BackgroundModel model;
+  BackgroundModel model;  // accumulates: the frames are read in place, not kept
   if (frames.ndim() != 4) {
-    model.Add(MatOf(frames, what, 3).clone());
+    model.Add(MatOf(frames, what, 3));
     return model;
   }
-  const py::ssize_t frame_bytes = frames.strides(0);
-  for (py::ssize_t i = 0; i < frames.shape(0); ++i) {
-    const Image one({frames.shape(1), frames.shape(2), frames.shape(3)},
-                    frames.data() + i * frame_bytes);
-    model.Add(MatOf(one, what, 3).clone());
+  if (frames.shape(0) < 1 || frames.shape(1) < 1 || frames.shape(2) < 1 || frames.shape(3) != 3) {
+    throw InputError(what, "expected a uint8 array of shape (N, H, W, 3) (BGR)");
   }
-  if (model.empty()) throw InputError(what, "no frames");
+  for (py::ssize_t i = 0; i < frames.shape(0); ++i) {
+    model.Add(cv::Mat(static_cast<int>(frames.shape(1)), static_cast<int>(frames.shape(2)), CV_8UC3,
+                      const_cast<uint8_t*>(frames.data(i, 0, 0, 0))));
+  }
   return model;
-}
-
-Handedness HandOf(const std::string& hand) {
-  if (hand == "right") return Handedness::kRight;
-  if (hand == "left") return Handedness::kLeft;
-  throw InputError("hand", fmt::format("'{}' is neither 'right' nor 'left'", hand));
 }
 
 // handmatch run's estimator options (EstimatorOptionsOf there): the defaults,
@@ -54,8 +48,7 @@ Handedness HandOf(const std::string& hand) {
 EstimatorOptions OptionsOf(Handedness hand, std::array<bool, 2> mirror, bool refine,
                            double min_confidence, const std::string& mesh) {
   EstimatorOptions o;
-  const bool left = hand == Handedness::kLeft;
-  o.mirror = {mirror[0] != left, mirror[1] != left};
+  o.mirror = CameraFlips(mirror, hand);
   o.refine.enabled = refine;
   o.refine.mesh_path = mesh;
   o.min_confidence = min_confidence;
@@ -105,7 +98,7 @@ class Estimator {
             const std::vector<std::string>& robots, bool refine, double min_confidence,
             bool parallel)
       : db_(std::move(db)),
-        hand_(HandOf(hand)),
+        hand_(ParseHandedness(hand, "hand")),
         model_(LoadDatabaseHand(db_->header(), DefaultMeshPath(), db_->path())),
         estimator_(*db_, OptionsOf(hand_, mirror, refine, min_confidence, DefaultMeshPath())),
         robot_(RobotSinkOptions{robots, mapping.empty() ? DefaultMappingPath() : mapping}, model_,
@@ -171,18 +164,18 @@ py::dict DetectPlacementOf(const PoseDatabase& db,
   std::vector<StereoFrame> frames(pairs.size());
   for (size_t i = 0; i < pairs.size(); ++i) {
     frames[i].index = static_cast<long long>(i);
-    frames[i].images = {MatOf(pairs[i].first, "frame0", 3).clone(),
-                        MatOf(pairs[i].second, "frame1", 3).clone()};
+    // In place: `pairs` holds the arrays for the call.
+    frames[i].images = {MatOf(pairs[i].first, "frame0", 3), MatOf(pairs[i].second, "frame1", 3)};
     frames[i].usable = frames[i].images[0].size() == models[0].size() &&
                        frames[i].images[1].size() == models[1].size();
   }
+  const Handedness handedness = ParseHandedness(hand, "hand");
   const Placement p = DetectPlacement(
-      db, OptionsOf(HandOf(hand), {false, false}, false, EstimatorOptions{}.min_confidence, ""),
+      db, OptionsOf(handedness, {false, false}, false, EstimatorOptions{}.min_confidence, ""),
       frames, models);
-  const bool left = HandOf(hand) == Handedness::kLeft;
+  const std::array<bool, 2> far_side = CameraFlips(p.mirror, handedness);
   py::dict d;
-  // As Estimator's `mirror` takes it: the flips beyond those of a left hand.
-  d["mirror"] = std::make_pair(p.mirror[0] != left, p.mirror[1] != left);
+  d["mirror"] = std::make_pair(far_side[0], far_side[1]);  // as Estimator's `mirror` takes it
   d["decided"] = p.decided;
   d["margin"] = p.margin;
   d["frames"] = p.frames;

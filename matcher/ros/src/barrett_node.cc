@@ -29,6 +29,7 @@ namespace handpose::ros_node {
 namespace {
 
 constexpr double kDegPerRad = 180.0 / M_PI;
+constexpr double kReachedDeg = 2.0;  // ~move's "there": every motor within this
 
 // The motor counts of a command message; motors it does not name keep `previous`.
 MotorCounts CountsOf(const JointState& m, const MotorCounts& previous) {
@@ -114,10 +115,9 @@ bool BarrettNode::OnMove(MoveHand::Request& request, MoveHand::Response& respons
   const double angles[kBarrettMotors] = {request.f1_inner, request.f2_inner, request.f3_inner,
                                          request.spread};
   const BarrettSpec spec;
-  const double inner_min = spec.inner_offset_deg;
-  const double inner_max =
-      spec.inner_offset_deg + spec.finger_max_counts / spec.inner_counts_per_deg;
-  const double spread_max = spec.spread_max_counts / spec.spread_counts_per_deg;
+  const double inner_min = InnerDegFromCounts(0);
+  const double inner_max = InnerDegFromCounts(spec.finger_max_counts);
+  const double spread_max = SpreadDegFromCounts(spec.spread_max_counts);
   response.accepted = false;
   JointState target;
   for (int motor = 0; motor < kBarrettMotors; ++motor) {
@@ -146,12 +146,12 @@ bool BarrettNode::OnMove(MoveHand::Request& request, MoveHand::Response& respons
   response.accepted = true;
   MotorCounts actual{};
   while (request.wait && ros::WallTime::now() < until && !g_stop) {
-    if (link_.Positions(&actual) && WorstErrorDeg(actual, counts) <= 2.0) break;
+    if (link_.Positions(&actual) && WorstErrorDeg(actual, counts) <= kReachedDeg) break;
     PublishState();  // the joint state goes on while the service waits
     ros::WallDuration(0.02).sleep();
   }
   link_.Positions(&actual);
-  response.reached = WorstErrorDeg(actual, counts) <= 2.0;
+  response.reached = WorstErrorDeg(actual, counts) <= kReachedDeg;
   const JointState now = JointStateOf(actual);
   std::copy(now.position.begin(), now.position.end(), response.position.begin());
   response.message = response.reached ? "reached" : request.wait ? "not reached in time" : "sent";

@@ -6,9 +6,6 @@
 //   ~mirror0, ~mirror1, ~cam0, ~cam1, ~fps, ~realtime, ~background_frames (10),
 //   ~frame_id (hand), ~wait_for_subscribers (0: wait for none, up to 10 s).
 // Exit codes as the tools' (docs/exit-codes.md); a stream's end ends the node.
-#include <atomic>
-#include <memory>
-
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 #include "handpose/core/log.h"
@@ -22,7 +19,8 @@ namespace handpose::ros_node {
 namespace {
 
 struct NodeParams {
-  std::string db, mapping = DefaultMappingPath(), hand = "right", placement = "auto";
+  std::string db, mapping = DefaultMappingPath(), placement = "auto";
+  Handedness hand = Handedness::kRight;
   bool mirror0 = false, mirror1 = false, realtime = false;
   std::string cam0, cam1, frame_id = "hand";
   double fps = 0;
@@ -33,7 +31,9 @@ NodeParams ReadParams(const ros::NodeHandle& p) {
   NodeParams n;
   if (!p.getParam("db", n.db)) throw InputError("~db", "the pose database is required");
   p.getParam("mapping", n.mapping);
-  p.getParam("hand", n.hand);
+  std::string hand = HandednessName(n.hand);
+  p.getParam("hand", hand);
+  n.hand = ParseHandedness(hand, "~hand");
   p.getParam("placement", n.placement);
   p.getParam("mirror0", n.mirror0);
   p.getParam("mirror1", n.mirror1);
@@ -44,7 +44,6 @@ NodeParams ReadParams(const ros::NodeHandle& p) {
   p.getParam("background_frames", n.background_frames);
   p.getParam("frame_id", n.frame_id);
   p.getParam("wait_for_subscribers", n.wait_for_subscribers);
-  if (n.hand != "right" && n.hand != "left") throw InputError("~hand", "right or left");
   if (n.placement != "auto" && n.placement != "fixed")
     throw InputError("~placement", "auto or fixed");
   if (n.cam0.empty() != n.cam1.empty())
@@ -55,10 +54,27 @@ NodeParams ReadParams(const ros::NodeHandle& p) {
 
 EstimatorOptions OptionsOf(const NodeParams& n) {
   EstimatorOptions o;
-  const bool left = n.hand == "left";
-  o.mirror = {n.mirror0 != left, n.mirror1 != left};
+  o.mirror = CameraFlips({n.mirror0, n.mirror1}, n.hand);
   o.Check();
   return o;
+}
+
+// As handmatch run: placement found from the first frames unless fixed or given.
+bool DetectsPlacement(const NodeParams& n) {
+  return n.placement == "auto" && !n.mirror0 && !n.mirror1;
+}
+
+// The estimator for the frames: with ~placement auto, its flips found from them.
+PoseEstimator EstimatorFor(const PoseDatabase& db, const NodeParams& n,
+                           const std::vector<StereoFrame>& frames,
+                           const std::array<BackgroundModel, 2>& background) {
+  EstimatorOptions options = OptionsOf(n);
+  if (DetectsPlacement(n)) {
+    const Placement p = DetectPlacement(db, options, frames, background);
+    options.mirror = p.mirror;
+    LogInfo("{}", DescribeDetectedPlacement(p));
+  }
+  return PoseEstimator(db, options);
 }
 
 // The recorders a launch or test starts with the node: up to 10 s.
@@ -126,24 +142,17 @@ class TopicStereoSource {
 };
 
 int RunOnTopics(const NodeParams& n, const PoseDatabase& db, const HandModel& model,
-                EstimatorOptions options, ros::NodeHandle* node, RosSink* sink, RobotSink* robot) {
+                ros::NodeHandle* node, RosSink* sink, RobotSink* robot) {
   TopicStereoSource source(node, n.background_frames);
-  const size_t placement_frames = n.placement == "auto" ? kPlacementFrames : 0;
+  const size_t placement_frames = DetectsPlacement(n) ? kPlacementFrames : 0;
   while (ros::ok() && !g_stop &&
          (!source.have_background() || source.pending().size() < placement_frames)) {
     ros::spinOnce();
     ros::WallDuration(0.002).sleep();
   }
   if (!ros::ok() || g_stop) return kExitOk;
-  if (placement_frames > 0) {
-    const Placement p = DetectPlacement(db, options, source.pending(), source.background);
-    options.mirror = p.mirror;
-    LogInfo("{}", DescribeDetectedPlacement(p));
-  }
-  PoseEstimator estimator(db, options);
-  PipelineOptions po;
-  po.hand = n.hand == "left" ? Handedness::kLeft : Handedness::kRight;
-  Pipeline pipeline(source.background, &estimator, model, po);
+  PoseEstimator estimator = EstimatorFor(db, n, source.pending(), source.background);
+  Pipeline pipeline(source.background, &estimator, model, PipelineOptions{.hand = n.hand});
   pipeline.AddSink(robot);
   pipeline.AddSink(sink);
   while (ros::ok() && !g_stop) {
@@ -156,24 +165,18 @@ int RunOnTopics(const NodeParams& n, const PoseDatabase& db, const HandModel& mo
   return kExitOk;
 }
 
-int RunOnSources(const NodeParams& n, const PoseDatabase& db, const HandModel& model,
-                 EstimatorOptions options, RosSink* sink, RobotSink* robot) {
+int RunOnSources(const NodeParams& n, const PoseDatabase& db, const HandModel& model, RosSink* sink,
+                 RobotSink* robot) {
   CameraSourceOptions so;
   so.frames.fps = n.fps;
   so.frames.max_size = {db.header().image_width, db.header().image_height};
   so.background_frames = n.background_frames;
   so.realtime = n.realtime;
   CameraStereoSource source(n.cam0, n.cam1, so);
-  if (n.placement == "auto" && !n.mirror0 && !n.mirror1) {
-    const Placement p =
-        DetectPlacement(db, options, source.Peek(kPlacementFrames), source.background());
-    options.mirror = p.mirror;
-    LogInfo("{}", DescribeDetectedPlacement(p));
-  }
-  PoseEstimator estimator(db, options);
-  PipelineOptions po;
-  po.hand = n.hand == "left" ? Handedness::kLeft : Handedness::kRight;
-  Pipeline pipeline(&source, &estimator, model, po);
+  const std::vector<StereoFrame> none;
+  PoseEstimator estimator = EstimatorFor(
+      db, n, DetectsPlacement(n) ? source.Peek(kPlacementFrames) : none, source.background());
+  Pipeline pipeline(&source, &estimator, model, PipelineOptions{.hand = n.hand});
   pipeline.AddSink(robot);
   pipeline.AddSink(sink);
   const PipelineSummary s = pipeline.Run(&g_stop);
@@ -188,13 +191,11 @@ int Run() {
   const NodeParams n = ReadParams(private_node);
   const PoseDatabase db = PoseDatabase::Open(n.db);
   const HandModel model = LoadDatabaseHand(db.header(), DefaultMeshPath(), db.path());
-  const Handedness hand = n.hand == "left" ? Handedness::kLeft : Handedness::kRight;
-  RobotSink robot(RobotSinkOptions{{}, n.mapping}, model, hand);  // mapping and guard, no output
+  RobotSink robot(RobotSinkOptions{{}, n.mapping}, model, n.hand);  // mapping and guard, no output
   RosSink sink(&private_node, n.frame_id);
   WaitForSubscribers(sink, n.wait_for_subscribers);
-  const EstimatorOptions options = OptionsOf(n);
-  return n.cam0.empty() ? RunOnTopics(n, db, model, options, &private_node, &sink, &robot)
-                        : RunOnSources(n, db, model, options, &sink, &robot);
+  return n.cam0.empty() ? RunOnTopics(n, db, model, &private_node, &sink, &robot)
+                        : RunOnSources(n, db, model, &sink, &robot);
 }
 
 }  // namespace

@@ -92,6 +92,12 @@ const std::array<const char*, kNumMeshJoints>& MeshJointNames() { return kJointN
 
 const char* HandednessName(Handedness h) { return h == Handedness::kRight ? "right" : "left"; }
 
+Handedness ParseHandedness(const std::string& name, const std::string& source) {
+  if (name == "right") return Handedness::kRight;
+  if (name == "left") return Handedness::kLeft;
+  throw InputError(source, fmt::format("'{}' is neither 'right' nor 'left'", name));
+}
+
 void HandShape::Check() const {
   const auto check = [](double v, const char* name) {
     if (!(v >= 0.5 && v <= 2.0)) {

@@ -48,6 +48,12 @@ Placement DetectPlacement(const PoseDatabase& db, const EstimatorOptions& option
                           const std::vector<StereoFrame>& frames,
                           const std::array<BackgroundModel, 2>& background);
 
+// The flips the estimator applies (EstimatorOptions::mirror) for cameras on the
+// far side (`far_side`: --mirror0/--mirror1) and the operator's `hand`: a left
+// hand is the mirror image of the database's right one in both cameras. The
+// same function takes a detected EstimatorOptions::mirror back to far sides.
+std::array<bool, 2> CameraFlips(const std::array<bool, 2>& far_side, Handedness hand);
+
 std::string DescribePlacement(const std::array<bool, 2>& mirror);
 // "placement from N frames: ... (margin m; mean match distances a b c d)", or
 // that the frames do not tell and which placement is kept.

@@ -27,6 +27,8 @@ const std::array<const char*, kNumMeshJoints>& MeshJointNames();
 
 enum class Handedness { kRight, kLeft };
 const char* HandednessName(Handedness h);
+// "right" or "left"; throws InputError naming `source` otherwise.
+Handedness ParseHandedness(const std::string& name, const std::string& source);
 
 // Size and proportions of the "subject": the evaluation renders large and small
 // hands from the one mesh with these.
