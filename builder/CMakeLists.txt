@@ -4,8 +4,8 @@ handpose_library(NAME builder INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES src/build_journal.cc src/database_builder.cc src/entry_renderer.cc src/scene_effects.cc
           src/natural_pose_prior.cc src/offscreen_renderer.cc src/pose_grid.cc src/progress_bar.cc
           src/synergy_motion.cc src/board_views.cc
-          src/test_clip.cc src/test_set.cc
-  PUBLIC handpose_database handpose_hand handpose_rig handpose_features
+          src/test_clip.cc src/test_set.cc src/rgbd_clip.cc src/rgbd_scene.cc
+  PUBLIC handpose_database handpose_hand handpose_rig handpose_features handpose_rgbd_io
          nlohmann_json::nlohmann_json  # test_clip.h: the conditions as JSON
   PRIVATE fmt::fmt PkgConfig::OSMESA TBB::tbb yaml-cpp opencv_videoio opencv_calib3d)
 
@@ -13,7 +13,7 @@ handpose_tool(handdb
   SOURCES tools/handdb.cc tools/command_build.cc tools/command_clip.cc tools/command_diff.cc
           tools/command_grid.cc tools/command_inspect.cc tools/command_merge.cc
           tools/command_verify.cc tools/command_features.cc tools/command_render.cc
-          tools/command_testset.cc tools/command_board_views.cc
+          tools/command_testset.cc tools/command_board_views.cc tools/command_rgbd_clip.cc
   LIBS handpose_builder fmt::fmt nlohmann_json::nlohmann_json)
 
 if(HANDPOSE_BUILD_BENCHMARKS)

@@ -17,6 +17,9 @@ if(HANDPOSE_BUILD_MATCHER)
            opencv_videoio
     PRIVATE fmt::fmt TBB::tbb nlohmann_json::nlohmann_json opencv_calib3d ${CMAKE_DL_LIBS})
 
+  if(HANDPOSE_BUILD_RGBD)
+    add_subdirectory(rgbd)
+  endif()
   add_subdirectory(eval)
   if(HANDPOSE_BUILD_PYTHON)
     add_subdirectory(python)
@@ -30,6 +33,11 @@ if(HANDPOSE_BUILD_MATCHER)
             tools/command_calibrate.cc
     LIBS handpose_matcher handpose_eval handpose_robot fmt::fmt opencv_highgui opencv_calib3d
          ${CMAKE_DL_LIBS})
+  if(HANDPOSE_BUILD_RGBD)
+    target_sources(handmatch PRIVATE tools/command_rgbd.cc)
+    target_link_libraries(handmatch PRIVATE handpose_rgbd nlohmann_json::nlohmann_json)
+    target_compile_definitions(handmatch PRIVATE HANDPOSE_WITH_RGBD)
+  endif()
 
   if(HANDPOSE_BUILD_BENCHMARKS)
     # The pipeline end to end; good frames against garbage (the gates and the

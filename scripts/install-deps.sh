@@ -27,6 +27,7 @@ packages=(
   liburdfdom-dev         # the BH8's URDF checked against its MJCF
   python3-rospy python3-sensor-msgs python3-std-msgs python3-tf2-msgs # ... and their test
   slurm-wlm munge        # the cluster scripts' test on a one-node Slurm
+  libpcl-dev libfreenect-dev # the RGB-D front end (PCL; a live Kinect v1)
 )
 
 missing=()

@@ -51,6 +51,12 @@ handpose_library(NAME database INCLUDE ${inc}
   PUBLIC handpose_features handpose_hand handpose_rig
   PRIVATE fmt::fmt PkgConfig::XXHASH hdf5::hdf5)
 
+# RGB-D frames on disk (colour and 16-bit depth PNGs, the TUM association list).
+handpose_library(NAME rgbd_io INCLUDE ${inc}
+  SOURCES src/rgbd/rgbd_sequence.cc
+  PUBLIC handpose_core
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+
 # The Barrett BH8: kinematics (paper 2, eq. 16-19) and the serial protocol, which
 # the driver and the simulator share.
 handpose_library(NAME barrett INCLUDE ${inc}

@@ -24,10 +24,16 @@ handpose_gtest(shared_tests
           shared/features/feature_extractor_test.cc shared/database/pose_database_test.cc
           shared/rig/camera_rig_test.cc shared/barrett/barrett_hand_test.cc
   LIBS handpose_database handpose_barrett hdf5::hdf5)
+handpose_gtest(rgbd_io_tests SOURCES shared/rgbd/rgbd_sequence_test.cc
+               LIBS handpose_rgbd_io opencv_imgcodecs)
 
 # Test helper: clip frames as image sequences of other pixel types and sizes.
 add_executable(convert_frames tools/convert_frames.cc)
 target_link_libraries(convert_frames PRIVATE opencv_imgcodecs opencv_videoio CLI11::CLI11)
+
+if(HANDPOSE_BUILD_RGBD)
+  handpose_gtest(rgbd_tests SOURCES matcher/rgbd/skin_classifier_test.cc LIBS handpose_rgbd)
+endif()
 
 set(grids ${HANDPOSE_MODELS_DIR}/grids)
 set(robots ${HANDPOSE_MODELS_DIR}/robots)
@@ -146,6 +152,13 @@ if(HANDPOSE_BUILD_SIMULATOR AND HANDPOSE_BUILD_MATCHER)
               ${HANDMATCH} $<TARGET_FILE:handrobot-sim> ${grids}/small.yaml
               ${robots}/bh8_direct.yaml)
     set_tests_properties(robot_drive_end_to_end PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+    if(HANDPOSE_BUILD_RGBD)
+      # The RGB-D front end from a rendered Kinect clip to the simulated hand.
+      add_test(NAME rgbd_front_end_to_the_simulated_hand
+        COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/rgbd/rgbd_front_end_test.sh ${HANDDB}
+                ${HANDMATCH} $<TARGET_FILE:handrobot-sim>)
+      set_tests_properties(rgbd_front_end_to_the_simulated_hand PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+    endif()
     if(HANDPOSE_BUILD_ROS)
       # Both ROS nodes under a real roscore against the simulated hand.
       add_test(NAME ros_nodes_against_the_simulated_hand

@@ -4,11 +4,16 @@
 #include <GL/osmesa.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "handpose/core/error.h"
 
 namespace handpose {
+namespace {
+// The clipping planes: the hand is always within them.
+constexpr double kNearM = 0.05, kFarM = 10.0;
+}  // namespace
 
 OffscreenRenderer::OffscreenRenderer(int width, int height)
     : width_(width), height_(height), buffer_(static_cast<size_t>(width) * height * 4) {
@@ -35,7 +40,7 @@ void OffscreenRenderer::Begin(const PinholeCamera& c) {
 
   // Projection from the pinhole intrinsics (pixel centres at integer coordinates),
   // for the OpenGL eye frame (x right, y up, z backwards).
-  const double n = 0.05, f = 10.0;
+  const double n = kNearM, f = kFarM;
   const double w = width_, h = height_;
   const GLdouble projection[16] = {2 * c.fx / w,
                                    0,
@@ -87,7 +92,7 @@ void OffscreenRenderer::RenderMask(const PosedMesh& mesh, const PinholeCamera& c
 }
 
 void OffscreenRenderer::RenderShaded(const PosedMesh& mesh, const PinholeCamera& camera,
-                                     const ShadingOptions& s, cv::Mat* bgr) {
+                                     const ShadingOptions& s, cv::Mat* bgr, cv::Mat* depth_m) {
   Begin(camera);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
@@ -132,7 +137,42 @@ void OffscreenRenderer::RenderShaded(const PosedMesh& mesh, const PinholeCamera&
   glFinish();
   const cv::Mat rgba(height_, width_, CV_8UC4, buffer_.data());
   cv::cvtColor(rgba, *bgr, cv::COLOR_RGBA2BGR);
+  if (depth_m != nullptr) ReadDepth(depth_m);
   End();
+}
+
+void OffscreenRenderer::ReadDepth(cv::Mat* depth_m) const {
+  GLint w = 0, h = 0, bytes = 0;
+  void* buffer = nullptr;
+  if (!OSMesaGetDepthBuffer(static_cast<OSMesaContext>(context_), &w, &h, &bytes, &buffer) ||
+      w != width_ || h != height_ || (bytes != 2 && bytes != 4))
+    throw EnvironmentError("OSMesa", "the depth buffer cannot be read");
+  // Window depth in [0, 1] back to the eye's z, for Begin()'s near and far planes.
+  const double n = kNearM, f = kFarM;
+  // The cleared value (far, 1.0) is the buffer's largest: 2^16 - 1, or 2^24 - 1
+  // or 2^32 - 1 in 4 bytes depending on the driver.
+  double scale = 0;
+  for (size_t i = 0; i < static_cast<size_t>(w) * h; ++i) {
+    scale = std::max(scale, bytes == 2 ? double(static_cast<const uint16_t*>(buffer)[i])
+                                       : double(static_cast<const uint32_t*>(buffer)[i]));
+  }
+  depth_m->create(height_, width_, CV_32FC1);
+  for (int y = 0; y < height_; ++y) {
+    // The depth buffer's row 0 is the bottom of the image.
+    const int row = height_ - 1 - y;
+    float* out = depth_m->ptr<float>(y);
+    for (int x = 0; x < width_; ++x) {
+      const size_t i = static_cast<size_t>(row) * width_ + x;
+      const double d = bytes == 2 ? static_cast<const uint16_t*>(buffer)[i] / scale
+                                  : static_cast<const uint32_t*>(buffer)[i] / scale;
+      if (d >= 1.0) {
+        out[x] = 0;
+        continue;
+      }
+      const double ndc = 2 * d - 1;
+      out[x] = static_cast<float>(2 * f * n / (f + n - ndc * (f - n)));
+    }
+  }
 }
 
 void OffscreenRenderer::End() {

@@ -151,6 +151,12 @@ void CastShadow(const cv::Mat& mask, cv::Point offset, double darkness, cv::Mat*
   wide.convertTo(*frame, CV_8UC3);
 }
 
+cv::Vec3f SkinRgb(int tone) {
+  static const cv::Vec3f kTones[3] = {
+      {0.86f, 0.66f, 0.54f}, {0.68f, 0.48f, 0.34f}, {0.40f, 0.27f, 0.19f}};
+  return kTones[std::clamp(tone, 0, 2)];
+}
+
 void ApplyLighting(double gain, const cv::Vec3d& wb, cv::Mat* frame) {
   if (gain == 1.0 && wb == cv::Vec3d(1, 1, 1)) return;
   cv::transform(*frame, *frame,

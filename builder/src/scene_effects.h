@@ -11,6 +11,10 @@
 
 namespace handpose::internal {
 
+// The rendered skin colours (linear RGB reflectance) for light, medium and dark
+// skin, indexed by SkinTone.
+cv::Vec3f SkinRgb(int tone);
+
 // A smooth background: a colour gradient with soft blobs, different per camera.
 cv::Mat SmoothBackground(cv::Size size, uint64_t seed, int cam);
 // A few flat shapes and lines on it (the "noisy" condition's clutter).

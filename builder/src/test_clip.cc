@@ -303,9 +303,7 @@ class ClipWriter {
   // The skin colour, and a sleeve's cloth over the forearm from a random point on.
   ShadingOptions Shading() const {
     ShadingOptions s;
-    static const cv::Vec3f kTones[3] = {
-        {0.86f, 0.66f, 0.54f}, {0.68f, 0.48f, 0.34f}, {0.40f, 0.27f, 0.19f}};
-    s.skin_rgb = kTones[static_cast<int>(o_.conditions.skin)];
+    s.skin_rgb = internal::SkinRgb(static_cast<int>(o_.conditions.skin));
     if (!o_.conditions.sleeve) return s;
     cv::RNG rng(o_.seed * 6007 + 29);
     const float cut = static_cast<float>(-rng.uniform(0.03, 0.18));  // metres below the wrist

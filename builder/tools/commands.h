@@ -26,5 +26,6 @@ Action AddDiffCommand(CLI::App& app);
 Action AddVerifyCommand(CLI::App& app);
 Action AddClipCommand(CLI::App& app);
 Action AddTestSetCommand(CLI::App& app);
+Action AddRgbdClipCommand(CLI::App& app);
 
 }  // namespace handpose::cli

@@ -29,22 +29,28 @@ RobotSink::RobotSink(const RobotSinkOptions& options, const HandModel& model, Ha
 
 void RobotSink::Consume(FrameResult* r) {
   const Estimate& e = r->estimate;
+  const BarrettTarget mapped = e.hand ? mapper_.Map(e.pose, r->joints) : BarrettTarget{};
+  r->robot = Drive(r->input->index, r->input->time_s, e.hand, e.confidence, e.pose, mapped);
+}
+
+RobotFrame RobotSink::Drive(long long frame, double time_s, bool hand, double confidence,
+                            const HandPose& pose, const BarrettTarget& mapped) {
   RobotFrame f;
-  f.frame = r->input->index;
-  f.time_s = r->input->time_s;
-  f.hand = e.hand;
-  f.confidence = e.confidence;
-  f.pose = e.pose;
-  if (e.hand) f.mapped = mapper_.Map(e.pose, r->joints);
+  f.frame = frame;
+  f.time_s = time_s;
+  f.hand = hand;
+  f.confidence = confidence;
+  f.pose = pose;
+  if (hand) f.mapped = mapped;
   for (BarrettSerialLink* link : links_) {
     MotorCounts actual;
     if (link->TakeReconnected(&actual)) guard_.Reset(actual);
   }
-  f.command = guard_.Step(f.time_s, e.hand, e.confidence, f.mapped.counts);
+  f.command = guard_.Step(f.time_s, hand, confidence, f.mapped.counts);
   f.wall_s =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   for (auto& output : outputs_) output->Publish(f);
-  r->robot = f;
+  return f;
 }
 
 std::vector<std::string> RobotSink::Summaries() const {

@@ -11,6 +11,10 @@ Action AddRunCommand(CLI::App& app);
 Action AddEvalFileCommand(CLI::App& app);
 Action AddEvalCommand(CLI::App& app);
 Action AddCalibrateCommand(CLI::App& app);
+#ifdef HANDPOSE_WITH_RGBD
+Action AddRgbdCommand(CLI::App& app);
+Action AddRgbdEvalCommand(CLI::App& app);
+#endif
 // --extractor and its thresholds, for every command that extracts hands.
 void AddExtractorOptions(CLI::App* cmd, ExtractorOptions* options);
 // --search, --ef and --k, for every command that searches the database.

@@ -32,15 +32,18 @@ class OffscreenRenderer {
 
   // 255 where the mesh covers a pixel centre, 0 elsewhere (CV_8UC1).
   void RenderMask(const PosedMesh& mesh, const PinholeCamera& camera, cv::Mat* mask);
-  // Shaded colour image (CV_8UC3, BGR as OpenCV expects).
+  // Shaded colour image (CV_8UC3, BGR as OpenCV expects); with `depth_m`, also
+  // each pixel's distance along the optical axis (CV_32FC1, metres; 0 where
+  // the mesh is not), from the depth buffer.
   void RenderShaded(const PosedMesh& mesh, const PinholeCamera& camera,
-                    const ShadingOptions& shading, cv::Mat* bgr);
+                    const ShadingOptions& shading, cv::Mat* bgr, cv::Mat* depth_m = nullptr);
 
   int width() const { return width_; }
   int height() const { return height_; }
 
  private:
   void Begin(const PinholeCamera& camera);
+  void ReadDepth(cv::Mat* depth_m) const;
   void End();
   int width_, height_;
   void* context_ = nullptr;  // OSMesaContext

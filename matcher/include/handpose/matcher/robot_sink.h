@@ -27,6 +27,11 @@ class RobotSink : public FrameSink {
   // Throws InputError on a bad output spec or mapping.
   RobotSink(const RobotSinkOptions& options, const HandModel& model, Handedness hand);
   void Consume(FrameResult* result) override;
+  // One frame of any front end: the mapped target (ignored without a hand)
+  // through the guard to every output; what was sent.
+  RobotFrame Drive(long long frame, double time_s, bool hand, double confidence,
+                   const HandPose& pose, const BarrettTarget& mapped);
+  const HandToBarrett& mapper() const { return mapper_; }
   // One line per output for the end-of-run report.
   std::vector<std::string> Summaries() const;
   bool ok() const;  // false when an output was never reached

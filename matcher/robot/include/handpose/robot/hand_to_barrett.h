@@ -28,9 +28,20 @@ class HandToBarrett {
   BarrettTarget Map(const HandPose& pose,
                     const std::array<Eigen::Vector3d, kNumMeshJoints>& joints) const;
 
+  // Fingertip mode from measured tips (an RGB-D sensor): per human finger
+  // (Finger order) its tip relative to its base in the finger's frame (along
+  // its open direction, across it, out of the palm; metres) and its straight
+  // length. The spread from the tips (eq. 18's theta1) unless the mapping fixes it.
+  BarrettTarget MapTips(const std::array<Eigen::Vector3d, kNumFingers>& local_m,
+                        const std::array<double, kNumFingers>& length_m) const;
+
   const BarrettMapping& mapping() const { return mapping_; }
 
  private:
+  // Eq. 18 for robot finger f reaching the scaled human tip `local_m`.
+  void FingertipTarget(int f, Eigen::Vector3d local_m, double length_m, BarrettTarget* t) const;
+  void SpreadTarget(double spread_deg, BarrettTarget* t) const;
+  double FingertipSpreadDeg(const BarrettTarget& t) const;
   struct HumanFingerFrame {
     int base = 0, tip = 0;   // mesh joint indices
     Eigen::Vector3d radial;  // the rest direction in the palm plane (hand frame, unit)

@@ -1,0 +1,87 @@
+// The RGB-D hand sensor of Gil et al. 2014 (sections 2-3): from a colour frame
+// and its registered depth to every hand in view, each with its fingertips and
+// palm centre in 3D (sensor frame, metres) and in the image. The steps, each
+// through PCL where PCL has it: band-pass on depth (PassThrough), a voxel grid
+// (VoxelGrid), skin (skin_classifier.h), Euclidean clustering on a k-d tree
+// (EuclideanClusterExtraction), per cluster the 2-D convex hull (ConvexHull)
+// as the hand descriptor with the paper's vertex-count and semantic rules, and
+// tracking of the hands and fingertips from frame to frame.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "handpose/hand/fingers.h"
+#include "handpose/hand/hand_model.h"
+#include "handpose/rgbd/rgbd_sequence.h"
+#include "handpose/rgbd/skin_classifier.h"
+
+namespace handpose {
+
+struct HandSensorOptions {
+  double near_m = 0.7, far_m = 2.0;  // the workspace band-pass (the sensor's 0.7 m and up)
+  double voxel_m = 0.003;            // the paper's 3 mm sampling
+  // Skin points nearer than this are one cluster: a few voxels, so that a
+  // finger stays joined to its palm through the sensor's holes.
+  double cluster_tolerance_m = 0.009;
+  int min_cluster_points = 150;
+  // Hull vertices nearer than this (3-D) are one: a rounded fingertip or a
+  // ragged edge gives several (the paper's "false vertices").
+  double merge_m = 0.014;
+  // The paper's rule on the merged hull: more than 7 and fewer than 15 vertices.
+  int min_vertices = 7, max_vertices = 15;
+  // A fingertip: a hull vertex at least this many palm radii from the palm
+  // centre, whose finger is at most finger_width_m wide just below the tip.
+  double tip_palm_radii = 1.3;
+  double finger_width_m = 0.032;
+  SkinMode skin = SkinMode::kAdaptive;
+  Handedness hand = Handedness::kRight;  // the operator's (labels thumb and little finger)
+  int forget_after_frames = 30;          // lost this long: the skin model starts again
+  void Check() const;                    // throws InputError
+};
+
+struct SensedPoint {
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  // sensor frame, metres
+  Eigen::Vector2d px = Eigen::Vector2d::Zero();   // colour image, pixels
+};
+
+struct SensedHand {
+  int track = 0;                                             // the same hand keeps its number
+  SensedPoint palm;                                          // the palm centre on its surface
+  double palm_radius_m = 0;                                  // the largest circle in the palm
+  Eigen::Vector3d normal = -Eigen::Vector3d::UnitZ();        // the palm's, towards the sensor
+  std::array<std::optional<SensedPoint>, kNumFingers> tips;  // Finger order; empty: not found
+  int hull_vertices = 0;                                     // after merging
+  int points = 0;                                            // in the cluster
+  double confidence = 0;                                     // [0, 1]: found tips, tracked
+  int found_tips() const;
+};
+
+struct SensorTimings {  // milliseconds, this frame
+  double cloud = 0, filter = 0, skin = 0, cluster = 0, describe = 0, total = 0;
+};
+
+class HandSensor {
+ public:
+  HandSensor(const HandSensorOptions& options, const RgbdIntrinsics& intrinsics);
+  // Every hand in the frame, the tracked ones first.
+  std::vector<SensedHand> Process(const RgbdFrame& frame);
+  const SensorTimings& timings() const { return timings_; }
+  const SkinClassifier& skin() const { return skin_; }
+
+ private:
+  struct Impl;
+  std::vector<SensedHand> Track(std::vector<SensedHand> hands);
+  HandSensorOptions o_;
+  RgbdIntrinsics k_;
+  SkinClassifier skin_;
+  SensorTimings timings_;
+  std::vector<SensedHand> previous_;
+  int next_track_ = 0;
+  int lost_frames_ = 0;
+};
+
+}  // namespace handpose

@@ -1,0 +1,391 @@
+#include "handpose/rgbd/hand_sensor.h"
+
+#include <pcl/filters/passthrough.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/surface/convex_hull.h>
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "handpose/core/error.h"
+
+namespace handpose {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZRGB>;
+
+void HandSensorOptions::Check() const {
+  if (!(near_m > 0 && far_m > near_m))
+    throw InputError("--near/--far", "the band-pass needs 0 < near < far");
+  if (!(voxel_m > 0 && voxel_m < 0.05)) throw InputError("--voxel", "must be in (0, 0.05) m");
+  if (!(cluster_tolerance_m > 0) || min_cluster_points < 10 || !(merge_m > 0) || min_vertices < 3 ||
+      max_vertices < min_vertices || !(tip_palm_radii > 1) || !(finger_width_m > 0) ||
+      forget_after_frames < 1)
+    throw InputError("hand sensor options", "out of range");
+}
+
+int SensedHand::found_tips() const {
+  return static_cast<int>(
+      std::count_if(tips.begin(), tips.end(), [](const auto& t) { return t.has_value(); }));
+}
+
+namespace {
+
+double Ms(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
+}
+
+// A cluster in the image: its points' pixels, a filled mask of its bounding box.
+struct ClusterImage {
+  std::vector<Eigen::Vector2d> px;
+  cv::Rect box;
+  cv::Mat mask;  // CV_8UC1, box-sized
+  bool Inside(const Eigen::Vector2d& p) const {
+    const int x = static_cast<int>(std::lround(p.x())) - box.x;
+    const int y = static_cast<int>(std::lround(p.y())) - box.y;
+    return x >= 0 && y >= 0 && x < mask.cols && y < mask.rows && mask.at<uint8_t>(y, x) != 0;
+  }
+};
+
+ClusterImage Rasterise(const Cloud& cloud, const std::vector<int>& idx, const RgbdIntrinsics& k) {
+  ClusterImage im;
+  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+  for (const int i : idx) {
+    const auto& p = cloud[i];
+    const Eigen::Vector2d q(k.fx * p.x / p.z + k.cx, k.fy * p.y / p.z + k.cy);
+    im.px.push_back(q);
+    x0 = std::min(x0, q.x()), y0 = std::min(y0, q.y());
+    x1 = std::max(x1, q.x()), y1 = std::max(y1, q.y());
+  }
+  constexpr int kMargin = 4;
+  im.box = cv::Rect(static_cast<int>(x0) - kMargin, static_cast<int>(y0) - kMargin,
+                    static_cast<int>(x1 - x0) + 2 * kMargin + 1,
+                    static_cast<int>(y1 - y0) + 2 * kMargin + 1);
+  im.mask = cv::Mat::zeros(im.box.size(), CV_8UC1);
+  for (const Eigen::Vector2d& q : im.px) {
+    im.mask.at<uint8_t>(static_cast<int>(std::lround(q.y())) - im.box.y,
+                        static_cast<int>(std::lround(q.x())) - im.box.x) = 255;
+  }
+  // Voxels are sparser than pixels: close the gaps between them.
+  const cv::Mat round = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
+  cv::morphologyEx(im.mask, im.mask, cv::MORPH_CLOSE, round);
+  return im;
+}
+
+// The width (metres) of the mask across direction `along` (unit, pixels) at `at`.
+double WidthAcross(const ClusterImage& im, const Eigen::Vector2d& at, const Eigen::Vector2d& along,
+                   double metres_per_px) {
+  const Eigen::Vector2d across(-along.y(), along.x());
+  if (!im.Inside(at)) return 0;
+  double width = 1;
+  for (const double side : {-1.0, 1.0}) {
+    for (double s = 1; s < 200; s += 1, width += 1) {
+      if (!im.Inside(at + side * s * across)) break;
+    }
+  }
+  return width * metres_per_px;
+}
+
+double Angle(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+  return std::atan2(to.y() - from.y(), to.x() - from.x());
+}
+
+}  // namespace
+
+struct HandSensor::Impl {
+  // One cluster as a hand, or nullopt when its shape is not one (eq. 12-14).
+  static std::optional<SensedHand> Describe(const Cloud& cloud, const std::vector<int>& idx,
+                                            const HandSensorOptions& o, const RgbdIntrinsics& k,
+                                            const SensedHand* previous);
+  static void Label(const std::vector<SensedPoint>& tips, const SensedPoint& palm, Handedness hand,
+                    const SensedHand* previous, SensedHand* out);
+};
+
+HandSensor::HandSensor(const HandSensorOptions& options, const RgbdIntrinsics& intrinsics)
+    : o_(options), k_(intrinsics), skin_(options.skin) {
+  o_.Check();
+  k_.Check("RGB-D intrinsics");
+}
+
+std::vector<SensedHand> HandSensor::Process(const RgbdFrame& frame) {
+  const auto start = std::chrono::steady_clock::now();
+  timings_ = {};
+  // 1. The point cloud of the registered depth, coloured.
+  Cloud::Ptr cloud(new Cloud);
+  cloud->reserve(static_cast<size_t>(frame.depth.rows) * frame.depth.cols / 2);
+  const double unit = 1.0 / k_.depth_units_per_m;
+  for (int y = 0; y < frame.depth.rows; ++y) {
+    const uint16_t* d = frame.depth.ptr<uint16_t>(y);
+    const cv::Vec3b* c = frame.bgr.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < frame.depth.cols; ++x) {
+      if (d[x] == 0) continue;
+      pcl::PointXYZRGB p;
+      p.z = static_cast<float>(d[x] * unit);
+      p.x = static_cast<float>((x - k_.cx) / k_.fx * p.z);
+      p.y = static_cast<float>((y - k_.cy) / k_.fy * p.z);
+      p.b = c[x][0], p.g = c[x][1], p.r = c[x][2];
+      cloud->push_back(p);
+    }
+  }
+  timings_.cloud = Ms(start);
+  // 2-3. Band-pass to the workspace, then the voxel grid (eq. 2-3).
+  auto t = std::chrono::steady_clock::now();
+  Cloud::Ptr band(new Cloud), sampled(new Cloud);
+  pcl::PassThrough<pcl::PointXYZRGB> pass;
+  pass.setInputCloud(cloud);
+  pass.setFilterFieldName("z");
+  pass.setFilterLimits(static_cast<float>(o_.near_m), static_cast<float>(o_.far_m));
+  pass.filter(*band);
+  pcl::VoxelGrid<pcl::PointXYZRGB> grid;
+  grid.setInputCloud(band);
+  const float leaf = static_cast<float>(o_.voxel_m);
+  grid.setLeafSize(leaf, leaf, leaf);
+  grid.filter(*sampled);
+  timings_.filter = Ms(t);
+  // 4. Skin.
+  t = std::chrono::steady_clock::now();
+  Cloud::Ptr skin(new Cloud);
+  for (const auto& p : *sampled) {
+    if (skin_.IsSkin(p.r, p.g, p.b)) skin->push_back(p);
+  }
+  timings_.skin = Ms(t);
+  // 5. Clusters of skin points (k-d tree).
+  t = std::chrono::steady_clock::now();
+  std::vector<pcl::PointIndices> clusters;
+  if (skin->size() >= static_cast<size_t>(o_.min_cluster_points)) {
+    pcl::search::KdTree<pcl::PointXYZRGB>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZRGB>);
+    tree->setInputCloud(skin);
+    pcl::EuclideanClusterExtraction<pcl::PointXYZRGB> ec;
+    ec.setClusterTolerance(o_.cluster_tolerance_m);
+    ec.setMinClusterSize(o_.min_cluster_points);
+    ec.setMaxClusterSize(static_cast<int>(skin->size()));
+    ec.setSearchMethod(tree);
+    ec.setInputCloud(skin);
+    ec.extract(clusters);
+  }
+  timings_.cluster = Ms(t);
+  // 6. The descriptor decides which clusters are hands.
+  t = std::chrono::steady_clock::now();
+  std::vector<SensedHand> hands;
+  std::vector<const pcl::PointIndices*> hand_clusters;
+  for (const pcl::PointIndices& c : clusters) {
+    const SensedHand* prev = previous_.empty() ? nullptr : &previous_.front();
+    if (auto h = Impl::Describe(*skin, c.indices, o_, k_, prev)) {
+      hands.push_back(*h);
+      hand_clusters.push_back(&c);
+    }
+  }
+  timings_.describe = Ms(t);
+  // 7. Tracking, and the skin model learns from the first hand.
+  hands = Track(std::move(hands));
+  if (!hands.empty()) {
+    lost_frames_ = 0;
+    const pcl::PointIndices* first = hand_clusters.front();
+    for (size_t i = 0; i < hand_clusters.size(); ++i) {
+      if (hands.front().points == static_cast<int>(hand_clusters[i]->indices.size()))
+        first = hand_clusters[i];
+    }
+    std::vector<Hsv> colours;
+    for (const int i : first->indices)
+      colours.push_back(ToHsv((*skin)[i].r, (*skin)[i].g, (*skin)[i].b));
+    skin_.Learn(colours);
+  } else if (++lost_frames_ >= o_.forget_after_frames && skin_.learned()) {
+    skin_.Forget();
+  }
+  timings_.total = Ms(start);
+  return hands;
+}
+
+std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
+                                                     const std::vector<int>& idx,
+                                                     const HandSensorOptions& o,
+                                                     const RgbdIntrinsics& k,
+                                                     const SensedHand* previous) {
+  const ClusterImage im = Rasterise(cloud, idx, k);
+  // The palm: the centre of the largest circle inside the cluster's image (the
+  // centroid of eq. 12 moves towards a bare forearm; this does not).
+  cv::Mat dist;
+  cv::distanceTransform(im.mask, dist, cv::DIST_L2, 5);
+  double r_px = 0;
+  cv::Point at;
+  cv::minMaxLoc(dist, nullptr, &r_px, nullptr, &at);
+  if (r_px < 3) return std::nullopt;
+  const Eigen::Vector2d palm_px(at.x + im.box.x, at.y + im.box.y);
+  // Its centre in 3-D from the points near it; its normal from all the palm's
+  // points (the least spread direction).
+  Eigen::Vector3d palm = Eigen::Vector3d::Zero(), disc_mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  int n = 0, disc = 0;
+  for (size_t i = 0; i < idx.size(); ++i) {
+    const double from_centre = (im.px[i] - palm_px).norm();
+    if (from_centre > r_px) continue;
+    const auto& p = cloud[idx[i]];
+    const Eigen::Vector3d q(p.x, p.y, p.z);
+    disc_mean += q;
+    scatter += q * q.transpose();
+    ++disc;
+    if (from_centre <= 0.5 * r_px) palm += q, ++n;
+  }
+  if (n == 0 || disc < 10) return std::nullopt;
+  palm /= n;
+  disc_mean /= disc;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(scatter / disc -
+                                                           disc_mean * disc_mean.transpose());
+  Eigen::Vector3d normal = pca.eigenvectors().col(0);
+  if (normal.dot(palm) > 0) normal = -normal;
+  const double m_per_px = palm.z() / k.fx;
+  const double r_palm = r_px * m_per_px;
+  // A hand is 0.1-0.3 m across: a face or a table is not.
+  if (r_palm < 0.015 || r_palm > 0.07) return std::nullopt;
+
+  // The 2-D convex hull of the cluster (depth discarded, as the paper does).
+  pcl::PointCloud<pcl::PointXYZ>::Ptr flat(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const Eigen::Vector2d& q : im.px)
+    flat->push_back({static_cast<float>(q.x()), static_cast<float>(q.y()), 0.0f});
+  pcl::ConvexHull<pcl::PointXYZ> hull;
+  hull.setDimension(2);
+  hull.setInputCloud(flat);
+  pcl::PointCloud<pcl::PointXYZ> hull_points;
+  hull.reconstruct(hull_points);
+  pcl::PointIndices hull_idx;
+  hull.getHullPointIndices(hull_idx);
+  if (hull_idx.indices.size() < 3) return std::nullopt;
+  // In order round the palm, then neighbouring vertices nearer than merge_m
+  // merged into the one farthest from the palm.
+  std::vector<int> order = hull_idx.indices;
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return Angle(palm_px, im.px[a]) < Angle(palm_px, im.px[b]); });
+  auto xyz = [&](int i) {
+    const auto& p = cloud[idx[i]];
+    return Eigen::Vector3d(p.x, p.y, p.z);
+  };
+  std::vector<std::vector<int>> groups;
+  for (const int i : order) {
+    if (!groups.empty() && (xyz(i) - xyz(groups.back().front())).norm() < o.merge_m) {
+      groups.back().push_back(i);
+    } else {
+      groups.push_back({i});
+    }
+  }
+  if (groups.size() > 1 &&
+      (xyz(groups.back().back()) - xyz(groups.front().front())).norm() < o.merge_m) {
+    groups.front().insert(groups.front().end(), groups.back().begin(), groups.back().end());
+    groups.pop_back();
+  }
+  SensedHand h;
+  h.points = static_cast<int>(idx.size());
+  h.hull_vertices = static_cast<int>(groups.size());
+  h.palm = {palm, palm_px};
+  h.palm_radius_m = r_palm;
+  h.normal = normal;
+  if (h.hull_vertices < o.min_vertices || h.hull_vertices > o.max_vertices) return std::nullopt;
+  // Fingertips: vertices far from the palm at the end of something finger-wide.
+  std::vector<SensedPoint> tips;
+  for (const auto& g : groups) {
+    const int best = *std::max_element(g.begin(), g.end(), [&](int a, int b) {
+      return (xyz(a) - palm).norm() < (xyz(b) - palm).norm();
+    });
+    const Eigen::Vector3d p = xyz(best);
+    if ((p - palm).norm() < o.tip_palm_radii * r_palm) continue;
+    const Eigen::Vector2d towards_palm = (palm_px - im.px[best]).normalized();
+    const double back_px = 0.02 / m_per_px;
+    const double width =
+        WidthAcross(im, im.px[best] + back_px * towards_palm, towards_palm, m_per_px);
+    if (width <= 0 || width > o.finger_width_m) continue;
+    tips.push_back({p, im.px[best]});
+  }
+  // More than five: the wrist's corners came in; the fingertips are the farthest.
+  if (tips.size() > 5) {
+    std::sort(tips.begin(), tips.end(), [&](const SensedPoint& a, const SensedPoint& b) {
+      return (a.xyz - palm).norm() > (b.xyz - palm).norm();
+    });
+    tips.resize(5);
+  }
+  if (tips.size() < 3 || tips.size() > 5) return std::nullopt;
+  Label(tips, h.palm, o.hand, previous, &h);
+  return h;
+}
+
+void HandSensor::Impl::Label(const std::vector<SensedPoint>& tips, const SensedPoint& palm,
+                             Handedness hand, const SensedHand* previous, SensedHand* out) {
+  const int n = static_cast<int>(tips.size());
+  // Tracked: each tip takes the label of one of the last frame's tips, the
+  // assignment with the least total distance (relative to the palm).
+  if (previous != nullptr && (previous->palm.xyz - palm.xyz).norm() < 0.12 &&
+      previous->found_tips() >= n) {
+    std::vector<int> labels;
+    for (int f = 0; f < kNumFingers; ++f) {
+      if (previous->tips[f]) labels.push_back(f);
+    }
+    double best = 1e18;
+    std::vector<int> best_labels;
+    do {
+      double cost = 0;
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d was = previous->tips[labels[i]]->xyz - previous->palm.xyz;
+        cost += (tips[i].xyz - palm.xyz - was).norm();
+      }
+      if (cost < best) best = cost, best_labels.assign(labels.begin(), labels.begin() + n);
+    } while (std::next_permutation(labels.begin(), labels.end()));
+    for (int i = 0; i < n; ++i) out->tips[best_labels[i]] = tips[i];
+    return;
+  }
+  // Untracked: the paper's semantics. Round the palm the fingers come in
+  // order with the wrist in the largest gap; for a right hand with its palm to
+  // the sensor the thumb is at the end of increasing image angle, for a left
+  // hand at the other.
+  std::vector<std::pair<double, int>> by_angle;
+  for (int i = 0; i < n; ++i) by_angle.push_back({Angle(palm.px, tips[i].px), i});
+  std::sort(by_angle.begin(), by_angle.end());
+  int after_gap = 0;
+  double widest = -1;
+  for (int i = 0; i < n; ++i) {
+    const double next =
+        i + 1 < n ? by_angle[i + 1].first : by_angle[0].first + 2 * 3.14159265358979;
+    if (next - by_angle[i].first > widest)
+      widest = next - by_angle[i].first, after_gap = (i + 1) % n;
+  }
+  std::vector<SensedPoint> ordered;  // little ... thumb
+  for (int i = 0; i < n; ++i) ordered.push_back(tips[by_angle[(after_gap + i) % n].second]);
+  if (hand == Handedness::kLeft) std::reverse(ordered.begin(), ordered.end());
+  // Fingers missing: the thumb stands apart (thumb-index is the widest gap),
+  // so it is there when the last gap is the widest.
+  std::vector<double> gaps;
+  for (int i = 0; i + 1 < n; ++i) gaps.push_back((ordered[i + 1].xyz - ordered[i].xyz).norm());
+  const bool thumb_found = n == 5 || std::max_element(gaps.begin(), gaps.end()) == gaps.end() - 1;
+  for (int i = 0; i < n; ++i) {
+    const int from_thumb = n - 1 - i + (thumb_found ? 0 : 1);
+    out->tips[std::min(from_thumb, kNumFingers - 1)] = ordered[i];
+  }
+}
+
+std::vector<SensedHand> HandSensor::Track(std::vector<SensedHand> hands) {
+  std::vector<bool> used(previous_.size(), false);
+  for (SensedHand& h : hands) {
+    h.track = -1;
+    double best = 0.12;
+    for (size_t j = 0; j < previous_.size(); ++j) {
+      const double d = (previous_[j].palm.xyz - h.palm.xyz).norm();
+      if (!used[j] && d < best) best = d, h.track = previous_[j].track;
+    }
+    for (size_t j = 0; j < previous_.size(); ++j) {
+      if (previous_[j].track == h.track) used[j] = true;
+    }
+    const bool tracked = h.track >= 0;
+    if (!tracked) h.track = next_track_++;
+    h.confidence = h.found_tips() / 5.0 * (tracked ? 1.0 : 0.8);
+  }
+  std::sort(hands.begin(), hands.end(),
+            [](const SensedHand& a, const SensedHand& b) { return a.track < b.track; });
+  previous_ = hands;
+  return hands;
+}
+
+}  // namespace handpose
