@@ -91,6 +91,14 @@ nlohmann::ordered_json HandsJson(const std::vector<SensedHand>& hands) {
   return out;
 }
 
+nlohmann::ordered_json StepsJson(const SensorTimings& t) {
+  return {{"cloud", t.cloud},
+          {"filter", t.filter},
+          {"skin", t.skin},
+          {"cluster", t.cluster},
+          {"describe", t.describe}};
+}
+
 // The one frame loop of both commands: each frame through the sensor, then `use`.
 template <typename Use>
 long long ForEachFrame(RgbdSource* source, HandSensor* sensor, long long max_frames, Use use) {
@@ -155,7 +163,8 @@ int RunRgbd(RgbdArgs a) {
                      nlohmann::ordered_json line = {{"frame", f.index},
                                                     {"time", f.time_s},
                                                     {"hands", HandsJson(hands)},
-                                                    {"ms", sensor->timings().total}};
+                                                    {"ms", sensor->timings().total},
+                                                    {"ms_steps", StepsJson(sensor->timings())}};
                      with_hand += hands.empty() ? 0 : 1;
                      total_ms += sensor->timings().total;
                      if (robot) {

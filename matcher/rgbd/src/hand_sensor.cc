@@ -74,7 +74,7 @@ ClusterImage Rasterise(const Cloud& cloud, const std::vector<int>& idx, const Rg
                         static_cast<int>(std::lround(q.x())) - im.box.x) = 255;
   }
   // Voxels are sparser than pixels: close the gaps between them.
-  const cv::Mat round = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
+  const cv::Mat round = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
   cv::morphologyEx(im.mask, im.mask, cv::MORPH_CLOSE, round);
   return im;
 }
@@ -93,6 +93,36 @@ double WidthAcross(const ClusterImage& im, const Eigen::Vector2d& at, const Eige
   return width * metres_per_px;
 }
 
+// The points of the cluster's outline farthest from the palm locally (each the
+// maximum within a finger's breadth of outline either side), beyond `min_px`.
+std::vector<Eigen::Vector2d> OutlinePeaks(const ClusterImage& im, const Eigen::Vector2d& palm_px,
+                                          double min_px) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(im.mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  if (contours.empty()) return {};
+  const auto& outline =
+      *std::max_element(contours.begin(), contours.end(),
+                        [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  const int n = static_cast<int>(outline.size());
+  std::vector<double> d(n);
+  for (int i = 0; i < n; ++i) {
+    d[i] = (Eigen::Vector2d(outline[i].x + im.box.x, outline[i].y + im.box.y) - palm_px).norm();
+  }
+  const int window = std::max(3, static_cast<int>(min_px / 3));
+  std::vector<Eigen::Vector2d> peaks;
+  for (int i = 0; i < n; ++i) {
+    if (d[i] < min_px) continue;
+    bool peak = true;
+    for (int k = -window; k <= window && peak; ++k) {
+      const double other = d[(i + k + n) % n];
+      // Ties go to the first of a flat top.
+      peak = other < d[i] || (other == d[i] && k >= 0);
+    }
+    if (peak) peaks.push_back({outline[i].x + im.box.x, outline[i].y + im.box.y});
+  }
+  return peaks;
+}
+
 double Angle(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
   return std::atan2(to.y() - from.y(), to.x() - from.x());
 }
@@ -103,7 +133,7 @@ struct HandSensor::Impl {
   // One cluster as a hand, or nullopt when its shape is not one (eq. 12-14).
   static std::optional<SensedHand> Describe(const Cloud& cloud, const std::vector<int>& idx,
                                             const HandSensorOptions& o, const RgbdIntrinsics& k,
-                                            const SensedHand* previous);
+                                            const std::vector<SensedHand>& previous);
   static void Label(const std::vector<SensedPoint>& tips, const SensedPoint& palm, Handedness hand,
                     const SensedHand* previous, SensedHand* out);
 };
@@ -117,14 +147,17 @@ HandSensor::HandSensor(const HandSensorOptions& options, const RgbdIntrinsics& i
 std::vector<SensedHand> HandSensor::Process(const RgbdFrame& frame) {
   const auto start = std::chrono::steady_clock::now();
   timings_ = {};
-  // 1. The point cloud of the registered depth, coloured.
+  // 1. The point cloud of the registered depth, coloured: round the hands of
+  // the last frame while there are some (the paper's tracking step: the search
+  // need not cover the frame), the whole frame every few frames for new hands.
+  const Window w = SearchWindow(frame.depth.size());
   Cloud::Ptr cloud(new Cloud);
-  cloud->reserve(static_cast<size_t>(frame.depth.rows) * frame.depth.cols / 2);
+  cloud->reserve(static_cast<size_t>(w.box.area()) / 2);
   const double unit = 1.0 / k_.depth_units_per_m;
-  for (int y = 0; y < frame.depth.rows; ++y) {
+  for (int y = w.box.y; y < w.box.y + w.box.height; ++y) {
     const uint16_t* d = frame.depth.ptr<uint16_t>(y);
     const cv::Vec3b* c = frame.bgr.ptr<cv::Vec3b>(y);
-    for (int x = 0; x < frame.depth.cols; ++x) {
+    for (int x = w.box.x; x < w.box.x + w.box.width; ++x) {
       if (d[x] == 0) continue;
       pcl::PointXYZRGB p;
       p.z = static_cast<float>(d[x] * unit);
@@ -141,7 +174,7 @@ std::vector<SensedHand> HandSensor::Process(const RgbdFrame& frame) {
   pcl::PassThrough<pcl::PointXYZRGB> pass;
   pass.setInputCloud(cloud);
   pass.setFilterFieldName("z");
-  pass.setFilterLimits(static_cast<float>(o_.near_m), static_cast<float>(o_.far_m));
+  pass.setFilterLimits(static_cast<float>(w.near_m), static_cast<float>(w.far_m));
   pass.filter(*band);
   pcl::VoxelGrid<pcl::PointXYZRGB> grid;
   grid.setInputCloud(band);
@@ -176,8 +209,7 @@ std::vector<SensedHand> HandSensor::Process(const RgbdFrame& frame) {
   std::vector<SensedHand> hands;
   std::vector<const pcl::PointIndices*> hand_clusters;
   for (const pcl::PointIndices& c : clusters) {
-    const SensedHand* prev = previous_.empty() ? nullptr : &previous_.front();
-    if (auto h = Impl::Describe(*skin, c.indices, o_, k_, prev)) {
+    if (auto h = Impl::Describe(*skin, c.indices, o_, k_, previous_)) {
       hands.push_back(*h);
       hand_clusters.push_back(&c);
     }
@@ -196,8 +228,11 @@ std::vector<SensedHand> HandSensor::Process(const RgbdFrame& frame) {
     for (const int i : first->indices)
       colours.push_back(ToHsv((*skin)[i].r, (*skin)[i].g, (*skin)[i].b));
     skin_.Learn(colours);
-  } else if (++lost_frames_ >= o_.forget_after_frames && skin_.learned()) {
+  } else if (++lost_frames_ >= o_.forget_after_frames) {
     skin_.Forget();
+    previous_.clear();
+  } else if (lost_frames_ > kKeepTracks) {
+    previous_.clear();
   }
   timings_.total = Ms(start);
   return hands;
@@ -207,7 +242,7 @@ std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
                                                      const std::vector<int>& idx,
                                                      const HandSensorOptions& o,
                                                      const RgbdIntrinsics& k,
-                                                     const SensedHand* previous) {
+                                                     const std::vector<SensedHand>& previous) {
   const ClusterImage im = Rasterise(cloud, idx, k);
   // The palm: the centre of the largest circle inside the cluster's image (the
   // centroid of eq. 12 moves towards a bare forearm; this does not).
@@ -286,20 +321,30 @@ std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
   h.palm_radius_m = r_palm;
   h.normal = normal;
   if (h.hull_vertices < o.min_vertices || h.hull_vertices > o.max_vertices) return std::nullopt;
-  // Fingertips: vertices far from the palm at the end of something finger-wide.
+  // Fingertips: the hull finds a finger only when its tip sticks out of the
+  // hull of the others (an index shorter than the middle finger and the thumb
+  // often does not), so the candidates are the peaks of the outline's distance
+  // from the palm; each must be far from the palm and end something finger-wide.
   std::vector<SensedPoint> tips;
-  for (const auto& g : groups) {
-    const int best = *std::max_element(g.begin(), g.end(), [&](int a, int b) {
-      return (xyz(a) - palm).norm() < (xyz(b) - palm).norm();
-    });
-    const Eigen::Vector3d p = xyz(best);
+  for (const Eigen::Vector2d& peak : OutlinePeaks(im, palm_px, o.tip_palm_radii * r_px)) {
+    // The cluster point nearest the outline's peak carries its 3-D position.
+    int nearest = -1;
+    double best_d = 4.0;  // pixels
+    for (size_t i = 0; i < im.px.size(); ++i) {
+      const double d = (im.px[i] - peak).norm();
+      if (d < best_d) best_d = d, nearest = static_cast<int>(i);
+    }
+    if (nearest < 0) continue;
+    const Eigen::Vector3d p = xyz(nearest);
     if ((p - palm).norm() < o.tip_palm_radii * r_palm) continue;
-    const Eigen::Vector2d towards_palm = (palm_px - im.px[best]).normalized();
-    const double back_px = 0.02 / m_per_px;
-    const double width =
-        WidthAcross(im, im.px[best] + back_px * towards_palm, towards_palm, m_per_px);
-    if (width <= 0 || width > o.finger_width_m) continue;
-    tips.push_back({p, im.px[best]});
+    const Eigen::Vector2d towards_palm = (palm_px - peak).normalized();
+    bool finger = true;
+    for (const double back_m : {0.012, 0.025}) {
+      const double width =
+          WidthAcross(im, peak + back_m / m_per_px * towards_palm, towards_palm, m_per_px);
+      finger = finger && width > 0 && width <= o.finger_width_m;
+    }
+    if (finger) tips.push_back({p, im.px[nearest]});
   }
   // More than five: the wrist's corners came in; the fingertips are the farthest.
   if (tips.size() > 5) {
@@ -308,55 +353,67 @@ std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
     });
     tips.resize(5);
   }
-  if (tips.size() < 3 || tips.size() > 5) return std::nullopt;
-  Label(tips, h.palm, o.hand, previous, &h);
+  // The last frame's hand here, if any: it keeps its labels with fewer tips.
+  const SensedHand* before = nullptr;
+  for (const SensedHand& p : previous) {
+    if ((p.palm.xyz - palm).norm() < 0.12 &&
+        (before == nullptr || (p.palm.xyz - palm).norm() < (before->palm.xyz - palm).norm()))
+      before = &p;
+  }
+  // A new hand shows at least four fingers (the paper starts from an open
+  // hand); a tracked one may drop to three.
+  if (tips.size() < (before != nullptr ? 3u : 4u)) return std::nullopt;
+  Label(tips, h.palm, o.hand, before, &h);
   return h;
 }
 
 void HandSensor::Impl::Label(const std::vector<SensedPoint>& tips, const SensedPoint& palm,
                              Handedness hand, const SensedHand* previous, SensedHand* out) {
   const int n = static_cast<int>(tips.size());
-  // Tracked: each tip takes the label of one of the last frame's tips, the
-  // assignment with the least total distance (relative to the palm).
-  if (previous != nullptr && (previous->palm.xyz - palm.xyz).norm() < 0.12 &&
-      previous->found_tips() >= n) {
-    std::vector<int> labels;
-    for (int f = 0; f < kNumFingers; ++f) {
-      if (previous->tips[f]) labels.push_back(f);
-    }
-    double best = 1e18;
-    std::vector<int> best_labels;
-    do {
-      double cost = 0;
-      for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d was = previous->tips[labels[i]]->xyz - previous->palm.xyz;
-        cost += (tips[i].xyz - palm.xyz - was).norm();
-      }
-      if (cost < best) best = cost, best_labels.assign(labels.begin(), labels.begin() + n);
-    } while (std::next_permutation(labels.begin(), labels.end()));
-    for (int i = 0; i < n; ++i) out->tips[best_labels[i]] = tips[i];
-    return;
-  }
-  // Untracked: the paper's semantics. Round the palm the fingers come in
-  // order with the wrist in the largest gap; for a right hand with its palm to
-  // the sensor the thumb is at the end of increasing image angle, for a left
-  // hand at the other.
+  // Round the palm the fingers come in order with the wrist in the widest gap;
+  // for a right hand with its palm to the sensor the thumb is at the end of
+  // increasing image angle, for a left hand at the other.
   std::vector<std::pair<double, int>> by_angle;
   for (int i = 0; i < n; ++i) by_angle.push_back({Angle(palm.px, tips[i].px), i});
   std::sort(by_angle.begin(), by_angle.end());
   int after_gap = 0;
   double widest = -1;
   for (int i = 0; i < n; ++i) {
-    const double next =
-        i + 1 < n ? by_angle[i + 1].first : by_angle[0].first + 2 * 3.14159265358979;
+    const double next = i + 1 < n ? by_angle[i + 1].first : by_angle[0].first + 2 * M_PI;
     if (next - by_angle[i].first > widest)
       widest = next - by_angle[i].first, after_gap = (i + 1) % n;
   }
   std::vector<SensedPoint> ordered;  // little ... thumb
   for (int i = 0; i < n; ++i) ordered.push_back(tips[by_angle[(after_gap + i) % n].second]);
   if (hand == Handedness::kLeft) std::reverse(ordered.begin(), ordered.end());
-  // Fingers missing: the thumb stands apart (thumb-index is the widest gap),
-  // so it is there when the last gap is the widest.
+
+  // Tracked: the labels in finger order (fingers do not cross) that move the
+  // tips least from the last frame's, relative to the palm; a label the last
+  // frame lacked costs a fixed 3 cm.
+  if (previous != nullptr) {
+    double best = 1e18;
+    std::vector<int> best_labels;
+    for (int mask = 0; mask < (1 << kNumFingers); ++mask) {
+      if (__builtin_popcount(mask) != n) continue;
+      std::vector<int> labels;  // descending: little first, as `ordered`
+      for (int f = kNumFingers - 1; f >= 0; --f) {
+        if (mask & (1 << f)) labels.push_back(f);
+      }
+      double cost = 0;
+      for (int i = 0; i < n; ++i) {
+        const auto& was = previous->tips[labels[i]];
+        cost += was ? ((ordered[i].xyz - palm.xyz) - (was->xyz - previous->palm.xyz)).norm() : 0.03;
+      }
+      if (cost < best) best = cost, best_labels = labels;
+    }
+    if (best / n < 0.04) {
+      for (int i = 0; i < n; ++i) out->tips[best_labels[i]] = ordered[i];
+      return;
+    }
+  }
+  // Untracked, the paper's semantics: with fingers missing, the thumb stands
+  // apart (thumb-index is the widest gap), so it is there when the last gap is
+  // the widest.
   std::vector<double> gaps;
   for (int i = 0; i + 1 < n; ++i) gaps.push_back((ordered[i + 1].xyz - ordered[i].xyz).norm());
   const bool thumb_found = n == 5 || std::max_element(gaps.begin(), gaps.end()) == gaps.end() - 1;
@@ -364,6 +421,31 @@ void HandSensor::Impl::Label(const std::vector<SensedPoint>& tips, const SensedP
     const int from_thumb = n - 1 - i + (thumb_found ? 0 : 1);
     out->tips[std::min(from_thumb, kNumFingers - 1)] = ordered[i];
   }
+}
+
+HandSensor::Window HandSensor::SearchWindow(cv::Size size) {
+  Window w{cv::Rect(0, 0, size.width, size.height), o_.near_m, o_.far_m};
+  if (previous_.empty() || ++frames_since_search_ >= o_.full_search_every) {
+    frames_since_search_ = 0;
+    return w;
+  }
+  cv::Rect box;
+  double near = o_.far_m, far = o_.near_m;
+  for (const SensedHand& h : previous_) {
+    // A hand reaches 0.2 m from its palm; it moves a little between frames.
+    const int r = static_cast<int>(0.22 * k_.fx / h.palm.xyz.z());
+    const cv::Rect around(static_cast<int>(h.palm.px.x()) - r, static_cast<int>(h.palm.px.y()) - r,
+                          2 * r + 1, 2 * r + 1);
+    box = box.area() == 0 ? around : (box | around);
+    near = std::min(near, h.palm.xyz.z() - 0.2);
+    far = std::max(far, h.palm.xyz.z() + 0.2);
+  }
+  w.box = box & w.box;
+  w.near_m = std::max(o_.near_m, near);
+  w.far_m = std::min(o_.far_m, far);
+  if (w.box.area() == 0 || w.far_m <= w.near_m)
+    return {cv::Rect(0, 0, size.width, size.height), o_.near_m, o_.far_m};
+  return w;
 }
 
 std::vector<SensedHand> HandSensor::Track(std::vector<SensedHand> hands) {
@@ -382,6 +464,7 @@ std::vector<SensedHand> HandSensor::Track(std::vector<SensedHand> hands) {
     if (!tracked) h.track = next_track_++;
     h.confidence = h.found_tips() / 5.0 * (tracked ? 1.0 : 0.8);
   }
+  if (hands.empty()) return hands;  // the last hands stay for the next frames
   std::sort(hands.begin(), hands.end(),
             [](const SensedHand& a, const SensedHand& b) { return a.track < b.track; });
   previous_ = hands;

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,7 +41,10 @@ struct HandSensorOptions {
   SkinMode skin = SkinMode::kAdaptive;
   Handedness hand = Handedness::kRight;  // the operator's (labels thumb and little finger)
   int forget_after_frames = 30;          // lost this long: the skin model starts again
-  void Check() const;                    // throws InputError
+  // While hands are tracked only their surroundings are searched; the whole
+  // frame (for new hands) every this many frames.
+  int full_search_every = 15;
+  void Check() const;  // throws InputError
 };
 
 struct SensedPoint {
@@ -74,14 +78,22 @@ class HandSensor {
 
  private:
   struct Impl;
+  struct Window {  // where this frame is searched
+    cv::Rect box;
+    double near_m, far_m;
+  };
+  Window SearchWindow(cv::Size size);
   std::vector<SensedHand> Track(std::vector<SensedHand> hands);
   HandSensorOptions o_;
   RgbdIntrinsics k_;
   SkinClassifier skin_;
   SensorTimings timings_;
+  // Hands lost for at most this many frames keep their tracks and labels.
+  static constexpr int kKeepTracks = 10;
   std::vector<SensedHand> previous_;
   int next_track_ = 0;
   int lost_frames_ = 0;
+  int frames_since_search_ = 0;
 };
 
 }  // namespace handpose
