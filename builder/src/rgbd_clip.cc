@@ -114,14 +114,31 @@ nlohmann::ordered_json TruthPoint(const Eigen::Vector3d& p, const RgbdIntrinsics
           {"px", {k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy}}};
 }
 
+// Whether the sensor sees point p of the hand: the hand's nearest surface
+// round its pixel is p's (within 15 mm), not another finger in front of it.
+bool Visible(const Eigen::Vector3d& p, const cv::Mat& hand_depth, const RgbdIntrinsics& k) {
+  const int u = static_cast<int>(std::lround(k.fx * p.x() / p.z() + k.cx));
+  const int v = static_cast<int>(std::lround(k.fy * p.y() / p.z() + k.cy));
+  float nearest = 0;
+  for (int y = v - 1; y <= v + 1; ++y) {
+    for (int x = u - 1; x <= u + 1; ++x) {
+      if (x < 0 || y < 0 || x >= hand_depth.cols || y >= hand_depth.rows) continue;
+      const float z = hand_depth.at<float>(y, x);
+      if (z > 0 && (nearest == 0 || z < nearest)) nearest = z;
+    }
+  }
+  return nearest > 0 && nearest > p.z() - 0.015;
+}
+
 // The ends of the fingers and the middle of the palm's surface, as a sensor
-// sees them: each fingertip is the skin point farthest along its distal bone,
-// the palm centre the palm's surface point (facing out of the palm) over the
-// mean of the wrist and the four knuckles.
+// sees them: each fingertip is the skin point farthest along its distal bone
+// (with whether the sensor sees it, or another finger hides it), the palm
+// centre the palm's surface point (facing out of the palm) over the mean of
+// the wrist and the four knuckles.
 nlohmann::ordered_json HandTruth(const PosedMesh& mesh,
                                  const std::array<Eigen::Vector3d, kNumMeshJoints>& joints,
                                  const Eigen::Isometry3d& sensor_from_hand, Handedness hand,
-                                 const RgbdIntrinsics& k) {
+                                 const cv::Mat& hand_depth, const RgbdIntrinsics& k) {
   nlohmann::ordered_json tips;
   for (int f = 0; f < kNumFingers; ++f) {
     const int tip = TipJoint(static_cast<Finger>(f));
@@ -136,7 +153,10 @@ nlohmann::ordered_json HandTruth(const PosedMesh& mesh,
         best = p;
       }
     }
-    tips[FingerName(static_cast<Finger>(f))] = TruthPoint(sensor_from_hand * best, k);
+    const Eigen::Vector3d in_sensor = sensor_from_hand * best;
+    nlohmann::ordered_json point = TruthPoint(in_sensor, k);
+    point["visible"] = Visible(in_sensor, hand_depth, k);
+    tips[FingerName(static_cast<Finger>(f))] = point;
   }
   const Eigen::Vector3d centre =
       (joints[0] + joints[6] + joints[11] + joints[16] + joints[21]) / 5.0;
@@ -226,6 +246,9 @@ class RgbdClipWriter {
     const PinholeCamera cam = CameraFor(o_.intrinsics, place, palm_offset, Eigen::Vector3d::Zero());
     const PinholeCamera ir_cam = CameraFor(o_.intrinsics, place, palm_offset, kIrOrigin);
     renderer_.RenderShaded(mesh_, cam, shading_, &hand_bgr_, &hand_depth_);
+    const auto joints = model_.JointPositions(pose, hand);
+    nlohmann::ordered_json truth =
+        HandTruth(mesh_, joints, cam.camera_from_hand, hand, hand_depth_, o_.intrinsics);
     for (int y = 0; y < hand_depth_.rows; ++y) {
       for (int x = 0; x < hand_depth_.cols; ++x) {
         const float z = hand_depth_.at<float>(y, x);
@@ -244,8 +267,7 @@ class RgbdClipWriter {
         ir->albedo.at<float>(y, x) = 0.6f;  // skin and cloth both reflect the projector's light
       }
     }
-    const auto joints = model_.JointPositions(pose, hand);
-    return HandTruth(mesh_, joints, cam.camera_from_hand, hand, o_.intrinsics);
+    return truth;
   }
 
   // The room's light on the colour image, and the camera's noise.

@@ -60,6 +60,12 @@ void AddSensorOptions(CLI::App* cmd, RgbdArgs* a) {
   cmd->add_option("--near", a->sensor.near_m, "workspace band-pass, metres")->capture_default_str();
   cmd->add_option("--far", a->sensor.far_m, "workspace band-pass, metres")->capture_default_str();
   cmd->add_option("--voxel", a->sensor.voxel_m, "voxel grid leaf, metres")->capture_default_str();
+  cmd->add_option("--tip-palm-radii", a->sensor.tip_palm_radii,
+                  "a fingertip is at least this many palm radii from the palm centre")
+      ->capture_default_str();
+  cmd->add_option("--finger-width", a->sensor.finger_width_m,
+                  "a finger is at most this wide (metres) below its tip")
+      ->capture_default_str();
   cmd->add_option("--frames", a->max_frames, "stop after this many frames (0: all)");
 }
 
@@ -195,6 +201,7 @@ int RunRgbd(RgbdArgs a) {
 struct TruthHand {
   std::array<Eigen::Vector3d, kNumFingers> tips;
   Eigen::Vector3d palm;
+  bool all_visible = true;  // no fingertip hidden behind another finger
 };
 std::vector<std::vector<TruthHand>> ReadTruth(const std::string& path) {
   std::vector<std::vector<TruthHand>> frames;
@@ -210,8 +217,11 @@ std::vector<std::vector<TruthHand>> ReadTruth(const std::string& path) {
       for (const auto& h : j.at("hands")) {
         TruthHand t;
         t.palm = xyz(h.at("palm"));
-        for (int f = 0; f < kNumFingers; ++f)
-          t.tips[f] = xyz(h.at("fingertips").at(FingerName(static_cast<Finger>(f))));
+        for (int f = 0; f < kNumFingers; ++f) {
+          const auto& tip = h.at("fingertips").at(FingerName(static_cast<Finger>(f)));
+          t.tips[f] = xyz(tip);
+          t.all_visible = t.all_visible && tip.value("visible", true);
+        }
         hands.push_back(t);
       }
       frames.push_back(hands);
@@ -232,8 +242,10 @@ int RunRgbdEval(RgbdArgs a, bool json) {
   const auto truth = ReadTruth(a.input + "/ground_truth.jsonl");
   auto source = OpenRgbdSource(a.input);
   auto sensor = MakeSensor(&a, source->intrinsics());
-  std::array<long long, 6> correct{};  // frames with at least k correct tips
-  long long frames = 0;
+  // Frames with at least k correct tips: all frames, and those whose five
+  // fingertips the sensor can see (the paper's sequences keep them in view).
+  std::array<long long, 6> correct{}, correct_seen{};
+  long long frames = 0, seen = 0;
   std::vector<double> tip_mm, palm_mm, ms;
   ForEachFrame(
       source.get(), sensor.get(), a.max_frames,
@@ -242,6 +254,7 @@ int RunRgbdEval(RgbdArgs a, bool json) {
         ms.push_back(sensor->timings().total);
         if (f.index >= static_cast<long long>(truth.size()) || truth[f.index].empty()) return;
         const TruthHand& t = truth[f.index].front();
+    seen += t.all_visible ? 1 : 0;
         // The sensed hand nearest the true one (the operator's).
         const SensedHand* best = nullptr;
         for (const SensedHand& h : hands) {
@@ -259,7 +272,10 @@ int RunRgbdEval(RgbdArgs a, bool json) {
           // The paper's criterion: within 10% of this fingertip's distance to the palm.
           if (err < 0.1 * (t.tips[k] - t.palm).norm()) ++ok;
         }
-        for (int k = 0; k <= ok; ++k) ++correct[k];
+        for (int k = 0; k <= ok; ++k) {
+          ++correct[k];
+          if (t.all_visible) ++correct_seen[k];
+        }
       });
   const double mean_ms =
       std::accumulate(ms.begin(), ms.end(), 0.0) / std::max<size_t>(1, ms.size());
@@ -267,6 +283,7 @@ int RunRgbdEval(RgbdArgs a, bool json) {
   for (const double m : ms) var += (m - mean_ms) * (m - mean_ms);
   const double sd_ms = std::sqrt(var / std::max<size_t>(1, ms.size()));
   auto rate = [&](int k) { return frames > 0 ? 100.0 * correct[k] / frames : 0.0; };
+  auto rate_seen = [&](int k) { return seen > 0 ? 100.0 * correct_seen[k] / seen : 0.0; };
   if (json) {
     nlohmann::ordered_json j = {{"input", a.input},
                                 {"skin", a.skin},
@@ -281,10 +298,11 @@ int RunRgbdEval(RgbdArgs a, bool json) {
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf(
-        "%s (%s skin): %lld frames; correct with 5 / 4 / 3 fingers: %.1f%% / %.1f%% / %.1f%%; "
-        "fingertip error median %.1f mm, palm %.1f mm; %.1f +/- %.1f ms a frame\n",
-        a.input.c_str(), a.skin.c_str(), frames, rate(5), rate(4), rate(3), Median(tip_mm),
-        Median(palm_mm), mean_ms, sd_ms);
+        "%s (%s skin): %lld frames; correct with 5 / 4 / 3 fingers: %.1f%% / %.1f%% / %.1f%% "
+        "(the %lld with every tip in view: %.1f%% / %.1f%% / %.1f%%); fingertip error median "
+        "%.1f mm, palm %.1f mm; %.1f +/- %.1f ms a frame\n",
+        a.input.c_str(), a.skin.c_str(), frames, rate(5), rate(4), rate(3), seen, rate_seen(5),
+        rate_seen(4), rate_seen(3), Median(tip_mm), Median(palm_mm), mean_ms, sd_ms);
   }
   return kExitOk;
 }

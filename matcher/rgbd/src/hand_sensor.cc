@@ -46,7 +46,8 @@ double Ms(std::chrono::steady_clock::time_point since) {
 struct ClusterImage {
   std::vector<Eigen::Vector2d> px;
   cv::Rect box;
-  cv::Mat mask;  // CV_8UC1, box-sized
+  cv::Mat mask;   // CV_8UC1, box-sized: the voxels' gaps closed, fingers apart
+  cv::Mat solid;  // the same closed more: the palm whole (for its inscribed circle)
   bool Inside(const Eigen::Vector2d& p) const {
     const int x = static_cast<int>(std::lround(p.x())) - box.x;
     const int y = static_cast<int>(std::lround(p.y())) - box.y;
@@ -73,9 +74,13 @@ ClusterImage Rasterise(const Cloud& cloud, const std::vector<int>& idx, const Rg
     im.mask.at<uint8_t>(static_cast<int>(std::lround(q.y())) - im.box.y,
                         static_cast<int>(std::lround(q.x())) - im.box.x) = 255;
   }
-  // Voxels are sparser than pixels: close the gaps between them.
-  const cv::Mat round = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
-  cv::morphologyEx(im.mask, im.mask, cv::MORPH_CLOSE, round);
+  // Voxels are sparser than pixels: close the one-pixel gaps between them
+  // (a wider close would fill the gaps between fingers too), and for the palm
+  // also the depth's holes.
+  cv::morphologyEx(im.mask, im.solid, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7}));
+  cv::morphologyEx(im.mask, im.mask, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
   return im;
 }
 
@@ -215,18 +220,25 @@ std::vector<SensedHand> HandSensor::Process(const RgbdFrame& frame) {
     }
   }
   timings_.describe = Ms(t);
-  // 7. Tracking, and the skin model learns from the first hand.
+  // 7. Tracking, and the skin model learns from the first hand (not from the
+  // whole cluster: a sleeve or a forearm of a skin-like colour is in it).
   hands = Track(std::move(hands));
   if (!hands.empty()) {
     lost_frames_ = 0;
-    const pcl::PointIndices* first = hand_clusters.front();
-    for (size_t i = 0; i < hand_clusters.size(); ++i) {
-      if (hands.front().points == static_cast<int>(hand_clusters[i]->indices.size()))
-        first = hand_clusters[i];
+    const SensedHand& first = hands.front();
+    // The hand reaches as far as its farthest tip; beyond is forearm.
+    double reach = 0;
+    for (const auto& tip : first.tips) {
+      if (tip) reach = std::max(reach, (tip->xyz - first.palm.xyz).norm());
     }
     std::vector<Hsv> colours;
-    for (const int i : first->indices)
-      colours.push_back(ToHsv((*skin)[i].r, (*skin)[i].g, (*skin)[i].b));
+    for (const auto* cluster : hand_clusters) {
+      for (const int i : cluster->indices) {
+        const auto& p = (*skin)[i];
+        if ((Eigen::Vector3d(p.x, p.y, p.z) - first.palm.xyz).norm() < reach)
+          colours.push_back(ToHsv(p.r, p.g, p.b));
+      }
+    }
     skin_.Learn(colours);
   } else if (++lost_frames_ >= o_.forget_after_frames) {
     skin_.Forget();
@@ -247,7 +259,7 @@ std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
   // The palm: the centre of the largest circle inside the cluster's image (the
   // centroid of eq. 12 moves towards a bare forearm; this does not).
   cv::Mat dist;
-  cv::distanceTransform(im.mask, dist, cv::DIST_L2, 5);
+  cv::distanceTransform(im.solid, dist, cv::DIST_L2, 5);
   double r_px = 0;
   cv::Point at;
   cv::minMaxLoc(dist, nullptr, &r_px, nullptr, &at);
@@ -388,8 +400,8 @@ void HandSensor::Impl::Label(const std::vector<SensedPoint>& tips, const SensedP
   if (hand == Handedness::kLeft) std::reverse(ordered.begin(), ordered.end());
 
   // Tracked: the labels in finger order (fingers do not cross) that move the
-  // tips least from the last frame's, relative to the palm; a label the last
-  // frame lacked costs a fixed 3 cm.
+  // tips least from where each was last seen, relative to the palm; a label
+  // never seen costs a fixed 3 cm.
   if (previous != nullptr) {
     double best = 1e18;
     std::vector<int> best_labels;
@@ -401,8 +413,8 @@ void HandSensor::Impl::Label(const std::vector<SensedPoint>& tips, const SensedP
       }
       double cost = 0;
       for (int i = 0; i < n; ++i) {
-        const auto& was = previous->tips[labels[i]];
-        cost += was ? ((ordered[i].xyz - palm.xyz) - (was->xyz - previous->palm.xyz)).norm() : 0.03;
+        const auto& was = previous->last_seen[labels[i]];
+        cost += was ? ((ordered[i].xyz - palm.xyz) - *was).norm() : 0.03;
       }
       if (cost < best) best = cost, best_labels = labels;
     }
@@ -461,6 +473,17 @@ std::vector<SensedHand> HandSensor::Track(std::vector<SensedHand> hands) {
       if (previous_[j].track == h.track) used[j] = true;
     }
     const bool tracked = h.track >= 0;
+    const SensedHand* before = nullptr;
+    for (const SensedHand& p : previous_) {
+      if (p.track == h.track) before = &p;
+    }
+    for (int f = 0; f < kNumFingers; ++f) {
+      if (h.tips[f]) {
+        h.last_seen[f] = h.tips[f]->xyz - h.palm.xyz;
+      } else if (before != nullptr) {
+        h.last_seen[f] = before->last_seen[f];
+      }
+    }
     if (!tracked) h.track = next_track_++;
     h.confidence = h.found_tips() / 5.0 * (tracked ? 1.0 : 0.8);
   }

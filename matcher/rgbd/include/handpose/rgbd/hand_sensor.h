@@ -61,6 +61,8 @@ struct SensedHand {
   int hull_vertices = 0;                                     // after merging
   int points = 0;                                            // in the cluster
   double confidence = 0;                                     // [0, 1]: found tips, tracked
+  // Tracking's memory: where each fingertip was last seen, relative to the palm.
+  std::array<std::optional<Eigen::Vector3d>, kNumFingers> last_seen;
   int found_tips() const;
 };
 
