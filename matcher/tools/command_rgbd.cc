@@ -254,7 +254,7 @@ int RunRgbdEval(RgbdArgs a, bool json) {
         ms.push_back(sensor->timings().total);
         if (f.index >= static_cast<long long>(truth.size()) || truth[f.index].empty()) return;
         const TruthHand& t = truth[f.index].front();
-    seen += t.all_visible ? 1 : 0;
+        seen += t.all_visible ? 1 : 0;
         // The sensed hand nearest the true one (the operator's).
         const SensedHand* best = nullptr;
         for (const SensedHand& h : hands) {

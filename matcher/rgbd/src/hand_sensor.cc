@@ -132,6 +132,74 @@ double Angle(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
   return std::atan2(to.y() - from.y(), to.x() - from.x());
 }
 
+// A palm: the centre of a large circle inside the cluster's image, in 3-D from
+// the points near it, its normal from the disc's points (least spread).
+struct Palm {
+  Eigen::Vector3d xyz;
+  Eigen::Vector2d px;
+  double r_px = 0, r_m = 0, m_per_px = 0;
+  Eigen::Vector3d normal;
+};
+
+std::optional<Palm> PalmAt(const Cloud& cloud, const std::vector<int>& idx, const ClusterImage& im,
+                           const Eigen::Vector2d& px, double r_px, const RgbdIntrinsics& k) {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  int n = 0, disc = 0;
+  for (size_t i = 0; i < idx.size(); ++i) {
+    const double from_centre = (im.px[i] - px).norm();
+    if (from_centre > r_px) continue;
+    const auto& p = cloud[idx[i]];
+    const Eigen::Vector3d q(p.x, p.y, p.z);
+    mean += q;
+    scatter += q * q.transpose();
+    ++disc;
+    if (from_centre <= 0.5 * r_px) centre += q, ++n;
+  }
+  if (n == 0 || disc < 10) return std::nullopt;
+  Palm palm;
+  palm.xyz = centre / n;
+  palm.px = px;
+  mean /= disc;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(scatter / disc -
+                                                           mean * mean.transpose());
+  palm.normal = pca.eigenvectors().col(0);
+  if (palm.normal.dot(palm.xyz) > 0) palm.normal = -palm.normal;
+  palm.m_per_px = palm.xyz.z() / k.fx;
+  palm.r_px = r_px;
+  palm.r_m = r_px * palm.m_per_px;
+  return palm;
+}
+
+// Candidate palm centres: the distance transform's local maxima of at least
+// 60% of the largest, largest first, apart by more than their radius. The
+// largest alone may lie on a forearm of skin's colour, wider than the palm.
+std::vector<std::pair<Eigen::Vector2d, double>> PalmCandidates(const ClusterImage& im) {
+  cv::Mat dist, dilated;
+  cv::distanceTransform(im.solid, dist, cv::DIST_L2, 5);
+  double top = 0;
+  cv::minMaxLoc(dist, nullptr, &top);
+  cv::dilate(dist, dilated, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+  std::vector<std::pair<Eigen::Vector2d, double>> maxima;
+  for (int y = 0; y < dist.rows; ++y) {
+    for (int x = 0; x < dist.cols; ++x) {
+      const float d = dist.at<float>(y, x);
+      if (d >= 3 && d >= 0.6 * top && d == dilated.at<float>(y, x))
+        maxima.push_back({Eigen::Vector2d(x + im.box.x, y + im.box.y), d});
+    }
+  }
+  std::sort(maxima.begin(), maxima.end(),
+            [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::vector<std::pair<Eigen::Vector2d, double>> apart;
+  for (const auto& m : maxima) {
+    bool far = true;
+    for (const auto& a : apart) far = far && (a.first - m.first).norm() > a.second;
+    if (far) apart.push_back(m);
+    if (apart.size() == 3) break;
+  }
+  return apart;
+}
+
 }  // namespace
 
 struct HandSensor::Impl {
@@ -139,6 +207,11 @@ struct HandSensor::Impl {
   static std::optional<SensedHand> Describe(const Cloud& cloud, const std::vector<int>& idx,
                                             const HandSensorOptions& o, const RgbdIntrinsics& k,
                                             const std::vector<SensedHand>& previous);
+  template <typename Xyz>
+  static int HullVertices(const ClusterImage& im, double merge_m, Xyz xyz);
+  template <typename Xyz>
+  static std::vector<SensedPoint> Fingertips(const ClusterImage& im, const Palm& palm,
+                                             const HandSensorOptions& o, Xyz xyz);
   static void Label(const std::vector<SensedPoint>& tips, const SensedPoint& palm, Handedness hand,
                     const SensedHand* previous, SensedHand* out);
 };
@@ -256,46 +329,54 @@ std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
                                                      const RgbdIntrinsics& k,
                                                      const std::vector<SensedHand>& previous) {
   const ClusterImage im = Rasterise(cloud, idx, k);
-  // The palm: the centre of the largest circle inside the cluster's image (the
-  // centroid of eq. 12 moves towards a bare forearm; this does not).
-  cv::Mat dist;
-  cv::distanceTransform(im.solid, dist, cv::DIST_L2, 5);
-  double r_px = 0;
-  cv::Point at;
-  cv::minMaxLoc(dist, nullptr, &r_px, nullptr, &at);
-  if (r_px < 3) return std::nullopt;
-  const Eigen::Vector2d palm_px(at.x + im.box.x, at.y + im.box.y);
-  // Its centre in 3-D from the points near it; its normal from all the palm's
-  // points (the least spread direction).
-  Eigen::Vector3d palm = Eigen::Vector3d::Zero(), disc_mean = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  int n = 0, disc = 0;
-  for (size_t i = 0; i < idx.size(); ++i) {
-    const double from_centre = (im.px[i] - palm_px).norm();
-    if (from_centre > r_px) continue;
+  auto xyz = [&](int i) {
     const auto& p = cloud[idx[i]];
-    const Eigen::Vector3d q(p.x, p.y, p.z);
-    disc_mean += q;
-    scatter += q * q.transpose();
-    ++disc;
-    if (from_centre <= 0.5 * r_px) palm += q, ++n;
+    return Eigen::Vector3d(p.x, p.y, p.z);
+  };
+  // The paper's descriptor: the 2-D convex hull of the cluster (depth
+  // discarded), neighbouring vertices nearer than merge_m merged (its false
+  // vertices), and the rule on their number.
+  const int vertices = HullVertices(im, o.merge_m, xyz);
+  if (vertices < o.min_vertices || vertices > o.max_vertices) return std::nullopt;
+  // The palm (a large inscribed circle: the centroid of eq. 12 moves towards a
+  // bare forearm) with the most fingertips round it.
+  std::optional<Palm> palm;
+  std::vector<SensedPoint> tips;
+  for (const auto& [px, r_px] : PalmCandidates(im)) {
+    const auto candidate = PalmAt(cloud, idx, im, px, r_px, k);
+    // A hand is 0.1-0.3 m across: a face or a table is not.
+    if (!candidate || candidate->r_m < 0.015 || candidate->r_m > 0.07) continue;
+    std::vector<SensedPoint> found = Fingertips(im, *candidate, o, xyz);
+    if (!palm || found.size() > tips.size()) palm = candidate, tips = std::move(found);
   }
-  if (n == 0 || disc < 10) return std::nullopt;
-  palm /= n;
-  disc_mean /= disc;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(scatter / disc -
-                                                           disc_mean * disc_mean.transpose());
-  Eigen::Vector3d normal = pca.eigenvectors().col(0);
-  if (normal.dot(palm) > 0) normal = -normal;
-  const double m_per_px = palm.z() / k.fx;
-  const double r_palm = r_px * m_per_px;
-  // A hand is 0.1-0.3 m across: a face or a table is not.
-  if (r_palm < 0.015 || r_palm > 0.07) return std::nullopt;
+  if (!palm) return std::nullopt;
+  SensedHand h;
+  h.points = static_cast<int>(idx.size());
+  h.hull_vertices = vertices;
+  h.palm = {palm->xyz, palm->px};
+  h.palm_radius_m = palm->r_m;
+  h.normal = palm->normal;
+  // The last frame's hand here, if any: it keeps its labels with fewer tips.
+  const SensedHand* before = nullptr;
+  for (const SensedHand& p : previous) {
+    const double d = (p.palm.xyz - palm->xyz).norm();
+    if (d < 0.12 && (before == nullptr || d < (before->palm.xyz - palm->xyz).norm())) before = &p;
+  }
+  // A new hand shows at least four fingers (the paper starts from an open
+  // hand); a tracked one may drop to three.
+  if (tips.size() < (before != nullptr ? 3u : 4u)) return std::nullopt;
+  Label(tips, h.palm, o.hand, before, &h);
+  return h;
+}
 
-  // The 2-D convex hull of the cluster (depth discarded, as the paper does).
+template <typename Xyz>
+int HandSensor::Impl::HullVertices(const ClusterImage& im, double merge_m, Xyz xyz) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr flat(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const Eigen::Vector2d& q : im.px)
+  Eigen::Vector2d mid = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& q : im.px) {
     flat->push_back({static_cast<float>(q.x()), static_cast<float>(q.y()), 0.0f});
+    mid += q / static_cast<double>(im.px.size());
+  }
   pcl::ConvexHull<pcl::PointXYZ> hull;
   hull.setDimension(2);
   hull.setInputCloud(flat);
@@ -303,42 +384,30 @@ std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
   hull.reconstruct(hull_points);
   pcl::PointIndices hull_idx;
   hull.getHullPointIndices(hull_idx);
-  if (hull_idx.indices.size() < 3) return std::nullopt;
-  // In order round the palm, then neighbouring vertices nearer than merge_m
-  // merged into the one farthest from the palm.
+  if (hull_idx.indices.size() < 3) return 0;
+  // In order round the cluster, then runs of vertices nearer than merge_m as one.
   std::vector<int> order = hull_idx.indices;
   std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return Angle(palm_px, im.px[a]) < Angle(palm_px, im.px[b]); });
-  auto xyz = [&](int i) {
-    const auto& p = cloud[idx[i]];
-    return Eigen::Vector3d(p.x, p.y, p.z);
-  };
-  std::vector<std::vector<int>> groups;
+            [&](int a, int b) { return Angle(mid, im.px[a]) < Angle(mid, im.px[b]); });
+  std::vector<int> firsts;
   for (const int i : order) {
-    if (!groups.empty() && (xyz(i) - xyz(groups.back().front())).norm() < o.merge_m) {
-      groups.back().push_back(i);
-    } else {
-      groups.push_back({i});
-    }
+    if (firsts.empty() || (xyz(i) - xyz(firsts.back())).norm() >= merge_m) firsts.push_back(i);
   }
-  if (groups.size() > 1 &&
-      (xyz(groups.back().back()) - xyz(groups.front().front())).norm() < o.merge_m) {
-    groups.front().insert(groups.front().end(), groups.back().begin(), groups.back().end());
-    groups.pop_back();
-  }
-  SensedHand h;
-  h.points = static_cast<int>(idx.size());
-  h.hull_vertices = static_cast<int>(groups.size());
-  h.palm = {palm, palm_px};
-  h.palm_radius_m = r_palm;
-  h.normal = normal;
-  if (h.hull_vertices < o.min_vertices || h.hull_vertices > o.max_vertices) return std::nullopt;
-  // Fingertips: the hull finds a finger only when its tip sticks out of the
-  // hull of the others (an index shorter than the middle finger and the thumb
-  // often does not), so the candidates are the peaks of the outline's distance
-  // from the palm; each must be far from the palm and end something finger-wide.
+  int n = static_cast<int>(firsts.size());
+  if (n > 1 && (xyz(order.back()) - xyz(firsts.front())).norm() < merge_m) --n;
+  return n;
+}
+
+template <typename Xyz>
+std::vector<SensedPoint> HandSensor::Impl::Fingertips(const ClusterImage& im, const Palm& palm,
+                                                      const HandSensorOptions& o, Xyz xyz) {
+  // The hull finds a finger only when its tip sticks out of the hull of the
+  // others (an index shorter than the middle finger and the thumb often does
+  // not), so the candidates are the peaks of the outline's distance from the
+  // palm; each must be far from the palm, within a hand's reach, and end
+  // something finger-wide.
   std::vector<SensedPoint> tips;
-  for (const Eigen::Vector2d& peak : OutlinePeaks(im, palm_px, o.tip_palm_radii * r_px)) {
+  for (const Eigen::Vector2d& peak : OutlinePeaks(im, palm.px, o.tip_palm_radii * palm.r_px)) {
     // The cluster point nearest the outline's peak carries its 3-D position.
     int nearest = -1;
     double best_d = 4.0;  // pixels
@@ -348,12 +417,17 @@ std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
     }
     if (nearest < 0) continue;
     const Eigen::Vector3d p = xyz(nearest);
-    if ((p - palm).norm() < o.tip_palm_radii * r_palm) continue;
-    const Eigen::Vector2d towards_palm = (palm_px - peak).normalized();
-    bool finger = true;
-    for (const double back_m : {0.012, 0.025}) {
-      const double width =
-          WidthAcross(im, peak + back_m / m_per_px * towards_palm, towards_palm, m_per_px);
+    const double reach = (p - palm.xyz).norm();
+    if (reach < o.tip_palm_radii * palm.r_m || reach > o.max_reach_m) continue;
+    // The finger's width below its tip, at two places between the tip and the
+    // palm's circle (a short thumb has little finger outside the palm).
+    const Eigen::Vector2d towards_palm = (palm.px - peak).normalized();
+    const double free_m = ((peak - palm.px).norm() - palm.r_px) * palm.m_per_px;
+    bool finger = free_m > 0.006;
+    for (const double share : {0.35, 0.7}) {
+      const double back_m = std::min(share * free_m, share * 0.036);
+      const double width = WidthAcross(im, peak + back_m / palm.m_per_px * towards_palm,
+                                       towards_palm, palm.m_per_px);
       finger = finger && width > 0 && width <= o.finger_width_m;
     }
     if (finger) tips.push_back({p, im.px[nearest]});
@@ -361,22 +435,11 @@ std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
   // More than five: the wrist's corners came in; the fingertips are the farthest.
   if (tips.size() > 5) {
     std::sort(tips.begin(), tips.end(), [&](const SensedPoint& a, const SensedPoint& b) {
-      return (a.xyz - palm).norm() > (b.xyz - palm).norm();
+      return (a.xyz - palm.xyz).norm() > (b.xyz - palm.xyz).norm();
     });
     tips.resize(5);
   }
-  // The last frame's hand here, if any: it keeps its labels with fewer tips.
-  const SensedHand* before = nullptr;
-  for (const SensedHand& p : previous) {
-    if ((p.palm.xyz - palm).norm() < 0.12 &&
-        (before == nullptr || (p.palm.xyz - palm).norm() < (before->palm.xyz - palm).norm()))
-      before = &p;
-  }
-  // A new hand shows at least four fingers (the paper starts from an open
-  // hand); a tracked one may drop to three.
-  if (tips.size() < (before != nullptr ? 3u : 4u)) return std::nullopt;
-  Label(tips, h.palm, o.hand, before, &h);
-  return h;
+  return tips;
 }
 
 void HandSensor::Impl::Label(const std::vector<SensedPoint>& tips, const SensedPoint& palm,

@@ -38,6 +38,7 @@ struct HandSensorOptions {
   // centre, whose finger is at most finger_width_m wide just below the tip.
   double tip_palm_radii = 1.3;
   double finger_width_m = 0.032;
+  double max_reach_m = 0.15;  // no fingertip is farther from its palm centre
   SkinMode skin = SkinMode::kAdaptive;
   Handedness hand = Handedness::kRight;  // the operator's (labels thumb and little finger)
   int forget_after_frames = 30;          // lost this long: the skin model starts again
