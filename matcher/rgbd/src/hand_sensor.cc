@@ -172,7 +172,7 @@ std::optional<Palm> PalmAt(const Cloud& cloud, const std::vector<int>& idx, cons
 }
 
 // Candidate palm centres: the distance transform's local maxima of at least
-// 60% of the largest, largest first, apart by more than their radius. The
+// 45% of the largest, largest first, apart by more than their radius. The
 // largest alone may lie on a forearm of skin's colour, wider than the palm.
 std::vector<std::pair<Eigen::Vector2d, double>> PalmCandidates(const ClusterImage& im) {
   cv::Mat dist, dilated;
@@ -184,7 +184,7 @@ std::vector<std::pair<Eigen::Vector2d, double>> PalmCandidates(const ClusterImag
   for (int y = 0; y < dist.rows; ++y) {
     for (int x = 0; x < dist.cols; ++x) {
       const float d = dist.at<float>(y, x);
-      if (d >= 3 && d >= 0.6 * top && d == dilated.at<float>(y, x))
+      if (d >= 3 && d >= 0.45 * top && d == dilated.at<float>(y, x))
         maxima.push_back({Eigen::Vector2d(x + im.box.x, y + im.box.y), d});
     }
   }
@@ -195,7 +195,7 @@ std::vector<std::pair<Eigen::Vector2d, double>> PalmCandidates(const ClusterImag
     bool far = true;
     for (const auto& a : apart) far = far && (a.first - m.first).norm() > a.second;
     if (far) apart.push_back(m);
-    if (apart.size() == 3) break;
+    if (apart.size() == 6) break;
   }
   return apart;
 }
