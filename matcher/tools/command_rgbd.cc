@@ -111,6 +111,7 @@ long long ForEachFrame(RgbdSource* source, HandSensor* sensor, long long max_fra
   RgbdFrame frame;
   long long n = 0;
   while ((max_frames == 0 || n < max_frames) && !StopRequested() && source->Next(&frame)) {
+    if (!frame.error.empty()) LogWarning("frame {}: {} (no hand in it)", frame.index, frame.error);
     const std::vector<SensedHand> hands = sensor->Process(frame);
     use(frame, hands);
     ++n;
@@ -171,6 +172,7 @@ int RunRgbd(RgbdArgs a) {
                                                     {"hands", HandsJson(hands)},
                                                     {"ms", sensor->timings().total},
                                                     {"ms_steps", StepsJson(sensor->timings())}};
+                     if (!f.error.empty()) line["error"] = f.error;
                      with_hand += hands.empty() ? 0 : 1;
                      total_ms += sensor->timings().total;
                      if (robot) {

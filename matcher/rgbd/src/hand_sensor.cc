@@ -225,6 +225,7 @@ HandSensor::HandSensor(const HandSensorOptions& options, const RgbdIntrinsics& i
 std::vector<SensedHand> HandSensor::Process(const RgbdFrame& frame) {
   const auto start = std::chrono::steady_clock::now();
   timings_ = {};
+  if (frame.depth.empty() || frame.bgr.empty()) return {};  // a frame that could not be read
   // 1. The point cloud of the registered depth, coloured: round the hands of
   // the last frame while there are some (the paper's tracking step: the search
   // need not cover the frame), the whole frame every few frames for new hands.

@@ -20,7 +20,15 @@ class FolderSource : public RgbdSource {
   explicit FolderSource(const std::string& dir) : sequence_(RgbdSequence::Open(dir)) {}
   bool Next(RgbdFrame* frame) override {
     if (next_ >= sequence_.size()) return false;
-    *frame = sequence_.Read(next_++);
+    try {
+      *frame = sequence_.Read(next_);
+    } catch (const InputError& e) {
+      // One bad frame of a recording is that frame lost, as a camera's would be.
+      *frame = {};
+      frame->index = static_cast<long long>(next_);
+      frame->error = e.what();
+    }
+    ++next_;
     return true;
   }
   const RgbdIntrinsics& intrinsics() const override { return sequence_.intrinsics(); }

@@ -42,12 +42,16 @@ expect 2 "$dir/none: no such RGB-D folder" "$handmatch" rgbd --input "$dir/none"
 cp -r "$dir/clip" "$dir/v99"
 sed -i 's/"version": 1/"version": 99/' "$dir/v99/rgbd.json"
 expect 2 "v99/rgbd.json: format version 99" "$handmatch" rgbd --input "$dir/v99"
+# A bad frame of a recording is that frame lost (no hand, a warning naming
+# the file), as a camera's undecodable frame is; the run goes on.
 cp -r "$dir/clip" "$dir/d8"
 cp "$dir/clip/rgb/000003.png" "$dir/d8/depth/000003.png"
-expect 2 "d8/depth/000003.png: a depth image must be one 16-bit channel" \
-  "$handmatch" rgbd --input "$dir/d8" --out "$dir/d8.jsonl"
-[ ! -e "$dir/d8.jsonl" ] || fail "a failed run left a results file"
-rm "$dir/d8/rgb/000002.png"
-expect 2 "d8/rgb/000002.png" "$handmatch" rgbd --input "$dir/d8"
+rm "$dir/d8/rgb/000005.png"
+"$handmatch" rgbd --input "$dir/d8" --out "$dir/d8.jsonl" 2> "$dir/d8.err"
+grep -q "d8/depth/000003.png: a depth image must be one 16-bit channel" "$dir/d8.err" ||
+  fail "no warning for the 8-bit depth image: $(cat "$dir/d8.err")"
+grep -q "d8/rgb/000005.png" "$dir/d8.err" || fail "no warning for the missing colour image"
+[ "$(wc -l < "$dir/d8.jsonl")" -eq 60 ] || fail "the run did not go on past the bad frames"
+grep '"frame":3,' "$dir/d8.jsonl" | grep -q '"hands":\[\]' || fail "the bad frame has a hand"
 expect 3 "no Kinect found" "$handmatch" rgbd --input kinect
 echo "rgbd_front_end_test: ok ($with_tips frames with a thumb, $tracking tracking)"

@@ -26,8 +26,9 @@ struct RgbdIntrinsics {
 struct RgbdFrame {
   long long index = 0;
   double time_s = 0;
-  cv::Mat bgr;    // CV_8UC3
-  cv::Mat depth;  // CV_16UC1, registered to bgr, depth_units_per_m per metre; 0 = none
+  cv::Mat bgr;        // CV_8UC3
+  cv::Mat depth;      // CV_16UC1, registered to bgr, depth_units_per_m per metre; 0 = none
+  std::string error;  // non-empty: the frame could not be read (bgr and depth are empty)
 };
 
 // A recorded sequence, read frame by frame. Every error names the file.

@@ -12,7 +12,8 @@ namespace handpose {
 class RgbdSource {
  public:
   virtual ~RgbdSource() = default;
-  // The next frame; false at the end of a recording.
+  // The next frame; false at the end of a recording. A frame that cannot be
+  // read comes with its `error` set and no images.
   virtual bool Next(RgbdFrame* frame) = 0;
   virtual const RgbdIntrinsics& intrinsics() const = 0;
 };
