@@ -433,6 +433,25 @@ std::vector<SensedPoint> HandSensor::Impl::Fingertips(const ClusterImage& im, co
     }
     if (finger) tips.push_back({p, im.px[nearest]});
   }
+  // A finger curled towards the sensor ends inside the outline, in front of
+  // the palm: its tip is a peak of the height above the palm's plane (the
+  // highest points first, none within 20 mm of a higher one or of a tip found).
+  std::vector<std::pair<double, int>> high;
+  for (size_t i = 0; i < im.px.size(); ++i) {
+    const Eigen::Vector3d d = xyz(static_cast<int>(i)) - palm.xyz;
+    const double h = d.dot(palm.normal);
+    if (h > o.curl_height_m && d.norm() < o.max_reach_m) high.push_back({h, static_cast<int>(i)});
+  }
+  std::sort(high.begin(), high.end(), std::greater<>());
+  std::vector<Eigen::Vector3d> taken;
+  for (const SensedPoint& t : tips) taken.push_back(t.xyz);
+  for (const auto& [h, i] : high) {
+    const Eigen::Vector3d p = xyz(i);
+    bool apart = true;
+    for (const Eigen::Vector3d& q : taken) apart = apart && (q - p).norm() > 0.02;
+    taken.push_back(p);  // a lower point near it is the same finger
+    if (apart) tips.push_back({p, im.px[i]});
+  }
   // More than five: the wrist's corners came in; the fingertips are the farthest.
   if (tips.size() > 5) {
     std::sort(tips.begin(), tips.end(), [&](const SensedPoint& a, const SensedPoint& b) {
