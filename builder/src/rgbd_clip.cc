@@ -249,25 +249,24 @@ class RgbdClipWriter {
     const auto joints = model_.JointPositions(pose, hand);
     nlohmann::ordered_json truth =
         HandTruth(mesh_, joints, cam.camera_from_hand, hand, hand_depth_, o_.intrinsics);
-    for (int y = 0; y < hand_depth_.rows; ++y) {
-      for (int x = 0; x < hand_depth_.cols; ++x) {
-        const float z = hand_depth_.at<float>(y, x);
-        if (z <= 0 || z >= colour->depth.at<float>(y, x)) continue;
-        const cv::Vec3b b = hand_bgr_.at<cv::Vec3b>(y, x);
-        colour->rgb.at<cv::Vec3f>(y, x) = cv::Vec3f(b[2], b[1], b[0]) / 255.0f;
-        colour->depth.at<float>(y, x) = z;
-      }
-    }
+    Compose(colour);
     renderer_.RenderShaded(mesh_, ir_cam, shading_, &hand_bgr_, &hand_depth_);
+    Compose(ir);
+    return truth;
+  }
+
+  // The hand just rendered over a view of the room where it is nearer.
+  void Compose(internal::SceneView* view) const {
     for (int y = 0; y < hand_depth_.rows; ++y) {
       for (int x = 0; x < hand_depth_.cols; ++x) {
         const float z = hand_depth_.at<float>(y, x);
-        if (z <= 0 || z >= ir->depth.at<float>(y, x)) continue;
-        ir->depth.at<float>(y, x) = z;
-        ir->albedo.at<float>(y, x) = 0.6f;  // skin and cloth both reflect the projector's light
+        if (z <= 0 || z >= view->depth.at<float>(y, x)) continue;
+        const cv::Vec3b b = hand_bgr_.at<cv::Vec3b>(y, x);
+        view->rgb.at<cv::Vec3f>(y, x) = cv::Vec3f(b[2], b[1], b[0]) / 255.0f;
+        view->depth.at<float>(y, x) = z;
+        view->albedo.at<float>(y, x) = 0.6f;  // skin and cloth both reflect the projector's light
       }
     }
-    return truth;
   }
 
   // The room's light on the colour image, and the camera's noise.

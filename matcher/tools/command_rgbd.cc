@@ -7,7 +7,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -24,14 +23,10 @@
 #include "handpose/rgbd/fingertip_drive.h"
 #include "handpose/rgbd/hand_sensor.h"
 #include "handpose/rgbd/rgbd_source.h"
+#include "stop_signals.h"
 
 namespace handpose::cli {
 namespace {
-
-// Ctrl-C ends a live run: the frames so far are a whole result.
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-bool StopRequested() { return g_stop != 0; }
 
 struct RgbdArgs {
   std::string input;
@@ -121,12 +116,13 @@ long long ForEachFrame(RgbdSource* source, HandSensor* sensor, long long max_fra
 
 // The frame with its hands drawn: the palm circle, each fingertip with its
 // finger's initial, the track number.
-void WriteOverlay(const std::string& dir, const RgbdFrame& f,
-                  const std::vector<SensedHand>& hands) {
+void WriteOverlay(const std::string& dir, const RgbdFrame& f, const std::vector<SensedHand>& hands,
+                  const RgbdIntrinsics& intrinsics) {
+  if (f.bgr.empty()) return;  // a frame that could not be read
   cv::Mat im = f.bgr.clone();
   for (const SensedHand& h : hands) {
     const cv::Point palm(static_cast<int>(h.palm.px.x()), static_cast<int>(h.palm.px.y()));
-    const int r = static_cast<int>(h.palm_radius_m * 525 / h.palm.xyz.z());
+    const int r = static_cast<int>(h.palm_radius_m * intrinsics.fx / h.palm.xyz.z());
     cv::circle(im, palm, std::max(2, r), {0, 255, 255}, 1, cv::LINE_AA);
     cv::putText(im, fmt::format("hand {}", h.track), palm + cv::Point(-20, r + 14),
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 255, 255}, 1, cv::LINE_AA);
@@ -139,23 +135,24 @@ void WriteOverlay(const std::string& dir, const RgbdFrame& f,
                   cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1, cv::LINE_AA);
     }
   }
-  std::filesystem::create_directories(dir);
   WriteImage(fmt::format("{}/{:06d}.png", dir, f.index), im);
 }
 
 int RunRgbd(RgbdArgs a) {
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  InstallStopSignals();  // Ctrl-C ends a live run: the frames so far are a whole result
   auto source = OpenRgbdSource(a.input);
   auto sensor = MakeSensor(&a, source->intrinsics());
-  const Handedness hand = ParseHandedness(a.hand, "--hand");
-  const HandModel model = HandModel::Load(a.mesh);
   std::unique_ptr<RobotSink> robot;
   std::unique_ptr<FingertipDrive> drive;
   if (!a.robots.empty()) {
-    robot = std::make_unique<RobotSink>(RobotSinkOptions{a.robots, a.mapping, a.baud}, model, hand);
+    const HandModel model = HandModel::Load(a.mesh);  // the fingers' proportions
+    robot = std::make_unique<RobotSink>(RobotSinkOptions{a.robots, a.mapping, a.baud}, model,
+                                        a.sensor.hand);
     drive = std::make_unique<FingertipDrive>(robot->mapper(), model, a.mapping);
   }
+  if (std::error_code ec;
+      !a.overlay.empty() && !std::filesystem::create_directories(a.overlay, ec) && ec)
+    throw InputError(a.overlay, "cannot create the folder: " + ec.message());
   std::ofstream out;
   const std::string partial = a.out + ".partial";
   if (!a.out.empty()) {
@@ -185,7 +182,8 @@ int RunRgbd(RgbdArgs a) {
                                         {"counts", sent.command.counts}};
                      }
                      if (out.is_open()) out << line.dump() << "\n";
-                     if (!a.overlay.empty()) WriteOverlay(a.overlay, f, hands);
+                     if (!a.overlay.empty())
+                       WriteOverlay(a.overlay, f, hands, source->intrinsics());
                    });
   if (out.is_open()) {
     out.close();

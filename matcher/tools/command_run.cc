@@ -2,14 +2,11 @@
 //               [--out FILE.jsonl|FILE.csv] [--robot ...] [--show] ...
 #include <dlfcn.h>
 #include <sys/resource.h>
-#include <unistd.h>
 
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <fmt/format.h>
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <future>
@@ -23,6 +20,7 @@
 #include "handpose/matcher/placement.h"
 #include "handpose/matcher/result_writer.h"
 #include "handpose/matcher/robot_sink.h"
+#include "stop_signals.h"
 
 namespace handpose::cli {
 namespace {
@@ -49,13 +47,6 @@ struct RunArgs {
 };
 
 constexpr int kDefaultBackgroundFrames = 10;
-
-// SIGINT/SIGTERM: the first stops the loop after the frame in hand (the line
-// is finished, the summary printed, exit 0); a second one exits at once.
-std::atomic<int> g_signals{0};
-extern "C" void OnStopSignal(int) {
-  if (g_signals.fetch_add(1) >= 1) _exit(kExitInterrupted);
-}
 
 // A window needs a display the GUI library can reach; without one OpenCV's Qt
 // backend aborts. Checked with libX11 itself (loaded only for this).
@@ -162,9 +153,8 @@ int Run(const RunArgs& a) {
   if (masks) pipeline.AddSink(masks.get());
   ViewerSink viewer;
   if (a.show) pipeline.AddSink(&viewer);
-  std::signal(SIGINT, OnStopSignal);
-  std::signal(SIGTERM, OnStopSignal);
-  const PipelineSummary s = pipeline.Run(&g_signals);
+  InstallStopSignals();
+  const PipelineSummary s = pipeline.Run(&g_stop_signals);
   const double n = std::max<long long>(s.frames, 1);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);

@@ -20,13 +20,17 @@ namespace handpose {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZRGB>;
 
+// A hand whose palm is within this of one in the last frame is that hand.
+constexpr double kSameHandM = 0.12;
+
 void HandSensorOptions::Check() const {
   if (!(near_m > 0 && far_m > near_m))
     throw InputError("--near/--far", "the band-pass needs 0 < near < far");
   if (!(voxel_m > 0 && voxel_m < 0.05)) throw InputError("--voxel", "must be in (0, 0.05) m");
   if (!(cluster_tolerance_m > 0) || min_cluster_points < 10 || !(merge_m > 0) || min_vertices < 3 ||
       max_vertices < min_vertices || !(tip_palm_radii > 1) || !(finger_width_m > 0) ||
-      forget_after_frames < 1)
+      !(max_reach_m > 0) || !(curl_height_m > 0) || forget_after_frames < 1 ||
+      full_search_every < 1)
     throw InputError("hand sensor options", "out of range");
 }
 
@@ -48,6 +52,7 @@ struct ClusterImage {
   cv::Rect box;
   cv::Mat mask;   // CV_8UC1, box-sized: the voxels' gaps closed, fingers apart
   cv::Mat solid;  // the same closed more: the palm whole (for its inscribed circle)
+  std::vector<Eigen::Vector2d> outline;  // the mask's largest outer contour, image pixels
   bool Inside(const Eigen::Vector2d& p) const {
     const int x = static_cast<int>(std::lround(p.x())) - box.x;
     const int y = static_cast<int>(std::lround(p.y())) - box.y;
@@ -81,6 +86,14 @@ ClusterImage Rasterise(const Cloud& cloud, const std::vector<int>& idx, const Rg
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7}));
   cv::morphologyEx(im.mask, im.mask, cv::MORPH_CLOSE,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(im.mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  if (!contours.empty()) {
+    const auto& largest =
+        *std::max_element(contours.begin(), contours.end(),
+                          [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    for (const cv::Point& q : largest) im.outline.push_back({q.x + im.box.x, q.y + im.box.y});
+  }
   return im;
 }
 
@@ -102,17 +115,10 @@ double WidthAcross(const ClusterImage& im, const Eigen::Vector2d& at, const Eige
 // maximum within a finger's breadth of outline either side), beyond `min_px`.
 std::vector<Eigen::Vector2d> OutlinePeaks(const ClusterImage& im, const Eigen::Vector2d& palm_px,
                                           double min_px) {
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(im.mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  if (contours.empty()) return {};
-  const auto& outline =
-      *std::max_element(contours.begin(), contours.end(),
-                        [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  const std::vector<Eigen::Vector2d>& outline = im.outline;
   const int n = static_cast<int>(outline.size());
   std::vector<double> d(n);
-  for (int i = 0; i < n; ++i) {
-    d[i] = (Eigen::Vector2d(outline[i].x + im.box.x, outline[i].y + im.box.y) - palm_px).norm();
-  }
+  for (int i = 0; i < n; ++i) d[i] = (outline[i] - palm_px).norm();
   const int window = std::max(3, static_cast<int>(min_px / 3));
   std::vector<Eigen::Vector2d> peaks;
   for (int i = 0; i < n; ++i) {
@@ -123,7 +129,7 @@ std::vector<Eigen::Vector2d> OutlinePeaks(const ClusterImage& im, const Eigen::V
       // Ties go to the first of a flat top.
       peak = other < d[i] || (other == d[i] && k >= 0);
     }
-    if (peak) peaks.push_back({outline[i].x + im.box.x, outline[i].y + im.box.y});
+    if (peak) peaks.push_back(outline[i]);
   }
   return peaks;
 }
@@ -361,7 +367,8 @@ std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
   const SensedHand* before = nullptr;
   for (const SensedHand& p : previous) {
     const double d = (p.palm.xyz - palm->xyz).norm();
-    if (d < 0.12 && (before == nullptr || d < (before->palm.xyz - palm->xyz).norm())) before = &p;
+    if (d < kSameHandM && (before == nullptr || d < (before->palm.xyz - palm->xyz).norm()))
+      before = &p;
   }
   // A new hand shows at least four fingers (the paper starts from an open
   // hand); a tracked one may drop to three.
@@ -546,20 +553,14 @@ HandSensor::Window HandSensor::SearchWindow(cv::Size size) {
 std::vector<SensedHand> HandSensor::Track(std::vector<SensedHand> hands) {
   std::vector<bool> used(previous_.size(), false);
   for (SensedHand& h : hands) {
-    h.track = -1;
-    double best = 0.12;
+    // The nearest of the last frame's hands not taken yet is this one.
+    const SensedHand* before = nullptr;
+    double best = kSameHandM;
     for (size_t j = 0; j < previous_.size(); ++j) {
       const double d = (previous_[j].palm.xyz - h.palm.xyz).norm();
-      if (!used[j] && d < best) best = d, h.track = previous_[j].track;
+      if (!used[j] && d < best) best = d, before = &previous_[j];
     }
-    for (size_t j = 0; j < previous_.size(); ++j) {
-      if (previous_[j].track == h.track) used[j] = true;
-    }
-    const bool tracked = h.track >= 0;
-    const SensedHand* before = nullptr;
-    for (const SensedHand& p : previous_) {
-      if (p.track == h.track) before = &p;
-    }
+    if (before != nullptr) used[before - previous_.data()] = true;
     for (int f = 0; f < kNumFingers; ++f) {
       if (h.tips[f]) {
         h.last_seen[f] = h.tips[f]->xyz - h.palm.xyz;
@@ -567,8 +568,8 @@ std::vector<SensedHand> HandSensor::Track(std::vector<SensedHand> hands) {
         h.last_seen[f] = before->last_seen[f];
       }
     }
-    if (!tracked) h.track = next_track_++;
-    h.confidence = h.found_tips() / 5.0 * (tracked ? 1.0 : 0.8);
+    h.track = before != nullptr ? before->track : next_track_++;
+    h.confidence = h.found_tips() / 5.0 * (before != nullptr ? 1.0 : 0.8);
   }
   if (hands.empty()) return hands;  // the last hands stay for the next frames
   std::sort(hands.begin(), hands.end(),

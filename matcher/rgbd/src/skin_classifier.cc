@@ -85,16 +85,12 @@ void SkinClassifier::Learn(const std::vector<Hsv>& hand) {
   recent_.push_back(t);
   if (recent_.size() > 5) recent_.erase(recent_.begin());
   // The mean of the recent estimates (the paper averages them).
-  Thresholds mean{0, 0, 0, 0, 0, 0, 0, 0};
-  for (const Thresholds& r : recent_) {
-    mean.low_min += r.low_min / recent_.size();
-    mean.low_max += r.low_max / recent_.size();
-    mean.high_min += r.high_min / recent_.size();
-    mean.high_max += r.high_max / recent_.size();
-    mean.s_min += r.s_min / recent_.size();
-    mean.s_max += r.s_max / recent_.size();
-    mean.v_min += r.v_min / recent_.size();
-    mean.v_max += r.v_max / recent_.size();
+  Thresholds mean;
+  for (float Thresholds::*field :
+       {&Thresholds::low_min, &Thresholds::low_max, &Thresholds::high_min, &Thresholds::high_max,
+        &Thresholds::s_min, &Thresholds::s_max, &Thresholds::v_min, &Thresholds::v_max}) {
+    mean.*field = 0;
+    for (const Thresholds& r : recent_) mean.*field += r.*field / recent_.size();
   }
   t_ = mean;
   learned_ = true;
