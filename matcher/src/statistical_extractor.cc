@@ -36,6 +36,7 @@
 
 #include "extraction_kernels.h"
 #include "handpose/core/error.h"
+#include "handpose/features/run_pieces.h"
 #include "handpose/matcher/hand_extractor.h"
 
 namespace handpose {
@@ -66,8 +67,6 @@ class StatisticalExtractor : public HandExtractor {
   void Connect(cv::Mat* mask);  // hysteresis, small pieces, holes
   void TrimRim(cv::Mat* mask);  // edge pixels less than kRimShare hand
   bool OnOutline(const cv::Mat& mask, cv::Point p) const;  // a 4-neighbour is not set
-  // Some distance_ of the 5x5 round p (inside `within`) is above `value`.
-  bool NearbyExceeds(cv::Point p, const cv::Rect& within, float value) const;
   bool ReachesEdge() const;  // the hand comes near an inner edge of region_
   void Adapt(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // away from last_box_
   // Columns [from, to) of a row of the mean towards row_ (the frame's) at `rate`.
@@ -96,10 +95,11 @@ class StatisticalExtractor : public HandExtractor {
   cv::Rect region_;  // where the frame is segmented
   cv::Rect work_;    // region_ with the texture window and the 3x3 median round it
   std::array<std::vector<float>, 3> row_;  // a row of the frame's channels, gained
-  // Frame-sized buffers, valid over work_ (labels_ and majority_: region-sized
+  // Frame-sized buffers, valid over work_ (majority_: region-sized
   // at their top left; before_: TrimRim's): strong and weak evidence, the
   // squared colour distance to the background, the frame's brightness.
-  cv::Mat strong_, weak_, distance_, brightness_, majority_, labels_, before_;
+  cv::Mat strong_, weak_, distance_, brightness_, majority_, before_;
+  cv::Mat nearby_;  // TrimRim's: the largest distance_ of each pixel's 5x5, at its top left
   std::vector<cv::Point> candidates_, trimmed_;  // TrimRim's, reused
   // The background's brightness, its window mean and variance; where it is textured.
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
@@ -107,12 +107,8 @@ class StatisticalExtractor : public HandExtractor {
   std::array<std::vector<float>, 3> sums_;  // TextureChanged's window sums of a row
 
   std::vector<std::vector<cv::Point>> small_holes_;  // Connect's, reused
-  struct Run {  // a row's pixels [from, to) of one piece (label)
-    int y, from, to, label;
-  };
-  std::vector<Run> runs_;         // Connect's, of pieces other than the background
-  std::vector<int> area_;         // per label
-  std::vector<uint8_t> seeded_;   // per label: holds a strong pixel (then: kept, 255)
+  RunPieces pieces_;                                 // Connect's: the pieces of weak evidence
+  std::vector<uint8_t> seeded_;   // per piece: holds a strong pixel (then: kept, 255)
   cv::Rect hand_box_, kept_box_;  // the largest kept piece's box; that of all kept
   cv::Rect last_box_;             // hand_box_ of the last frame (empty: none)
   int phase_ = 0;                 // the first row Adapt updates next
@@ -125,9 +121,8 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
   Precompute(background.Mean(), background.Spread());
   for (auto& row : row_) row.resize(size_.width);
   for (auto& sums : sums_) sums.resize(size_.width);
-  for (cv::Mat* m : {&distance_, &brightness_}) m->create(size_, CV_32FC1);
+  for (cv::Mat* m : {&distance_, &brightness_, &nearby_}) m->create(size_, CV_32FC1);
   for (cv::Mat* m : {&strong_, &weak_, &majority_, &before_}) m->create(size_, CV_8UC1);
-  labels_.create(size_, CV_32SC1);
 }
 
 void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread) {
@@ -303,43 +298,30 @@ void StatisticalExtractor::TextureChanged() {
 void StatisticalExtractor::Connect(cv::Mat* mask) {
   // A weak pixel needs weak neighbours (a 3x3 majority): noise makes lone weak
   // pixels, which would otherwise chain onto the hand's outline.
-  cv::Mat majority = Head(majority_, region_.size()), labels = Head(labels_, region_.size());
+  cv::Mat majority = Head(majority_, region_.size());
   MedianOrSeed(weak_, strong_, region_, &majority);
-  // Weak pieces that are big enough and hold a strong pixel are the hand: one
-  // pass over the labels as runs, whatever the number of pieces (noise makes
-  // many); OpenCV's statistics would cost four times the labelling.
-  const int n = cv::connectedComponents(majority, labels, 8, CV_32S,
-                                        cv::CCL_BBDT);  // the fastest here by 3x
-  area_.assign(n, 0);
-  seeded_.assign(n, 0);
-  runs_.clear();
-  for (int y = 0; y < region_.height; ++y) {
-    const int* l = labels.ptr<int>(y);
-    const uint8_t* s = strong_.ptr<uint8_t>(region_.y + y) + region_.x;
-    for (int x = 0, end; x < region_.width; x = end) {
-      const int label = l[x];
-      for (end = x + 1; end < region_.width && l[end] == label; ++end) {
-      }
-      if (label == 0) continue;
-      area_[label] += end - x;
-      seeded_[label] |= std::accumulate(s + x, s + end, uint8_t{0}, std::bit_or<>());
-      runs_.push_back({region_.y + y, region_.x + x, region_.x + end, label});
-    }
+  // Weak pieces that are big enough and hold a strong pixel are the hand.
+  FindRunPieces(majority, &pieces_);
+  seeded_.assign(pieces_.count(), 0);
+  for (const PixelRun& run : pieces_.runs) {
+    const uint8_t* s = strong_.ptr<uint8_t>(region_.y + run.y) + region_.x;
+    seeded_[run.piece] |= std::accumulate(s + run.from, s + run.to, uint8_t{0}, std::bit_or<>());
   }
-  int hand = 0;  // the largest kept piece's label (0: none)
-  for (int i = 1; i < n; ++i) {
-    seeded_[i] = seeded_[i] && area_[i] >= o_.min_area ? 255 : 0;
-    if (seeded_[i] && (hand == 0 || area_[i] > area_[hand])) hand = i;
+  int hand = -1;  // the largest kept piece (-1: none); ties to the first in raster order
+  for (int i = 0; i < pieces_.count(); ++i) {
+    seeded_[i] = seeded_[i] && pieces_.area[i] >= o_.min_area ? 255 : 0;
+    if (seeded_[i] && (hand < 0 || pieces_.area[i] > pieces_.area[hand])) hand = i;
   }
   mask->create(size_, CV_8UC1);
   mask->setTo(0);
   hand_box_ = kept_box_ = {};
-  for (const Run& run : runs_) {
-    if (!seeded_[run.label]) continue;
-    std::fill(mask->ptr<uint8_t>(run.y) + run.from, mask->ptr<uint8_t>(run.y) + run.to, 255);
-    const cv::Rect r(run.from, run.y, run.to - run.from, 1);
+  for (const PixelRun& run : pieces_.runs) {
+    if (!seeded_[run.piece]) continue;
+    const cv::Rect r(region_.x + run.from, region_.y + run.y, run.to - run.from, 1);
+    uint8_t* row = mask->ptr<uint8_t>(r.y);
+    std::fill(row + r.x, row + r.br().x, 255);
     kept_box_ |= r;
-    if (run.label == hand) hand_box_ |= r;
+    if (run.piece == hand) hand_box_ |= r;
   }
   if (o_.fill_holes <= 0 || kept_box_.empty()) return;
   // Holes: background pieces enclosed by the mask, filled when small (a finger
@@ -388,13 +370,18 @@ void StatisticalExtractor::TrimRim(cv::Mat* mask) {
   cv::bitwise_xor((*mask)(box), inner, inner);  // set, with a neighbour not set
   cv::findNonZero(inner, candidates_);
   for (cv::Point& p : candidates_) p += box.tl();
-  const cv::Rect around = Grown(box, 2) & work_;  // distance_ is this frame's over work_
+  // "Nearby" once for all passes: a 5x5 maximum filter over the box (and the
+  // window's reach, inside work_: distance_ is this frame's there only).
+  const cv::Rect around = Grown(box, 2) & work_;
+  cv::Mat nearby = Head(nearby_, around.size());
+  cv::dilate(distance_(around), nearby, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}), {-1, -1},
+             1, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
     trimmed_.clear();
     for (const cv::Point& p : candidates_) {
       // d < share^2 x the 5x5 maximum (squared distances, so the share squared).
       if (mask->at<uint8_t>(p) && OnOutline(*mask, p) &&
-          NearbyExceeds(p, around, distance_.at<float>(p) / (kRimShare * kRimShare))) {
+          nearby.at<float>(p - around.tl()) > distance_.at<float>(p) / (kRimShare * kRimShare)) {
         trimmed_.push_back(p);
       }
     }
@@ -415,17 +402,6 @@ bool StatisticalExtractor::OnOutline(const cv::Mat& mask, cv::Point p) const {
          (p.x + 1 < size_.width && !mask.at<uint8_t>(p.y, p.x + 1)) ||
          (p.y > 0 && !mask.at<uint8_t>(p.y - 1, p.x)) ||
          (p.y + 1 < size_.height && !mask.at<uint8_t>(p.y + 1, p.x));
-}
-
-bool StatisticalExtractor::NearbyExceeds(cv::Point p, const cv::Rect& within, float value) const {
-  const cv::Rect window = cv::Rect(p.x - 2, p.y - 2, 5, 5) & within;
-  for (int y = window.y; y < window.br().y; ++y) {
-    const float* d = distance_.ptr<float>(y);
-    for (int x = window.x; x < window.br().x; ++x) {
-      if (d[x] > value) return true;
-    }
-  }
-  return false;
 }
 
 void StatisticalExtractor::BlendRow(int from, int to, float rate, float* __restrict mb,

@@ -1,8 +1,8 @@
 #include "handpose/features/hand_region.h"
 
-#include <opencv2/imgproc.hpp>
+#include <algorithm>
 
-#include <vector>
+#include "handpose/features/run_pieces.h"
 
 #include "handpose/core/error.h"
 
@@ -20,31 +20,24 @@ HandRegion LargestComponent(const cv::Mat& mask) {
   HandRegion region;
   region.image_size = mask.size();
   if (mask.empty()) return region;
-  // Label only inside the foreground's bounding box, and count areas ourselves:
-  // connectedComponentsWithStats costs ten times as much as the labelling alone.
-  const cv::Rect roi = cv::boundingRect(mask);
-  if (roi.empty()) return region;
-  cv::Mat labels;
-  const int n = cv::connectedComponents(mask(roi), labels, 8, CV_32S);
-  std::vector<int> areas(n, 0);
-  for (int y = 0; y < labels.rows; ++y) {
-    const int* row = labels.ptr<int>(y);
-    for (int x = 0; x < labels.cols; ++x) ++areas[row[x]];
+  // The runs' buffers, kept between calls: the matcher calls this per frame.
+  thread_local RunPieces pieces;
+  FindRunPieces(mask, &pieces);
+  const int best = pieces.Largest();
+  if (best < 0) return region;
+  cv::Rect box;
+  for (const PixelRun& run : pieces.runs) {
+    if (run.piece == best) box |= cv::Rect(run.from, run.y, run.to - run.from, 1);
   }
-  // Labels are numbered in raster order of their first pixel, so the first of
-  // equal areas wins.
-  int best = 0;
-  for (int i = 1; i < n; ++i) {
-    if (best == 0 || areas[i] > areas[best]) best = i;
+  region.area = pieces.area[best];
+  region.box = box;
+  region.offset = box.tl() - cv::Point(1, 1);
+  region.mask = cv::Mat::zeros(box.height + 2, box.width + 2, CV_8UC1);
+  for (const PixelRun& run : pieces.runs) {
+    if (run.piece != best) continue;
+    uint8_t* row = region.mask.ptr<uint8_t>(run.y - region.offset.y);
+    std::fill(row + run.from - region.offset.x, row + run.to - region.offset.x, 255);
   }
-  if (best == 0) return region;
-  cv::Mat component;
-  cv::compare(labels, best, component, cv::CMP_EQ);
-  const cv::Rect box = cv::boundingRect(component);
-  region.area = areas[best];
-  region.box = box + roi.tl();
-  region.offset = roi.tl() + box.tl() - cv::Point(1, 1);
-  cv::copyMakeBorder(component(box), region.mask, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
   return region;
 }
 

@@ -1,0 +1,97 @@
+#include "handpose/features/run_pieces.h"
+
+#include <cstdint>
+#include <cstring>
+
+namespace handpose {
+namespace {
+
+constexpr uint64_t kOnes = 0x0101010101010101ull;
+constexpr uint64_t kHighs = 0x8080808080808080ull;
+
+uint64_t Load8(const uint8_t* p) {
+  uint64_t v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// Some byte of v is zero (the classic test, exact for "is any byte zero").
+bool HasZeroByte(uint64_t v) { return ((v - kOnes) & ~v & kHighs) != 0; }
+
+// Appends row y's runs; eight pixels a step through stretches of one value,
+// which is most of a mask.
+void AppendRowRuns(const uint8_t* p, int width, int y, std::vector<PixelRun>* runs) {
+  int x = 0;
+  while (x < width) {
+    while (x + 8 <= width && Load8(p + x) == 0) x += 8;
+    while (x < width && p[x] == 0) ++x;
+    if (x == width) return;
+    const int from = x;
+    while (x + 8 <= width && !HasZeroByte(Load8(p + x))) x += 8;
+    while (x < width && p[x] != 0) ++x;
+    runs->push_back({y, from, x, 0});
+  }
+}
+
+int Root(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];  // path halving
+  return i;
+}
+
+void Join(std::vector<int>& parent, int a, int b) {
+  a = Root(parent, a);
+  b = Root(parent, b);
+  if (a < b) {
+    parent[b] = a;
+  } else {
+    parent[a] = b;
+  }
+}
+
+}  // namespace
+
+int RunPieces::Largest() const {
+  int best = -1;
+  for (int i = 0; i < count(); ++i) {
+    if (best < 0 || area[i] > area[best]) best = i;
+  }
+  return best;
+}
+
+void FindRunPieces(const cv::Mat& binary, RunPieces* out) {
+  CV_Assert(binary.type() == CV_8UC1);
+  std::vector<PixelRun>& runs = out->runs;
+  std::vector<int>& parent = out->parent;
+  runs.clear();
+  size_t previous = 0;  // the first run of the row above
+  for (int y = 0; y < binary.rows; ++y) {
+    const size_t current = runs.size();
+    AppendRowRuns(binary.ptr<uint8_t>(y), binary.cols, y, &runs);
+    parent.resize(runs.size());
+    for (size_t i = current; i < runs.size(); ++i) parent[i] = static_cast<int>(i);
+    // A run above touches this one when they overlap or meet at a corner.
+    size_t j = previous;
+    for (size_t i = current; i < runs.size(); ++i) {
+      while (j < current && runs[j].to < runs[i].from) ++j;
+      for (size_t k = j; k < current && runs[k].from <= runs[i].to; ++k) {
+        Join(parent, static_cast<int>(i), static_cast<int>(k));
+      }
+    }
+    previous = current;
+  }
+  // Number the pieces in the order of their first run: raster order.
+  out->area.clear();
+  std::vector<int>& number = parent;  // a root's number, once it has one (stored as -1 - n)
+  for (size_t i = 0; i < runs.size(); ++i) {
+    int r = static_cast<int>(i);
+    while (number[r] >= 0 && number[r] != r) r = number[r];
+    if (number[r] >= 0) {  // a root without a number yet
+      number[r] = -1 - out->count();
+      out->area.push_back(0);
+    }
+    runs[i].piece = -1 - number[r];
+    out->area[runs[i].piece] += runs[i].to - runs[i].from;
+  }
+}
+
+}  // namespace handpose
