@@ -65,7 +65,13 @@ class StatisticalExtractor : public HandExtractor {
   void Classify(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);
   void TextureChanged();        // into weak_: the background's texture is gone
   void Connect(cv::Mat* mask);  // hysteresis, small pieces, holes
-  void TrimRim(cv::Mat* mask);  // edge pixels less than kRimShare hand
+  void TrimRim(const cv::Mat& bgr, const cv::Vec3f& inverse_gain,
+               cv::Mat* mask);  // edge pixels less than half hand
+  // The share of p's colour that is the hand's (0: its background's, 1: the
+  // colour of the core nearby); NaN when nothing tells (no core nearby, or the
+  // hand's colour there is its background's).
+  float HandShare(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, const cv::Mat& core,
+                  cv::Point core_at, cv::Point p) const;
   bool OnOutline(const cv::Mat& mask, cv::Point p) const;  // a 4-neighbour is not set
   bool ReachesEdge() const;  // the hand comes near an inner edge of region_
   void Adapt(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // away from last_box_
@@ -73,14 +79,17 @@ class StatisticalExtractor : public HandExtractor {
   void BlendRow(int from, int to, float rate, float* mb, float* mg, float* mr, float* inv_mm) const;
   int GainColumns() const { return (size_.width + kGainStride / 2 - 1) / kGainStride; }
 
-  static constexpr float kRimShare = 0.45f;   // TrimRim's
-  static constexpr int kTrimPasses = 3;       // TrimRim's
-  static constexpr int kAdaptRowStride = 4;   // Adapt updates every 4th row a frame
-  static constexpr int kTextureRadius = 2;    // the texture window is 5x5
-  static constexpr int kGainStride = 8;       // pixels between Gain's samples, both ways
-  static constexpr int kTrackReach = 24;      // pixels round the last hand worked on
-  static constexpr int kEdgeClearance = 4;    // the hand keeps this far from the region's edge
-  static constexpr int kFullFrameEvery = 15;  // frames
+  static constexpr float kRimShare = 0.45f;     // TrimRim's: of the window's largest distance
+  static constexpr int kNearbyRadius = 3;       // TrimRim's window is 7x7
+  static constexpr float kMinHandShare = 0.5f;  // TrimRim's: of the core's colour
+  static constexpr float kMinContrast = 8.0f;   // HandShare's: core - background, in noise sd
+  static constexpr int kTrimPasses = 3;         // TrimRim's
+  static constexpr int kAdaptRowStride = 4;     // Adapt updates every 4th row a frame
+  static constexpr int kTextureRadius = 2;      // the texture window is 5x5
+  static constexpr int kGainStride = 8;         // pixels between Gain's samples, both ways
+  static constexpr int kTrackReach = 24;        // pixels round the last hand worked on
+  static constexpr int kEdgeClearance = 4;      // the hand keeps this far from the region's edge
+  static constexpr int kFullFrameEvery = 15;    // frames
 
   ExtractorOptions o_;
   cv::Size size_;
@@ -99,7 +108,9 @@ class StatisticalExtractor : public HandExtractor {
   // at their top left; before_: TrimRim's): strong and weak evidence, the
   // squared colour distance to the background, the frame's brightness.
   cv::Mat strong_, weak_, distance_, brightness_, majority_, before_;
-  cv::Mat nearby_;  // TrimRim's: the largest distance_ of each pixel's 5x5, at its top left
+  // TrimRim's, at their top left: the largest distance_ of each pixel's 5x5;
+  // the mask two pixels in from its outline.
+  cv::Mat nearby_, core_;
   std::vector<cv::Point> candidates_, trimmed_;  // TrimRim's, reused
   // The background's brightness, its window mean and variance; where it is textured.
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
@@ -122,7 +133,7 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
   for (auto& row : row_) row.resize(size_.width);
   for (auto& sums : sums_) sums.resize(size_.width);
   for (cv::Mat* m : {&distance_, &brightness_, &nearby_}) m->create(size_, CV_32FC1);
-  for (cv::Mat* m : {&strong_, &weak_, &majority_, &before_}) m->create(size_, CV_8UC1);
+  for (cv::Mat* m : {&strong_, &weak_, &majority_, &before_, &core_}) m->create(size_, CV_8UC1);
 }
 
 void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread) {
@@ -350,18 +361,23 @@ bool StatisticalExtractor::ReachesEdge() const {
   return box.x < left || box.y < top || box.br().x > right || box.br().y > bottom;
 }
 
-void StatisticalExtractor::TrimRim(cv::Mat* mask) {
+void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::Mat* mask) {
   // An edge pixel mixes hand and background (anti-aliasing, blur, the sensor's
   // footprint, JPEG ringing); the weak threshold takes it in at a small share
-  // of hand. Keep it only when it is at least kRimShare as far from the
-  // background as the hand nearby is, so that the outline lies where the hand
-  // covers half the pixel, as in a rendered silhouette: "nearby" is the most
-  // distant pixel of the 5x5 window, which noise and texture bias upwards, so
-  // the share is under a half (0.45: on the tuning seed, of 0.3 to 0.6, the
-  // one whose worst condition's mask IoU is best; clutter prefers less, JPEG
-  // more). A few passes, as ringing and blur reach a few pixels out: the first
-  // over the outline, the next over the pixels beside those the last pass
-  // trimmed.
+  // of hand. Trim it where it is less than half hand, so that the outline lies
+  // where a rendered silhouette's does, when two tests agree:
+  //  - it is less than kRimShare as far from its background as the farthest
+  //    pixel of the 7x7 window round it (noise and texture bias that maximum
+  //    upwards, hence a share under a half);
+  //  - its colour, as a mix of its own background and of the hand's core
+  //    nearby (HandShare), is less than half the core's. Over a textured
+  //    background the first test alone trims a hand pixel whose background
+  //    happens to be like the hand and the second sees it is hand; with JPEG
+  //    colour (chroma at half resolution) the second alone is unreliable.
+  // The window, the shares and the contrast are the tuning seed's best worst
+  // condition. A few passes, as ringing and blur reach a few pixels out: the
+  // first over the outline, the next over the pixels beside those the last
+  // pass trimmed.
   const cv::Rect& box = kept_box_;
   if (box.empty()) return;
   cv::Mat inner = Head(before_, box.size());
@@ -374,16 +390,22 @@ void StatisticalExtractor::TrimRim(cv::Mat* mask) {
   // window's reach, inside work_: distance_ is this frame's there only).
   const cv::Rect around = Grown(box, 2) & work_;
   cv::Mat nearby = Head(nearby_, around.size());
-  cv::dilate(distance_(around), nearby, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}), {-1, -1},
-             1, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
+  const int side = 2 * kNearbyRadius + 1;
+  cv::dilate(distance_(around), nearby, cv::getStructuringElement(cv::MORPH_RECT, {side, side}),
+             {-1, -1}, 1, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
+  cv::Mat core = Head(core_, box.size());
+  cv::erode((*mask)(box), core, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
     trimmed_.clear();
     for (const cv::Point& p : candidates_) {
-      // d < share^2 x the 5x5 maximum (squared distances, so the share squared).
-      if (mask->at<uint8_t>(p) && OnOutline(*mask, p) &&
-          nearby.at<float>(p - around.tl()) > distance_.at<float>(p) / (kRimShare * kRimShare)) {
-        trimmed_.push_back(p);
-      }
+      if (!mask->at<uint8_t>(p) || !OnOutline(*mask, p)) continue;
+      // d < share^2 x the window's maximum (squared distances, so the share squared).
+      const bool faint =
+          nearby.at<float>(p - around.tl()) > distance_.at<float>(p) / (kRimShare * kRimShare);
+      if (!faint) continue;
+      const float share = HandShare(bgr, ig, core, box.tl(), p);
+      const bool trim = std::isnan(share) || share < kMinHandShare;
+      if (trim) trimmed_.push_back(p);
     }
     for (const cv::Point& p : trimmed_) mask->at<uint8_t>(p) = 0;
     candidates_.clear();
@@ -394,6 +416,32 @@ void StatisticalExtractor::TrimRim(cv::Mat* mask) {
       }
     }
   }
+}
+
+float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, const cv::Mat& core,
+                                      cv::Point core_at, cv::Point p) const {
+  const cv::Rect window = cv::Rect(p.x - 2, p.y - 2, 5, 5) & cv::Rect(core_at, core.size());
+  cv::Vec3i sum(0, 0, 0);
+  int n = 0;
+  for (int y = window.y; y < window.br().y; ++y) {
+    const uint8_t* c = core.ptr<uint8_t>(y - core_at.y) - core_at.x;
+    const cv::Vec3b* f = bgr.ptr<cv::Vec3b>(y);
+    for (int x = window.x; x < window.br().x; ++x) {
+      if (c[x] == 0) continue;
+      sum += cv::Vec3i(f[x]);
+      ++n;
+    }
+  }
+  if (n == 0) return NAN;
+  const size_t i = static_cast<size_t>(p.y) * size_.width + p.x;
+  const cv::Vec3f background(mb_[i], mg_[i], mr_[i]);
+  const cv::Vec3b& v = bgr.at<cv::Vec3b>(p);
+  const cv::Vec3f hand = cv::Vec3f(sum[0] * ig[0], sum[1] * ig[1], sum[2] * ig[2]) / n - background;
+  const cv::Vec3f pixel = cv::Vec3f(v[0] * ig[0], v[1] * ig[1], v[2] * ig[2]) - background;
+  const float contrast = hand.dot(hand);
+  if (contrast < kMinContrast * kMinContrast * noise2_[i])
+    return NAN;  // the hand looks like its background here
+  return pixel.dot(hand) / contrast;
 }
 
 bool StatisticalExtractor::OnOutline(const cv::Mat& mask, cv::Point p) const {
@@ -460,7 +508,7 @@ ExtractionStats StatisticalExtractor::Extract(const cv::Mat& bgr, cv::Mat* mask)
     Segment(bgr, inverse, frame, mask);
   }
   if (region_ == frame) frames_since_full_ = 0;
-  TrimRim(mask);
+  TrimRim(bgr, inverse, mask);
   last_box_ = hand_box_;
   Adapt(bgr, inverse);
   ExtractionStats stats;
