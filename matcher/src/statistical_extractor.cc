@@ -63,8 +63,13 @@ class StatisticalExtractor : public HandExtractor {
                cv::Mat* mask);
   // Into strong_, weak_, distance_ and brightness_ over work_.
   void Classify(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);
-  void TextureChanged();        // into weak_: the background's texture is gone
-  void Connect(cv::Mat* mask);  // hysteresis, small pieces, holes
+  void TextureChanged();                            // into weak_: the background's texture is gone
+  void Connect(const cv::Mat& bgr, cv::Mat* mask);  // hysteresis, small pieces, holes
+  // The frame inside `hole` (a contour of `kept`, the mask over kept_box_)
+  // has the colour of the hand round it: the hand over a background of its
+  // own colour, not a gap.
+  bool HandColouredHole(const cv::Mat& bgr, const cv::Mat& kept,
+                        const std::vector<cv::Point>& hole);
   void TrimRim(const cv::Mat& bgr, const cv::Vec3f& inverse_gain,
                cv::Mat* mask);  // edge pixels less than half hand
   // The share of p's colour that is the hand's (0: its background's, 1: the
@@ -83,13 +88,17 @@ class StatisticalExtractor : public HandExtractor {
   static constexpr int kNearbyRadius = 3;       // TrimRim's window is 7x7
   static constexpr float kMinHandShare = 0.5f;  // TrimRim's: of the core's colour
   static constexpr float kMinContrast = 8.0f;   // HandShare's: core - background, in noise sd
-  static constexpr int kTrimPasses = 3;         // TrimRim's
-  static constexpr int kAdaptRowStride = 4;     // Adapt updates every 4th row a frame
-  static constexpr int kTextureRadius = 2;      // the texture window is 5x5
-  static constexpr int kGainStride = 8;         // pixels between Gain's samples, both ways
-  static constexpr int kTrackReach = 24;        // pixels round the last hand worked on
-  static constexpr int kEdgeClearance = 4;      // the hand keeps this far from the region's edge
-  static constexpr int kFullFrameEvery = 15;    // frames
+  // HandColouredHole's largest difference of mean colours (8-bit units, about
+  // four times a webcam's noise): the tuning seed's clutter gains, pinch gaps
+  // (whose background differs from the hand) stay.
+  static constexpr double kHoleColourMatch = 12.0;
+  static constexpr int kTrimPasses = 3;       // TrimRim's
+  static constexpr int kAdaptRowStride = 4;   // Adapt updates every 4th row a frame
+  static constexpr int kTextureRadius = 2;    // the texture window is 5x5
+  static constexpr int kGainStride = 8;       // pixels between Gain's samples, both ways
+  static constexpr int kTrackReach = 24;      // pixels round the last hand worked on
+  static constexpr int kEdgeClearance = 4;    // the hand keeps this far from the region's edge
+  static constexpr int kFullFrameEvery = 15;  // frames
 
   ExtractorOptions o_;
   cv::Size size_;
@@ -306,7 +315,7 @@ void StatisticalExtractor::TextureChanged() {
   }
 }
 
-void StatisticalExtractor::Connect(cv::Mat* mask) {
+void StatisticalExtractor::Connect(const cv::Mat& bgr, cv::Mat* mask) {
   // A weak pixel needs weak neighbours (a 3x3 majority): noise makes lone weak
   // pixels, which would otherwise chain onto the hand's outline.
   cv::Mat majority = Head(majority_, region_.size());
@@ -336,7 +345,9 @@ void StatisticalExtractor::Connect(cv::Mat* mask) {
   }
   if (o_.fill_holes <= 0 || kept_box_.empty()) return;
   // Holes: background pieces enclosed by the mask, filled when small (a finger
-  // crossing a background of its own colour), left when large (the gap of a pinch).
+  // crossing a background of its own colour) or when the frame inside has the
+  // colour of the hand round them (a palm over a patch of its own colour),
+  // left otherwise (the gap of a pinch shows the background).
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
   cv::Mat kept = (*mask)(kept_box_);
@@ -344,10 +355,29 @@ void StatisticalExtractor::Connect(cv::Mat* mask) {
   small_holes_.clear();
   for (size_t i = 0; i < contours.size(); ++i) {
     if (hierarchy[i][3] < 0) continue;  // an outer contour
-    if (cv::contourArea(contours[i]) <= o_.fill_holes) small_holes_.push_back(contours[i]);
+    if (cv::contourArea(contours[i]) <= o_.fill_holes || HandColouredHole(bgr, kept, contours[i])) {
+      small_holes_.push_back(contours[i]);
+    }
   }
   // All at once: a call per hole costs a pass over the image each.
   if (!small_holes_.empty()) cv::drawContours(kept, small_holes_, -1, 255, cv::FILLED);
+}
+
+bool StatisticalExtractor::HandColouredHole(const cv::Mat& bgr, const cv::Mat& kept,
+                                            const std::vector<cv::Point>& hole) {
+  const int ring = 3;  // pixels of hand round the hole compared with it
+  const cv::Rect r = Grown(cv::boundingRect(hole), ring) & cv::Rect({}, kept.size());
+  cv::Mat inside = cv::Mat::zeros(r.size(), CV_8UC1);
+  cv::drawContours(inside, std::vector<std::vector<cv::Point>>{hole}, 0, 255, cv::FILLED,
+                   cv::LINE_8, cv::noArray(), 0, -r.tl());
+  cv::Mat around;
+  cv::dilate(inside, around,
+             cv::getStructuringElement(cv::MORPH_RECT, {2 * ring + 1, 2 * ring + 1}));
+  around &= ~inside;
+  around &= kept(r);
+  const cv::Mat frame = bgr(r + kept_box_.tl());
+  const cv::Scalar in = cv::mean(frame, inside), out = cv::mean(frame, around);
+  return cv::norm(in - out) < kHoleColourMatch;
 }
 
 bool StatisticalExtractor::ReachesEdge() const {
@@ -494,7 +524,7 @@ void StatisticalExtractor::Segment(const cv::Mat& bgr, const cv::Vec3f& inverse_
   region_ = region;
   work_ = Grown(region, kTextureRadius) & cv::Rect({}, size_);
   Classify(bgr, inverse_gain);
-  Connect(mask);
+  Connect(bgr, mask);
 }
 
 ExtractionStats StatisticalExtractor::Extract(const cv::Mat& bgr, cv::Mat* mask) {
