@@ -75,8 +75,9 @@ class StatisticalExtractor : public HandExtractor {
   // The share of p's colour that is the hand's (0: its background's, 1: the
   // colour of the core nearby); NaN when nothing tells (no core nearby, or the
   // hand's colour there is its background's).
-  float HandShare(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, const cv::Mat& core,
-                  cv::Point core_at, cv::Point p) const;
+  // core_sums_ and core_count_ must hold the core over `box`.
+  float HandShare(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, const cv::Rect& box,
+                  cv::Point p) const;
   bool OnOutline(const cv::Mat& mask, cv::Point p) const;  // a 4-neighbour is not set
   bool ReachesEdge() const;  // the hand comes near an inner edge of region_
   void Adapt(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // away from last_box_
@@ -117,9 +118,10 @@ class StatisticalExtractor : public HandExtractor {
   // at their top left; before_: TrimRim's): strong and weak evidence, the
   // squared colour distance to the background, the frame's brightness.
   cv::Mat strong_, weak_, distance_, brightness_, majority_, before_;
-  // TrimRim's, at their top left: the largest distance_ of each pixel's 5x5;
-  // the mask two pixels in from its outline.
-  cv::Mat nearby_, core_;
+  // TrimRim's, at their top left: the largest distance_ of each pixel's
+  // window; the mask two pixels in from its outline (the core), the frame
+  // there, and their integral images (sums of colour and of 255 per pixel).
+  cv::Mat nearby_, core_, core_colour_, core_sums_, core_count_;
   std::vector<cv::Point> candidates_, trimmed_;  // TrimRim's, reused
   // The background's brightness, its window mean and variance; where it is textured.
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
@@ -143,6 +145,9 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
   for (auto& sums : sums_) sums.resize(size_.width);
   for (cv::Mat* m : {&distance_, &brightness_, &nearby_}) m->create(size_, CV_32FC1);
   for (cv::Mat* m : {&strong_, &weak_, &majority_, &before_, &core_}) m->create(size_, CV_8UC1);
+  core_colour_.create(size_, CV_8UC3);
+  core_sums_.create(size_ + cv::Size(1, 1), CV_32SC3);
+  core_count_.create(size_ + cv::Size(1, 1), CV_32SC1);
 }
 
 void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread) {
@@ -425,6 +430,14 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
              {-1, -1}, 1, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
   cv::Mat core = Head(core_, box.size());
   cv::erode((*mask)(box), core, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+  // HandShare's window sums from integral images: four reads a pixel, not 25.
+  cv::Mat colour = Head(core_colour_, box.size());
+  colour.setTo(0);
+  bgr(box).copyTo(colour, core);
+  cv::Mat sums = Head(core_sums_, box.size() + cv::Size(1, 1));
+  cv::Mat count = Head(core_count_, box.size() + cv::Size(1, 1));
+  cv::integral(colour, sums, CV_32S);
+  cv::integral(core, count, CV_32S);
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
     trimmed_.clear();
     for (const cv::Point& p : candidates_) {
@@ -433,7 +446,7 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
       const bool faint =
           nearby.at<float>(p - around.tl()) > distance_.at<float>(p) / (kRimShare * kRimShare);
       if (!faint) continue;
-      const float share = HandShare(bgr, ig, core, box.tl(), p);
+      const float share = HandShare(bgr, ig, box, p);
       const bool trim = std::isnan(share) || share < kMinHandShare;
       if (trim) trimmed_.push_back(p);
     }
@@ -448,20 +461,17 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   }
 }
 
-float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, const cv::Mat& core,
-                                      cv::Point core_at, cv::Point p) const {
-  const cv::Rect window = cv::Rect(p.x - 2, p.y - 2, 5, 5) & cv::Rect(core_at, core.size());
-  cv::Vec3i sum(0, 0, 0);
-  int n = 0;
-  for (int y = window.y; y < window.br().y; ++y) {
-    const uint8_t* c = core.ptr<uint8_t>(y - core_at.y) - core_at.x;
-    const cv::Vec3b* f = bgr.ptr<cv::Vec3b>(y);
-    for (int x = window.x; x < window.br().x; ++x) {
-      if (c[x] == 0) continue;
-      sum += cv::Vec3i(f[x]);
-      ++n;
-    }
-  }
+float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, const cv::Rect& box,
+                                      cv::Point p) const {
+  // The 5x5 window round p, inside box, in the integral images' coordinates.
+  const cv::Rect w = (cv::Rect(p.x - 2, p.y - 2, 5, 5) & box) - box.tl();
+  const auto window_sum = [&w](const cv::Mat& integral, auto zero) {
+    using T = decltype(zero);
+    return integral.at<T>(w.br().y, w.br().x) - integral.at<T>(w.y, w.br().x) -
+           integral.at<T>(w.br().y, w.x) + integral.at<T>(w.y, w.x);
+  };
+  const int n = window_sum(core_count_, int{}) / 255;
+  const cv::Vec3i sum = window_sum(core_sums_, cv::Vec3i{});
   if (n == 0) return NAN;
   const size_t i = static_cast<size_t>(p.y) * size_.width + p.x;
   const cv::Vec3f background(mb_[i], mg_[i], mr_[i]);
