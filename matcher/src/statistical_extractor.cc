@@ -69,7 +69,7 @@ class StatisticalExtractor : public HandExtractor {
   // has the colour of the hand round it: the hand over a background of its
   // own colour, not a gap.
   bool HandColouredHole(const cv::Mat& bgr, const cv::Mat& kept,
-                        const std::vector<cv::Point>& hole);
+                        const std::vector<cv::Point>& hole) const;
   void TrimRim(const cv::Mat& bgr, const cv::Vec3f& inverse_gain,
                cv::Mat* mask);  // edge pixels less than half hand
   // The share of p's colour that is the hand's (0: its background's, 1: the
@@ -369,7 +369,7 @@ void StatisticalExtractor::Connect(const cv::Mat& bgr, cv::Mat* mask) {
 }
 
 bool StatisticalExtractor::HandColouredHole(const cv::Mat& bgr, const cv::Mat& kept,
-                                            const std::vector<cv::Point>& hole) {
+                                            const std::vector<cv::Point>& hole) const {
   const int ring = 3;  // pixels of hand round the hole compared with it
   const cv::Rect r = Grown(cv::boundingRect(hole), ring) & cv::Rect({}, kept.size());
   cv::Mat inside = cv::Mat::zeros(r.size(), CV_8UC1);
@@ -421,8 +421,8 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   cv::bitwise_xor((*mask)(box), inner, inner);  // set, with a neighbour not set
   cv::findNonZero(inner, candidates_);
   for (cv::Point& p : candidates_) p += box.tl();
-  // "Nearby" once for all passes: a 5x5 maximum filter over the box (and the
-  // window's reach, inside work_: distance_ is this frame's there only).
+  // "Nearby" once for all passes: the window's maximum filter over the box and
+  // two pixels round it, inside work_ (distance_ is this frame's there only).
   const cv::Rect around = Grown(box, 2) & work_;
   cv::Mat nearby = Head(nearby_, around.size());
   const int side = 2 * kNearbyRadius + 1;
@@ -479,8 +479,8 @@ float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, c
   const cv::Vec3f hand = cv::Vec3f(sum[0] * ig[0], sum[1] * ig[1], sum[2] * ig[2]) / n - background;
   const cv::Vec3f pixel = cv::Vec3f(v[0] * ig[0], v[1] * ig[1], v[2] * ig[2]) - background;
   const float contrast = hand.dot(hand);
-  if (contrast < kMinContrast * kMinContrast * noise2_[i])
-    return NAN;  // the hand looks like its background here
+  // The hand looks like its background here: no share to tell.
+  if (contrast < kMinContrast * kMinContrast * noise2_[i]) return NAN;
   return pixel.dot(hand) / contrast;
 }
 

@@ -2,9 +2,8 @@
 
 #include <algorithm>
 
-#include "handpose/features/run_pieces.h"
-
 #include "handpose/core/error.h"
+#include "handpose/features/run_pieces.h"
 
 namespace handpose {
 

@@ -79,17 +79,17 @@ void FindRunPieces(const cv::Mat& binary, RunPieces* out) {
     }
     previous = current;
   }
-  // Number the pieces in the order of their first run: raster order.
+  // Join keeps the lower run as a root, so a piece's root is its first run
+  // and is numbered before any other run of it: raster order.
   out->area.clear();
-  std::vector<int>& number = parent;  // a root's number, once it has one (stored as -1 - n)
   for (size_t i = 0; i < runs.size(); ++i) {
-    int r = static_cast<int>(i);
-    while (number[r] >= 0 && number[r] != r) r = number[r];
-    if (number[r] >= 0) {  // a root without a number yet
-      number[r] = -1 - out->count();
+    const int root = Root(parent, static_cast<int>(i));
+    if (root == static_cast<int>(i)) {
+      runs[i].piece = out->count();
       out->area.push_back(0);
+    } else {
+      runs[i].piece = runs[root].piece;
     }
-    runs[i].piece = -1 - number[r];
     out->area[runs[i].piece] += runs[i].to - runs[i].from;
   }
 }
