@@ -3,6 +3,7 @@
 #include <opencv2/core/hal/intrin.hpp>
 
 #include <algorithm>
+#include <optional>
 
 namespace handpose {
 
@@ -63,48 +64,75 @@ WindowSums::WindowSums(const cv::Mat& a, const cv::Mat& b, int radius, const cv:
                        const cv::Rect& bounds)
     : a_(a), b_(b), radius_(radius), area_(area), bounds_(bounds), y_(area.y) {
   for (auto& c : columns_) c.assign(area.width + 2 * radius, 0.0f);
-  for (int y = area.y - radius; y <= area.y + radius; ++y) AddRow(y, 1);
+  for (int y = area.y - radius; y <= area.y + radius; ++y) SlideRows(y, std::nullopt);
 }
 
-void WindowSums::AddRow(int y, float sign) {
-  y = std::clamp(y, bounds_.y, bounds_.br().y - 1);
-  const float* a = a_.ptr<float>(y);
-  const float* b = b_.ptr<float>(y);
+void WindowSums::SlideRows(int in, std::optional<int> out) {
+  const auto row = [this](const cv::Mat& m, int y) {
+    return m.ptr<float>(std::clamp(y, bounds_.y, bounds_.br().y - 1));
+  };
+  const float *a_in = row(a_, in), *b_in = row(b_, in);
+  const float *a_out = row(a_, out.value_or(in)), *b_out = row(b_, out.value_or(in));
+  const float keep_out = out ? -1.0f : 0.0f;  // -1: subtract row `out`
   float* __restrict sa = columns_[0].data();
   float* __restrict saa = columns_[1].data();
   float* __restrict sab = columns_[2].data();
   const int n = static_cast<int>(columns_[0].size());
   const int from = area_.x - radius_;  // the column of index 0
-  // Columns inside bounds, then those past its edges (repeating them).
+  // Columns inside bounds, then those past its edges (repeating them). Row
+  // `in` added before row `out` is taken off, each as a sum of its own: the
+  // same arithmetic as two passes, in one.
   const int lo = std::max(0, bounds_.x - from), hi = std::min(n, bounds_.br().x - from);
-  for (int i = lo; i < hi; ++i) {
-    const float v = sign * a[from + i];
-    sa[i] += v;
-    saa[i] += v * a[from + i];
-    sab[i] += v * b[from + i];
+  int i = lo;
+#if CV_SIMD
+  // By hand: seven arrays are too many for the compiler's alias checks.
+  const cv::v_float32 vkeep = cv::vx_setall_f32(keep_out);
+  for (; i + cv::v_float32::nlanes <= hi; i += cv::v_float32::nlanes) {
+    const int j = from + i;
+    const cv::v_float32 ai = cv::vx_load(a_in + j), ao = cv::vx_load(a_out + j);
+    const cv::v_float32 vo = vkeep * ao;
+    cv::v_store(sa + i, (cv::vx_load(sa + i) + ai) + vo);
+    cv::v_store(saa + i, (cv::vx_load(saa + i) + ai * ai) + vo * ao);
+    cv::v_store(sab + i,
+                (cv::vx_load(sab + i) + ai * cv::vx_load(b_in + j)) + vo * cv::vx_load(b_out + j));
   }
-  for (int i = 0; i < lo; ++i) {
-    sa[i] = sa[lo], saa[i] = saa[lo], sab[i] = sab[lo];
+#endif
+  for (; i < hi; ++i) {
+    const float ai = a_in[from + i], ao = a_out[from + i];
+    const float vo = keep_out * ao;
+    sa[i] = (sa[i] + ai) + vo;
+    saa[i] = (saa[i] + ai * ai) + vo * ao;
+    sab[i] = (sab[i] + ai * b_in[from + i]) + vo * b_out[from + i];
   }
-  for (int i = hi; i < n; ++i) {
-    sa[i] = sa[hi - 1], saa[i] = saa[hi - 1], sab[i] = sab[hi - 1];
+  for (int e = 0; e < lo; ++e) {
+    sa[e] = sa[lo], saa[e] = saa[lo], sab[e] = sab[lo];
+  }
+  for (int e = hi; e < n; ++e) {
+    sa[e] = sa[hi - 1], saa[e] = saa[hi - 1], sab[e] = sab[hi - 1];
   }
 }
 
 void WindowSums::NextRow(float* sum_a, float* sum_aa, float* sum_ab) {
-  if (y_ > area_.y) {
-    AddRow(y_ + radius_, 1);
-    AddRow(y_ - radius_ - 1, -1);
-  }
+  if (y_ > area_.y) SlideRows(y_ + radius_, y_ - radius_ - 1);
   ++y_;
   float* out[3] = {sum_a, sum_aa, sum_ab};
+  const int width = area_.width, taps = 2 * radius_ + 1;
   for (int k = 0; k < 3; ++k) {
     const float* c = columns_[k].data();
     float* __restrict o = out[k];
-    // A pass per offset: each vectorises, where one loop over the offsets inside would not.
-    std::copy(c, c + area_.width, o);
-    for (int d = 1; d <= 2 * radius_; ++d) {
-      for (int x = 0; x < area_.width; ++x) o[x] += c[x + d];
+    int x = 0;
+#if CV_SIMD
+    // The window's columns added left to right, as in the tail.
+    for (; x + cv::v_float32::nlanes <= width; x += cv::v_float32::nlanes) {
+      cv::v_float32 sum = cv::vx_load(c + x);
+      for (int d = 1; d < taps; ++d) sum = sum + cv::vx_load(c + x + d);
+      cv::v_store(o + x, sum);
+    }
+#endif
+    for (; x < width; ++x) {
+      float sum = c[x];
+      for (int d = 1; d < taps; ++d) sum += c[x + d];
+      o[x] = sum;
     }
   }
 }

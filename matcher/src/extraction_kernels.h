@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 namespace handpose {
@@ -31,7 +32,9 @@ class WindowSums {
   void NextRow(float* sum_a, float* sum_aa, float* sum_ab);
 
  private:
-  void AddRow(int y, float sign);  // row y (clamped into bounds_) into the column sums
+  // Row `in` into the column sums and row `out`, if any, out of them; rows
+  // are clamped into bounds_.
+  void SlideRows(int in, std::optional<int> out);
 
   const cv::Mat &a_, &b_;
   int radius_;

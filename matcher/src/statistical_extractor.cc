@@ -50,6 +50,15 @@ cv::Rect Grown(const cv::Rect& r, int by) {
 // size every frame, and reallocating costs more than the work (page faults).
 cv::Mat Head(const cv::Mat& buffer, cv::Size size) { return buffer(cv::Rect({}, size)); }
 
+#if CV_SIMD
+// Sixteen lanes of four float-compare masks (all bits set or none) as bytes
+// (255 or 0), in order.
+cv::v_int8 PackMasks(const std::array<cv::v_int32, 4>& m) {
+  return cv::v_pack(cv::v_pack(m[0], m[1]), cv::v_pack(m[2], m[3]));
+}
+
+#endif
+
 class StatisticalExtractor : public HandExtractor {
  public:
   StatisticalExtractor(const ExtractorOptions& options, const BackgroundModel& background);
@@ -264,10 +273,8 @@ void StatisticalExtractor::Classify(const cv::Mat& bgr, const cv::Vec3f& ig) {
         vs[j] = cv::v_reinterpret_as_s32(strong);  // all bits set: -1, packs to 255
         vw[j] = cv::v_reinterpret_as_s32(weak);
       }
-      cv::v_store(reinterpret_cast<schar*>(s + i),
-                  cv::v_pack(cv::v_pack(vs[0], vs[1]), cv::v_pack(vs[2], vs[3])));
-      cv::v_store(reinterpret_cast<schar*>(w + i),
-                  cv::v_pack(cv::v_pack(vw[0], vw[1]), cv::v_pack(vw[2], vw[3])));
+      cv::v_store(reinterpret_cast<schar*>(s + i), PackMasks(vs));
+      cv::v_store(reinterpret_cast<schar*>(w + i), PackMasks(vw));
     }
 #endif
     for (; i < n; ++i) {
@@ -308,7 +315,29 @@ void StatisticalExtractor::TextureChanged() {
     const float* mb = bg_lum_mean_.ptr<float>(y) + near.x;
     const float* vb = bg_lum_var_.ptr<float>(y) + near.x;
     uint8_t* __restrict w = weak_.ptr<uint8_t>(y) + near.x;
-    for (int x = 0; x < near.width; ++x) {  // branch-free, so that it vectorises
+    int x = 0;
+#if CV_SIMD
+    // By hand: the compiler does not vectorise the tail's mix of float and byte.
+    // The same arithmetic in the same order.
+    const cv::v_float32 vpp = cv::vx_setall_f32(per_pixel), vmin = cv::vx_setall_f32(min_var),
+                        vmax = cv::vx_setall_f32(max_ncc2), zero = cv::vx_setzero_f32();
+    constexpr int q = cv::v_float32::nlanes;
+    for (; x + 4 * q <= near.width; x += 4 * q) {
+      std::array<cv::v_int32, 4> hidden;
+      for (int j = 0; j < 4; ++j) {
+        const int k = x + j * q;
+        const cv::v_float32 mi = cv::vx_load(sa + k) * vpp;
+        const cv::v_float32 vi = cv::v_max(cv::vx_load(saa + k) * vpp - mi * mi, zero);
+        const cv::v_float32 cov = cv::vx_load(sab + k) * vpp - mi * cv::vx_load(mb + k);
+        const cv::v_float32 vbk = cv::vx_load(vb + k);
+        hidden[j] = cv::v_reinterpret_as_s32((vbk >= vmin) &
+                                             ((cov <= zero) | (cov * cov < vmax * vi * vbk)));
+      }
+      schar* out = reinterpret_cast<schar*>(w + x);
+      cv::v_store(out, cv::vx_load(out) | PackMasks(hidden));
+    }
+#endif
+    for (; x < near.width; ++x) {
       const float mi = sa[x] * per_pixel;
       const float vi = std::max(saa[x] * per_pixel - mi * mi, 0.0f);
       const float cov = sab[x] * per_pixel - mi * mb[x];
