@@ -12,7 +12,7 @@ if(HANDPOSE_BUILD_MATCHER)
             src/view_plausibility.cc src/placement.cc src/pose_estimator.cc src/pose_refiner.cc
             src/pose_search.cc
             src/result_writer.cc src/temporal_filter.cc src/stereo_source.cc src/pipeline.cc
-            src/robot_sink.cc src/calibration.cc
+            src/robot_sink.cc src/calibration.cc src/operator_view.cc
     PUBLIC handpose_database handpose_features handpose_hand handpose_render handpose_robot
            opencv_videoio
     PRIVATE fmt::fmt TBB::tbb nlohmann_json::nlohmann_json opencv_calib3d ${CMAKE_DL_LIBS})
@@ -30,7 +30,7 @@ if(HANDPOSE_BUILD_MATCHER)
   handpose_tool(handmatch
     SOURCES tools/handmatch.cc tools/command_eval.cc tools/command_eval_file.cc
             tools/command_run.cc tools/extractor_options.cc tools/estimator_options.cc
-            tools/command_calibrate.cc
+            tools/command_calibrate.cc tools/view_sink.cc
     LIBS handpose_matcher handpose_eval handpose_robot fmt::fmt opencv_highgui opencv_calib3d
          ${CMAKE_DL_LIBS})
   if(HANDPOSE_BUILD_RGBD)

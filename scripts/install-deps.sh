@@ -28,6 +28,7 @@ packages=(
   python3-rospy python3-sensor-msgs python3-std-msgs python3-tf2-msgs # ... and their test
   slurm-wlm munge        # the cluster scripts' test on a one-node Slurm
   libpcl-dev libfreenect-dev # the RGB-D front end (PCL; a live Kinect v1)
+  xvfb x11-apps x11-utils xdotool # the viewer's test: a virtual display, a screenshot, keys
 )
 
 missing=()

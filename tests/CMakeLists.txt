@@ -78,7 +78,7 @@ if(HANDPOSE_BUILD_MATCHER)
   handpose_gtest(matcher_tests
     SOURCES matcher/frame_source_test.cc matcher/view_plausibility_test.cc
             matcher/hand_extractor_test.cc matcher/pose_search_test.cc
-            matcher/temporal_filter_test.cc
+            matcher/temporal_filter_test.cc matcher/operator_view_test.cc
     LIBS handpose_matcher)
   # frame_source_test reads the pattern parser, internal to the matcher.
   target_include_directories(matcher_tests PRIVATE ${CMAKE_SOURCE_DIR}/matcher/src)
@@ -123,6 +123,13 @@ if(HANDPOSE_BUILD_MATCHER AND HANDPOSE_BUILD_BUILDER)
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/matcher/python/handpose_module_test.py
               ${HANDDB} ${HANDMATCH} ${grids}/small.yaml ${HANDPOSE_MODELS_DIR}/clips/demo)
     set_tests_properties(python_module_matches_the_tools PROPERTIES TIMEOUT 300
+                         ENVIRONMENT PYTHONPATH=${CMAKE_BINARY_DIR}/python)
+    # The operator's viewer: --record, SIGUSR1, and --show under Xvfb (its
+    # screenshot in the build folder, to look at).
+    add_test(NAME handmatch_viewer_records_and_shows
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/matcher/handmatch_viewer_test.py
+              ${HANDDB} ${HANDMATCH} ${grids}/small.yaml ${CMAKE_BINARY_DIR}/viewer_screenshot.png)
+    set_tests_properties(handmatch_viewer_records_and_shows PROPERTIES TIMEOUT 300
                          ENVIRONMENT PYTHONPATH=${CMAKE_BINARY_DIR}/python)
   endif()
   add_test(NAME handdb_bad_input_and_damage

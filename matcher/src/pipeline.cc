@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "handpose/core/error.h"
+#include "handpose/core/log.h"
 
 namespace handpose {
 
@@ -66,7 +67,16 @@ FrameResult Pipeline::Step(const StereoFrame& input) {
   return result;
 }
 
-PipelineSummary Pipeline::Run(const std::atomic<int>* stop) {
+void Pipeline::RecaptureBackground() {
+  if (source_->RecaptureBackground()) {
+    estimator_->SetBackground(source_->background());
+    LogInfo("background taken afresh from {} frame pairs", source_->background()[0].frames());
+  } else {
+    LogWarning("the background could not be taken afresh (the streams ended?): kept the old one");
+  }
+}
+
+PipelineSummary Pipeline::Run(const std::atomic<int>* stop, std::atomic<int>* recapture) {
   HANDPOSE_CHECK(source_ != nullptr);  // Run needs the source constructor
   StereoFrame input;
   while (options_.max_frames < 0 || summary_.frames < options_.max_frames) {
@@ -74,6 +84,7 @@ PipelineSummary Pipeline::Run(const std::atomic<int>* stop) {
       summary_.interrupted = true;
       break;
     }
+    if (recapture != nullptr && recapture->exchange(0) != 0) RecaptureBackground();
     if (!source_->Next(&input)) break;
     Step(input);
   }

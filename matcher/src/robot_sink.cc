@@ -50,6 +50,10 @@ RobotFrame RobotSink::Drive(long long frame, double time_s, bool hand, double co
   f.wall_s =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   for (auto& output : outputs_) output->Publish(f);
+  for (BarrettSerialLink* link : links_) {
+    MotorCounts actual;
+    if (!f.read_back && link->Positions(&actual)) f.read_back = actual;
+  }
   return f;
 }
 

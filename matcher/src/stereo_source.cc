@@ -111,6 +111,18 @@ void CameraStereoSource::TakeBackground() {
   }
 }
 
+bool CameraStereoSource::RecaptureBackground() {
+  std::array<BackgroundModel, 2> fresh;
+  StereoFrame f;
+  for (int i = 0; i < options_.background_frames && Next(&f); ++i) {
+    if (!f.usable) continue;
+    for (int cam = 0; cam < 2; ++cam) fresh[cam].Add(f.images[cam]);
+  }
+  if (fresh[0].empty()) return false;
+  background_ = std::move(fresh);
+  return true;
+}
+
 std::string CameraStereoSource::Describe(int cam) const {
   const FrameSource& s = streams_[cam];
   return fmt::format(

@@ -1,14 +1,9 @@
 // handmatch run --db DB.h5 --cam0 SRC --cam1 SRC [--background K | --bg0 IMG --bg1 IMG]
-//               [--out FILE.jsonl|FILE.csv] [--robot ...] [--show] ...
-#include <dlfcn.h>
+//               [--out FILE.jsonl|FILE.csv] [--robot ...] [--show] [--record VIEW.avi] ...
 #include <sys/resource.h>
-
-#include <opencv2/highgui.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <fmt/format.h>
 #include <cstdio>
-#include <cstdlib>
 #include <future>
 #include <memory>
 
@@ -21,6 +16,7 @@
 #include "handpose/matcher/result_writer.h"
 #include "handpose/matcher/robot_sink.h"
 #include "stop_signals.h"
+#include "view_sink.h"
 
 namespace handpose::cli {
 namespace {
@@ -34,6 +30,8 @@ struct RunArgs {
   bool mirror0 = false, mirror1 = false;
   int threads = 1;
   bool show = false;
+  std::string record;
+  OperatorViewOptions view;
   long long max_frames = -1;
   double fps = 0;
   bool no_verify = false;
@@ -47,45 +45,6 @@ struct RunArgs {
 };
 
 constexpr int kDefaultBackgroundFrames = 10;
-
-// A window needs a display the GUI library can reach; without one OpenCV's Qt
-// backend aborts. Checked with libX11 itself (loaded only for this).
-void RequireDisplay() {
-  if (const char* qpa = std::getenv("QT_QPA_PLATFORM"); qpa != nullptr && *qpa != '\0') return;
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0') {
-    throw EnvironmentError("--show", "no display: DISPLAY is not set");
-  }
-  void* x11 = dlopen("libX11.so.6", RTLD_NOW | RTLD_LOCAL);
-  if (x11 == nullptr) throw EnvironmentError("--show", "libX11 is not installed");
-  using Open = void* (*)(const char*);
-  using Close = int (*)(void*);
-  const auto open = reinterpret_cast<Open>(dlsym(x11, "XOpenDisplay"));
-  const auto close = reinterpret_cast<Close>(dlsym(x11, "XCloseDisplay"));
-  void* connection = open != nullptr ? open(display) : nullptr;
-  if (connection != nullptr && close != nullptr) close(connection);
-  if (connection == nullptr) {
-    throw EnvironmentError("--show", fmt::format("cannot reach the display '{}'", display));
-  }
-}
-
-// --show: both frames and a line of text in a window.
-class ViewerSink : public FrameSink {
- public:
-  void Consume(FrameResult* r) override {
-    if (!r->input->usable) return;
-    const Estimate& e = r->estimate;
-    cv::Mat view;
-    cv::hconcat(r->input->images[0], r->input->images[1], view);
-    cv::putText(view,
-                e.hand ? fmt::format("frame {} camera {} conf {:.2f}", r->input->index, e.camera,
-                                     e.confidence)
-                       : fmt::format("frame {} no hand", r->input->index),
-                {5, 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 255, 255}, 1);
-    cv::imshow("handmatch", view);
-    cv::waitKey(1);
-  }
-};
 
 EstimatorOptions EstimatorOptionsOf(const RunArgs& a) {
   EstimatorOptions o = a.options;
@@ -116,6 +75,8 @@ int Run(const RunArgs& a) {
   options.Check();
   const Handedness hand = ParseHandedness(a.hand, "--hand");
   if (a.show) RequireDisplay();
+  a.view.Check();
+  if (!a.record.empty()) CheckVideoPath(a.record);
   // The structure is checked now; the checksums and values (a full read) on
   // another thread while the mesh loads and the background is taken, and
   // waited for before anything is written or sent.
@@ -151,10 +112,20 @@ int Run(const RunArgs& a) {
   if (robot) pipeline.AddSink(robot.get());  // first: the writer records what was sent
   pipeline.AddSink(&writer);
   if (masks) pipeline.AddSink(masks.get());
-  ViewerSink viewer;
-  if (a.show) pipeline.AddSink(&viewer);
+  std::unique_ptr<OperatorView> view;
+  std::unique_ptr<ViewSink> viewer;
+  if (a.show || !a.record.empty()) {
+    view = std::make_unique<OperatorView>(
+        a.view, model, CameraRig::Parse(db.header().rig, db.path() + " (rig attribute)"),
+        options.mirror);
+    ViewSinkOptions v{a.show, a.record, source.stream(0).fps(), &g_stop_signals,
+                      &g_background_requests};
+    viewer = std::make_unique<ViewSink>(v, view.get());
+    pipeline.AddSink(viewer.get());
+  }
   InstallStopSignals();
-  const PipelineSummary s = pipeline.Run(&g_stop_signals);
+  InstallBackgroundSignal();
+  const PipelineSummary s = pipeline.Run(&g_stop_signals, &g_background_requests);
   const double n = std::max<long long>(s.frames, 1);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -162,7 +133,7 @@ int Run(const RunArgs& a) {
       "{} frame pairs{}, hand found in {} ({:.1f}%); {:.0f} frame pairs/s (mean {:.0f} us: "
       "extraction {:.0f}, features {:.0f}, search {:.0f}, refine {:.0f}, filter {:.0f}); peak "
       "memory {:.0f} MB",
-      s.frames, s.interrupted ? " (stopped by a signal)" : "", s.with_hand, 100.0 * s.with_hand / n,
+      s.frames, s.interrupted ? " (stopped)" : "", s.with_hand, 100.0 * s.with_hand / n,
       s.pairs_per_second(), s.latency_us / n, s.stages.extraction_us / n, s.stages.features_us / n,
       s.stages.search_us / n, s.stages.refine_us / n, s.stages.filter_us / n,
       usage.ru_maxrss / 1024.0);
@@ -213,7 +184,14 @@ Action AddRunCommand(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "1, or 2 to extract the cameras in parallel")
       ->check(CLI::Range(1, 2))
       ->capture_default_str();
-  cmd->add_flag("--show", a->show, "show the frames and the estimate in a window");
+  cmd->add_flag("--show", a->show,
+                "a window with both frames, the masks' outlines, the estimated hand, the angles "
+                "and the robot (keys: q quit, p pause, b take the background afresh)");
+  cmd->add_option("--record", a->record,
+                  "write the --show picture to a video (.avi or .mp4), with or without a window");
+  cmd->add_option("--view-scale", a->view.scale,
+                  "the picture's camera panels, x the database's size")
+      ->capture_default_str();
   cmd->add_option("--masks", a->masks,
                   "write each frame pair's hand masks as DIR/mask_FRAME.png (to check extraction)");
   cmd->add_option("--max-frames", a->max_frames, "stop after this many frame pairs");

@@ -1,6 +1,7 @@
 // SIGINT and SIGTERM in handmatch's frame loops (docs/exit-codes.md): the first
 // asks the loop to stop after the frame in hand, so that the output is finished
-// and the summary printed; a second exits at once.
+// and the summary printed; a second exits at once. SIGUSR1 takes the background
+// afresh.
 #pragma once
 
 #include <unistd.h>
@@ -25,5 +26,13 @@ inline void InstallStopSignals() {
 }
 
 inline bool StopRequested() { return g_stop_signals.load() > 0; }
+
+// SIGUSR1 asks handmatch run to take the background afresh from the next
+// frames (Pipeline::Run's recapture), as the viewer's b key does.
+inline std::atomic<int> g_background_requests{0};
+
+extern "C" inline void OnBackgroundSignal(int) { g_background_requests.store(1); }
+
+inline void InstallBackgroundSignal() { std::signal(SIGUSR1, OnBackgroundSignal); }
 
 }  // namespace handpose::cli

@@ -110,7 +110,7 @@ wait "$pid"
 rc=$?
 set -e
 [ "$rc" -eq 0 ] || fail "SIGINT: exit $rc"
-grep -q "frame pairs (stopped by a signal)" "$dir/int.err" || fail "no summary after SIGINT"
+grep -q "frame pairs (stopped)" "$dir/int.err" || fail "no summary after SIGINT"
 lines=$(wc -l < "$dir/int.jsonl")
 [ "$lines" -gt 10 ] && [ "$lines" -lt 150 ] || fail "SIGINT: $lines lines"
 tail -c 2 "$dir/int.jsonl" | grep -q '}' || fail "the last line is not complete"

@@ -65,7 +65,10 @@ class Pipeline {
   void AddSink(FrameSink* sink);
   // Runs until the source ends, max_frames, or *stop becomes non-zero (checked
   // between pairs: the pair in hand is finished and reaches every sink).
-  PipelineSummary Run(const std::atomic<int>* stop = nullptr);
+  // Whenever *recapture is non-zero (a key, a signal) it is reset and the
+  // background taken afresh from the source's next frames.
+  PipelineSummary Run(const std::atomic<int>* stop = nullptr,
+                      std::atomic<int>* recapture = nullptr);
   // One pair through the estimator and every sink; `input` must outlive the
   // result (it points at it). Throws InputError when the database file was
   // rewritten under the run, and whatever a sink throws.
@@ -74,6 +77,7 @@ class Pipeline {
 
  private:
   void Process(const StereoFrame& input, FrameResult* result);
+  void RecaptureBackground();  // from the source, into the estimator
 
   StereoSource* source_ = nullptr;
   PoseEstimator* estimator_;

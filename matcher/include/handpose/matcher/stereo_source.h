@@ -31,6 +31,10 @@ class StereoSource {
   virtual bool Next(StereoFrame* frame) = 0;
   virtual const std::array<BackgroundModel, 2>& background() const = 0;
   virtual cv::Size size() const = 0;
+  // Takes the background afresh from the next frames (the operator stepped
+  // out of view, the light changed); false, keeping the old one, when the
+  // source cannot or the streams ended first.
+  virtual bool RecaptureBackground() { return false; }
 };
 
 struct CameraSourceOptions {
@@ -58,6 +62,9 @@ class CameraStereoSource : public StereoSource {
   bool Next(StereoFrame* frame) override;
   const std::array<BackgroundModel, 2>& background() const override { return background_; }
   cv::Size size() const override { return streams_[0].size(); }
+  // The mean of the next background_frames pairs (also when the background
+  // came from images).
+  bool RecaptureBackground() override;
 
   // Reads up to `count` pairs ahead (e.g. to find the placement); Next returns them first.
   const std::vector<StereoFrame>& Peek(int count);

@@ -3,6 +3,7 @@
 // Barrett serial link, the UDP joint stream.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "handpose/robot/hand_to_barrett.h"
@@ -19,6 +20,8 @@ struct RobotFrame {
   HandPose pose;           // the filtered estimate
   BarrettTarget mapped;    // what the mapping asks for
   GuardedCommand command;  // what the safety guard lets through (what is sent)
+  // The motor positions the BH8 last read back (a serial link), if any yet.
+  std::optional<MotorCounts> read_back;
 };
 
 class RobotOutput {
