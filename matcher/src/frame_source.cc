@@ -118,7 +118,7 @@ FrameSource::FrameSource(const std::string& spec, const FrameSourceOptions& opti
   const bool index = std::all_of(spec.begin(), spec.end(), ::isdigit);
   std::string said;
   if (index || spec.rfind("/dev/video", 0) == 0) {
-    live_ = true;
+    live_ = v4l2_ = true;
     const std::string device = index ? "/dev/video" + spec : spec;
     if (access(device.c_str(), F_OK) != 0) throw InputError(spec, "no such camera device");
     if (access(device.c_str(), R_OK | W_OK) != 0) {
@@ -171,20 +171,55 @@ FrameSource::FrameSource(const std::string& spec, const FrameSourceOptions& opti
 }
 
 bool FrameSource::ReadRaw(cv::Mat* image) {
+  if (!GrabRaw()) return false;
+  RetrieveRaw(image);
+  return true;
+}
+
+bool FrameSource::GrabRaw() {
   if (sequence_) {
-    const bool ok = sequence_->Read(image);
+    const bool ok = sequence_->Read(&grabbed_);
     if (!ok) end_reason_ = sequence_->end_reason();
     return ok;
   }
   bool ok = false;
   try {
-    ok = capture_.read(*image);
+    ok = capture_.grab();
   } catch (const cv::Exception& e) {
     end_reason_ = std::string("the stream failed: ") + e.what();
     return false;
   }
   if (!ok && live_) end_reason_ = "the camera stopped delivering frames";
   return ok;
+}
+
+void FrameSource::RetrieveRaw(cv::Mat* image) {
+  if (sequence_) {
+    *image = grabbed_;
+    grabbed_ = cv::Mat();
+    return;
+  }
+  try {
+    if (!capture_.retrieve(*image)) image->release();
+  } catch (const cv::Exception&) {
+    image->release();  // an undecodable frame: empty, the stream goes on
+  }
+}
+
+std::optional<long long> FrameSource::dropped() const {
+  if (!v4l2_) return std::nullopt;
+  return dropped_;
+}
+
+void FrameSource::CountDrops() {
+  if (!v4l2_) return;
+  // The V4L2 buffer's timestamp, ms (0 before the first).
+  const double device_ms = capture_.get(cv::CAP_PROP_POS_MSEC);
+  if (device_ms > 0 && last_device_ms_ > 0 && device_ms > last_device_ms_ && fps_ > 0) {
+    const double periods = (device_ms - last_device_ms_) * 1e-3 * fps_;
+    if (periods > 1.5) dropped_ += std::lround(periods) - 1;
+  }
+  if (device_ms > 0) last_device_ms_ = device_ms;
 }
 
 cv::Mat FrameSource::Prepare(const cv::Mat& raw) {
@@ -200,21 +235,34 @@ cv::Mat FrameSource::Prepare(const cv::Mat& raw) {
   return bgr;
 }
 
-bool FrameSource::Read(cv::Mat* frame, double* time_s) {
+bool FrameSource::Grab() {
+  if (!have_first_ && !GrabRaw()) return false;
+  grabbed_ns_ = NowNs();
+  return true;
+}
+
+void FrameSource::Retrieve(cv::Mat* frame, double* time_s) {
   if (have_first_) {
     have_first_ = false;
     *frame = first_;
     first_ = cv::Mat();
   } else {
     cv::Mat raw;
-    if (!ReadRaw(&raw)) return false;
+    RetrieveRaw(&raw);
     *frame = Prepare(raw);
   }
+  CountDrops();
   if (time_s != nullptr) {
+    // A camera's frame is as old as its grab: the first at 0, the stream's start.
     *time_s =
-        live_ ? (frames_read_ == 0 ? 0.0 : (NowNs() - start_ns_) * 1e-9) : frames_read_ / fps_;
+        live_ ? (frames_read_ == 0 ? 0.0 : (grabbed_ns_ - start_ns_) * 1e-9) : frames_read_ / fps_;
   }
   ++frames_read_;
+}
+
+bool FrameSource::Read(cv::Mat* frame, double* time_s) {
+  if (!Grab()) return false;
+  Retrieve(frame, time_s);
   return true;
 }
 

@@ -70,6 +70,7 @@ std::string ResultJsonLine(const FrameResult& r) {
   nlohmann::ordered_json j;
   j["frame"] = r.input->index;
   j["time"] = Round(r.input->time_s, 1e6);
+  if (r.input->grab_gap_ms) j["grab_gap_ms"] = Round(*r.input->grab_gap_ms, 1e3);
   j["hand"] = e.hand;
   if (e.hand) {
     nlohmann::ordered_json angles, joints;

@@ -123,6 +123,18 @@ bool CameraStereoSource::RecaptureBackground() {
   return true;
 }
 
+std::string CameraStereoSource::CaptureSummary() const {
+  if (live_pairs_ == 0) return "";
+  const auto dropped = [this](int cam) {
+    const std::optional<long long> n = streams_[cam].dropped();
+    return n ? std::to_string(*n) : std::string("not known");
+  };
+  return fmt::format(
+      "capture: {} pairs, the two grabs {:.2f} ms apart on average (at most {:.2f}); frames "
+      "made but never read: {}, {} (counted from V4L2 buffer timestamps only)",
+      live_pairs_, gap_sum_ms_ / live_pairs_, gap_max_ms_, dropped(0), dropped(1));
+}
+
 std::string CameraStereoSource::Describe(int cam) const {
   const FrameSource& s = streams_[cam];
   return fmt::format(
@@ -134,9 +146,9 @@ std::string CameraStereoSource::Describe(int cam) const {
 
 bool CameraStereoSource::Read(StereoFrame* f) {
   if (ended_) return false;
-  double t1 = 0;
-  const bool ok0 = streams_[0].Read(&f->images[0], &f->time_s);
-  const bool ok1 = streams_[1].Read(&f->images[1], &t1);
+  // Both grabbed before either is decoded: a live pair is near-simultaneous.
+  const bool ok0 = streams_[0].Grab();
+  const bool ok1 = streams_[1].Grab();
   if (!ok0 || !ok1) {
     ended_ = true;
     for (int cam = 0; cam < 2; ++cam) {
@@ -151,6 +163,17 @@ bool CameraStereoSource::Read(StereoFrame* f) {
                  streams_[ok0 ? 0 : 1].spec());
     }
     return false;
+  }
+  double t1 = 0;
+  streams_[0].Retrieve(&f->images[0], &f->time_s);
+  streams_[1].Retrieve(&f->images[1], &t1);
+  f->grab_gap_ms.reset();
+  if (streams_[0].live() && streams_[1].live()) {
+    const double gap = (streams_[1].grabbed_ns() - streams_[0].grabbed_ns()) * 1e-6;
+    f->grab_gap_ms = gap;
+    ++live_pairs_;
+    gap_sum_ms_ += std::abs(gap);
+    gap_max_ms_ = std::max(gap_max_ms_, std::abs(gap));
   }
   f->index = next_index_++;
   const bool decoded = !f->images[0].empty() && !f->images[1].empty();

@@ -137,6 +137,9 @@ int Run(const RunArgs& a) {
       s.pairs_per_second(), s.latency_us / n, s.stages.extraction_us / n, s.stages.features_us / n,
       s.stages.search_us / n, s.stages.refine_us / n, s.stages.filter_us / n,
       usage.ru_maxrss / 1024.0);
+  if (const std::string capture = source.CaptureSummary(); !capture.empty()) {
+    LogInfo("{}", capture);
+  }
   if (!robot) return kExitOk;
   for (const std::string& line : robot->Summaries()) LogInfo("{}", line);
   // The estimate is complete, but a robot asked for was never reached.

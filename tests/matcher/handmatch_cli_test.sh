@@ -61,4 +61,22 @@ expect 2 "cam1.avi: frames are 160x120, camera 0's are 320x240" \
   --out "$dir/short.jsonl" 2> "$dir/e.txt"
 grep -q "short/cam1.avi ended after 15 frames" "$dir/e.txt" || fail "no end-of-stream message: $(cat "$dir/e.txt")"
 [ "$(wc -l < "$dir/short.jsonl")" -eq 5 ] || fail "expected 5 lines from the shorter stream"
+# Two live sources (GStreamer test pipelines at 60 fps): each pair is grabbed
+# from both before either is decoded, the lines say how far apart the grabs
+# were (within a frame period of two free-running cameras, with slack for a
+# loaded machine), the end of the run sums it up; recorded clips say nothing.
+live() {
+  echo "videotestsrc is-live=true num-buffers=40 pattern=$1 ! video/x-raw,width=320,height=240,framerate=60/1 ! videoconvert ! appsink"
+}
+"$handmatch" run --db "$dir/db.h5" --cam0 "$(live smpte)" --cam1 "$(live ball)" \
+  --out "$dir/live.jsonl" 2> "$dir/live.txt"
+[ "$(grep -c '"grab_gap_ms":' "$dir/live.jsonl")" -eq 30 ] || fail "live lines lack grab_gap_ms"
+python3 - "$dir/live.jsonl" <<'PY' || fail "grabs too far apart"
+import json, sys
+gaps = [abs(json.loads(line)["grab_gap_ms"]) for line in open(sys.argv[1])]
+sys.exit(0 if max(gaps) < 50 and sum(gaps) / len(gaps) < 25 else 1)
+PY
+grep -q "capture: 30 pairs, the two grabs .* ms apart on average" "$dir/live.txt" ||
+  fail "no capture summary: $(cat "$dir/live.txt")"
+if grep -q grab_gap_ms "$dir/out.jsonl"; then fail "a recorded clip has grab_gap_ms"; fi
 echo "handmatch_cli_test: ok"

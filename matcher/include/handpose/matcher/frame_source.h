@@ -7,6 +7,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
 #include <string>
 
 namespace handpose {
@@ -38,6 +39,18 @@ class FrameSource {
   // start; false at the end of the stream (see end_reason()). A frame that
   // cannot be decoded comes out empty and the stream goes on.
   bool Read(cv::Mat* frame, double* time_s = nullptr);
+  // Read in two steps, so that two cameras are grabbed close together and
+  // decoded after: Grab takes the next frame from the device or file without
+  // decoding it (false at the end), Retrieve decodes what was grabbed.
+  bool Grab();
+  void Retrieve(cv::Mat* frame, double* time_s = nullptr);
+  // Live cameras: when the last frame was grabbed (steady clock, ns).
+  int64_t grabbed_ns() const { return grabbed_ns_; }
+  // V4L2 cameras: frames the device made that were never read (the gaps in
+  // its buffers' timestamps longer than one and a half periods) since the
+  // stream opened; nothing for other sources (OpenCV's GStreamer backend
+  // reports the pipeline's position, not the buffer's time).
+  std::optional<long long> dropped() const;
   cv::Size size() const { return size_; }
   cv::Size native_size() const { return native_size_; }  // before scaling
   double fps() const { return fps_; }
@@ -51,7 +64,10 @@ class FrameSource {
   const std::string& end_reason() const { return end_reason_; }
 
  private:
-  bool ReadRaw(cv::Mat* image);
+  bool ReadRaw(cv::Mat* image);         // GrabRaw then RetrieveRaw
+  bool GrabRaw();                       // the next frame from the device, file or sequence
+  void RetrieveRaw(cv::Mat* image);     // what GrabRaw took, decoded; empty when it cannot be
+  void CountDrops();                    // from the device's timestamp of the frame just retrieved
   cv::Mat Prepare(const cv::Mat& raw);  // to BGR, scaled; empty when unusable
 
   std::string spec_;
@@ -66,6 +82,11 @@ class FrameSource {
   bool live_ = false;
   int64_t start_ns_ = 0;
   int frames_read_ = 0;
+  cv::Mat grabbed_;  // an image sequence's frame between GrabRaw and RetrieveRaw
+  int64_t grabbed_ns_ = 0;
+  long long dropped_ = 0;
+  bool v4l2_ = false;
+  double last_device_ms_ = 0;  // the device's timestamp of the last frame (0: none)
   std::string end_reason_;
 };
 

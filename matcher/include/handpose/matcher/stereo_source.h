@@ -8,6 +8,7 @@
 #include <array>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ namespace handpose {
 struct StereoFrame {
   long long index = 0;  // in the streams, background frames included
   double time_s = 0;    // camera 0's time
+  // Live cameras: camera 1's grab after camera 0's (both are grabbed, then
+  // both decoded, so that the two frames are near-simultaneous), ms.
+  std::optional<double> grab_gap_ms;
   std::array<cv::Mat, 2> images;
   bool usable = false;  // both decoded, and of the source's size
   std::string problem;  // why not usable
@@ -71,6 +75,9 @@ class CameraStereoSource : public StereoSource {
   const FrameSource& stream(int cam) const { return streams_[cam]; }
   // One line per stream: its size, any scaling, where its rate comes from.
   std::string Describe(int cam) const;
+  // Live cameras: how far apart the two grabs were and the frames each
+  // dropped, for the end of a run; "" for recorded streams.
+  std::string CaptureSummary() const;
 
  private:
   void TakeBackground();
@@ -85,6 +92,8 @@ class CameraStereoSource : public StereoSource {
   size_t next_ahead_ = 0;
   bool ended_ = false;
   long long next_index_ = 0;
+  long long live_pairs_ = 0;                // pairs grabbed from live cameras
+  double gap_sum_ms_ = 0, gap_max_ms_ = 0;  // of |grab_gap_ms| over them
   bool started_ = false;
   double first_time_ = 0;
   int64_t start_ns_ = 0;
