@@ -9,11 +9,13 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
+#include "handpose/core/log.h"
 #include "image_sequence.h"
 
 namespace handpose {
@@ -106,6 +108,43 @@ std::string GstreamerParseError(const std::string& pipeline) {
 void FrameSourceOptions::Check() const {
   if (!(fps >= 0 && fps <= 10000)) throw InputError("--fps", "must be 0 (the source's) to 10000");
   if (max_size.width < 0 || max_size.height < 0) throw InputError("frame size limit", "negative");
+  if (camera_size.width < 0 || camera_size.height < 0 || camera_size.width > 10000 ||
+      camera_size.height > 10000) {
+    throw InputError("--camera-size", "must be WxH within 1..10000");
+  }
+  if (!(camera_fps >= 0 && camera_fps <= 1000)) {
+    throw InputError("--camera-fps", "must be 0 (the camera's) to 1000");
+  }
+}
+
+void FrameSource::ApplyCameraControls() {
+  const FrameSourceOptions& o = options_;
+  const auto ask = [this](int property, double value, const char* what) {
+    if (!capture_.set(property, value)) LogWarning("{}: the camera refuses {}", spec_, what);
+  };
+  if (o.camera_size.area() > 0) {
+    ask(cv::CAP_PROP_FRAME_WIDTH, o.camera_size.width, "--camera-size");
+    ask(cv::CAP_PROP_FRAME_HEIGHT, o.camera_size.height, "--camera-size");
+    const cv::Size got(static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_WIDTH)),
+                       static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_HEIGHT)));
+    if (got != o.camera_size) {
+      LogWarning("{}: asked for {}x{}, the camera gives {}x{}", spec_, o.camera_size.width,
+                 o.camera_size.height, got.width, got.height);
+    }
+  }
+  if (o.camera_fps > 0) {
+    ask(cv::CAP_PROP_FPS, o.camera_fps, "--camera-fps");
+    const double got = capture_.get(cv::CAP_PROP_FPS);
+    if (std::abs(got - o.camera_fps) > 0.01 * o.camera_fps) {
+      LogWarning("{}: asked for {:.4g} fps, the camera gives {:.4g}", spec_, o.camera_fps, got);
+    }
+  }
+  if (o.lock_exposure) {
+    // OpenCV's V4L2 backend passes these to V4L2_CID_EXPOSURE_AUTO (1: manual)
+    // and V4L2_CID_AUTO_WHITE_BALANCE as they are.
+    ask(cv::CAP_PROP_AUTO_EXPOSURE, 1, "to lock its exposure");
+    ask(cv::CAP_PROP_AUTO_WB, 0, "to lock its white balance");
+  }
 }
 
 FrameSource::~FrameSource() = default;
@@ -125,6 +164,11 @@ FrameSource::FrameSource(const std::string& spec, const FrameSourceOptions& opti
       throw InputError(spec, "no permission to open the camera (is the user in group video?)");
     }
     said = OpenAndListen(&capture_, spec, index ? std::stoi(spec) : -1, cv::CAP_V4L2);
+    if (capture_.isOpened()) ApplyCameraControls();
+  } else if (options_.camera_size.area() > 0 || options_.camera_fps > 0 || options_.lock_exposure) {
+    throw InputError(spec,
+                     "--camera-size, --camera-fps and --lock-exposure are for V4L2 cameras "
+                     "(/dev/videoN); a GStreamer pipeline sets them in its caps and elements");
   } else if (spec.find('!') != std::string::npos) {
     live_ = true;
     said = OpenAndListen(&capture_, spec, -1, cv::CAP_GSTREAMER);

@@ -34,6 +34,9 @@ struct RunArgs {
   OperatorViewOptions view;
   long long max_frames = -1;
   double fps = 0;
+  std::string camera_size;  // WxH
+  double camera_fps = 0;
+  bool lock_exposure = false;
   bool no_verify = false;
   EstimatorOptions options;
   std::string stage2 = "both";
@@ -56,9 +59,22 @@ EstimatorOptions EstimatorOptionsOf(const RunArgs& a) {
   return o;
 }
 
+// "640x480"; throws InputError.
+cv::Size ParseCameraSize(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 1 || h < 1) {
+    throw InputError("--camera-size", fmt::format("'{}' is not WIDTHxHEIGHT, e.g. 640x480", text));
+  }
+  return {w, h};
+}
+
 CameraSourceOptions SourceOptionsOf(const RunArgs& a, const PoseDatabase& db) {
   CameraSourceOptions o;
   o.frames.fps = a.fps;
+  if (!a.camera_size.empty()) o.frames.camera_size = ParseCameraSize(a.camera_size);
+  o.frames.camera_fps = a.camera_fps;
+  o.frames.lock_exposure = a.lock_exposure;
   // Work at the database's image size at most: bounded time and memory per
   // frame, and the features at the scale the database was rendered at.
   o.frames.max_size = {db.header().image_width, db.header().image_height};
@@ -170,6 +186,12 @@ Action AddRunCommand(CLI::App& app) {
                               "overrides a video's",
                               FrameSourceOptions::kDefaultSequenceFps))
       ->check(CLI::Range(0.001, 10000.0));
+  cmd->add_option("--camera-size", a->camera_size,
+                  "V4L2 cameras: ask for this capture size, WIDTHxHEIGHT (frames are still scaled "
+                  "to the database's size)");
+  cmd->add_option("--camera-fps", a->camera_fps, "V4L2 cameras: ask for this frame rate");
+  cmd->add_flag("--lock-exposure", a->lock_exposure,
+                "V4L2 cameras: auto exposure and white balance off, at the values reached");
   cmd->add_option("--out", a->out, "results: .jsonl, .csv, or - for standard output")
       ->capture_default_str();
   cmd->add_option("--mesh", a->mesh, "the database's mesh, for the joint positions")

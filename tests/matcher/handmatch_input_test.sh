@@ -78,6 +78,11 @@ v=("--cam0" "$dir/clip/cam0.avi" "--cam1" "$dir/clip/cam1.avi")
 expect 2 "only 40 frames: --background 1000 leaves none" run "${v[@]}" --background 1000
 expect 2 "background: Value -5 not in range" run "${v[@]}" --background -5
 expect 2 "The following argument was not expected: --no-such-flag" run "${v[@]}" --no-such-flag
+# The camera controls: V4L2 only (none here to take them), a size written WxH.
+expect 2 "'640' is not WIDTHxHEIGHT" run "${v[@]}" --camera-size 640
+expect 2 "cam0.avi: --camera-size, --camera-fps and --lock-exposure are for V4L2 cameras" \
+  run "${v[@]}" --lock-exposure
+expect 2 "camera-fps: must be 0 (the camera's) to 1000" run "${v[@]}" --camera-fps 5000
 expect 2 "--db is required" "$handmatch" run --cam0 a --cam1 b
 expect 3 "--show: cannot reach the display ':97'" env DISPLAY=:97 "$handmatch" run \
   --db "$dir/db.h5" "${v[@]}" --show --out "$dir/show.jsonl"

@@ -24,6 +24,15 @@ struct FrameSourceOptions {
   // Frames larger than this are scaled down to fit (aspect kept), so that the
   // work and memory per frame are bounded whatever the camera; 0 x 0: no limit.
   cv::Size max_size{0, 0};
+  // V4L2 cameras only (a GStreamer pipeline sets its own caps): the capture
+  // size and rate asked of the device (0: its own), and whether to switch
+  // auto exposure and auto white balance off where the driver allows, keeping
+  // the values they had reached (v4l2-ctl's exposure_auto=1,
+  // white_balance_automatic=0), so that they do not fight the background
+  // model. What the device would not do is logged.
+  cv::Size camera_size{0, 0};
+  double camera_fps = 0;
+  bool lock_exposure = false;
   void Check() const;  // throws InputError
 };
 
@@ -64,6 +73,7 @@ class FrameSource {
   const std::string& end_reason() const { return end_reason_; }
 
  private:
+  void ApplyCameraControls();           // options_'s camera_size, camera_fps, lock_exposure
   bool ReadRaw(cv::Mat* image);         // GrabRaw then RetrieveRaw
   bool GrabRaw();                       // the next frame from the device, file or sequence
   void RetrieveRaw(cv::Mat* image);     // what GrabRaw took, decoded; empty when it cannot be
