@@ -17,6 +17,8 @@ constexpr int kStatusHeight = 24;  // view pixels
 constexpr int kSideWidth = 320;    // the angles' and the robot's column
 constexpr int kAngleRow = 20;      // one bar
 constexpr int kRobotHeight = 250;  // the robot's part of the side column
+// The side column's height: a caption, the 21 bars, the robot.
+constexpr int kSideHeight = 24 + kNumDofs * kAngleRow + 8 + kRobotHeight;
 const cv::Scalar kInk(235, 235, 235), kDim(130, 130, 130), kPanel(40, 40, 40);
 const cv::Scalar kOutline(0, 255, 0), kSilhouette(90, 110, 140), kWarn(0, 200, 255);
 // One colour per finger (thumb to little), the wrist's bones white: BGR.
@@ -40,9 +42,10 @@ cv::Point ToPanel(double x, double y, double scale, const cv::Rect& panel) {
 // mirrored camera's picture is the mirror image.
 cv::Matx23d ZoomToHand(const std::vector<cv::Point2f>& points, cv::Size panel) {
   cv::Point2f lo = points[0], hi = points[0];
-  for (const cv::Point2f& p : points)
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)},
+  for (const cv::Point2f& p : points) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  }
   const cv::Rect2d box(lo, hi);
   if (box.empty()) return {1, 0, 0, 0, 1, 0};
   const double margin = 0.33 * std::max(box.width, box.height);
@@ -72,7 +75,8 @@ OperatorView::OperatorView(const OperatorViewOptions& options, const HandModel& 
     estimate_panels_[cam] = frame_panels_[cam] + cv::Point(0, panel_.height);
   }
   const int side_x = 2 * panel_.width;
-  const int height = kStatusHeight + 2 * panel_.height;
+  // Small panels leave the side column taller than the cameras' two rows.
+  const int height = kStatusHeight + std::max(2 * panel_.height, kSideHeight);
   status_ = {0, 0, side_x + kSideWidth, kStatusHeight};
   robot_ = {side_x, height - kRobotHeight, kSideWidth, kRobotHeight};
   angles_ = {side_x, kStatusHeight, kSideWidth, robot_.y - kStatusHeight};

@@ -105,6 +105,15 @@ TEST_F(OperatorViewTest, AngleBarsGrowWithTheAngle) {
   EXPECT_GT(large, 3 * small);
 }
 
+TEST_F(OperatorViewTest, SmallPanelsKeepTheSideColumnWhole) {
+  OperatorViewOptions o;
+  o.scale = 0.5;  // 160x120 camera panels: the side column sets the height
+  OperatorView view(o, model_, rig_, {false, false});
+  const cv::Mat& picture = view.Compose(result_, 30);
+  EXPECT_EQ(picture.cols, 2 * 160 + 320);
+  EXPECT_GE(picture.rows, 24 + 24 + 21 * 20 + 250);
+}
+
 TEST(OperatorViewOptions, RefusesAbsurdScales) {
   OperatorViewOptions o;
   o.scale = 0.1;
