@@ -3,13 +3,13 @@
 #include <sys/resource.h>
 
 #include <fmt/format.h>
-#include <cstdio>
 #include <future>
 #include <memory>
 
 #include "commands.h"
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
+#include "handpose/core/image_io.h"
 #include "handpose/core/log.h"
 #include "handpose/matcher/pipeline.h"
 #include "handpose/matcher/placement.h"
@@ -61,12 +61,11 @@ EstimatorOptions EstimatorOptionsOf(const RunArgs& a) {
 
 // "640x480"; throws InputError.
 cv::Size ParseCameraSize(const std::string& text) {
-  int w = 0, h = 0;
-  char x = 0, rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 1 || h < 1) {
+  const std::optional<cv::Size> size = ParseWxH(text);
+  if (!size || size->width < 1 || size->height < 1) {
     throw InputError("--camera-size", fmt::format("'{}' is not WIDTHxHEIGHT, e.g. 640x480", text));
   }
-  return {w, h};
+  return *size;
 }
 
 CameraSourceOptions SourceOptionsOf(const RunArgs& a, const PoseDatabase& db) {

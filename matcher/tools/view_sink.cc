@@ -9,7 +9,6 @@
 #include <filesystem>
 
 #include "handpose/core/error.h"
-#include "stop_signals.h"
 
 namespace handpose::cli {
 namespace {
@@ -71,17 +70,15 @@ void ViewSink::Consume(FrameResult* r) {
   }
   last_ = now;
   const cv::Mat& picture = view_->Compose(*r, interval_s_ > 0 ? 1 / interval_s_ : 0);
-  if (video_.isOpened()) Record(picture);
+  if (video_.isOpened()) video_.write(picture);
   if (o_.show) Show(picture);
 }
-
-void ViewSink::Record(const cv::Mat& picture) { video_.write(picture); }
 
 void ViewSink::Show(const cv::Mat& picture) {
   cv::imshow(kWindow, picture);
   HandleKey(cv::waitKey(1));
   if (!paused_) return;
-  while (paused_ && !StopRequested()) HandleKey(cv::waitKey(30));
+  while (paused_ && (o_.stop == nullptr || o_.stop->load() == 0)) HandleKey(cv::waitKey(30));
   // The pause is not the pipeline's time.
   last_ = std::chrono::steady_clock::now();
 }

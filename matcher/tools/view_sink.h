@@ -31,7 +31,6 @@ class ViewSink : public FrameSink {
   void Consume(FrameResult* result) override;
 
  private:
-  void Record(const cv::Mat& picture);
   void Show(const cv::Mat& picture);
   void HandleKey(int key);
 

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 
 #include "handpose/core/error.h"
@@ -70,6 +71,16 @@ cv::Mat ToBgr8(const cv::Mat& image, const std::string& source) {
 
 cv::Mat ReadBgrImage(const std::string& path) {
   return ToBgr8(ReadImage(path, cv::IMREAD_UNCHANGED), path);
+}
+
+std::optional<cv::Size> ParseWxH(const std::string& text) {
+  cv::Size size;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &size.width, &x, &size.height, &extra) != 3 ||
+      x != 'x') {
+    return std::nullopt;
+  }
+  return size;
 }
 
 double FitWithin(cv::Size limit, cv::Mat* image) {

@@ -2,9 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <cstdio>
-
 #include "handpose/core/error.h"
+#include "handpose/core/image_io.h"
 
 namespace handpose {
 
@@ -20,11 +19,13 @@ void CalibrationBoard::Check() const {
 
 CalibrationBoard CalibrationBoard::Parse(const std::string& text, double square_m,
                                          const std::string& source) {
-  CalibrationBoard b;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &b.cols, &x, &b.rows, &extra) != 3 || x != 'x') {
+  const std::optional<cv::Size> corners = ParseWxH(text);
+  if (!corners) {
     throw InputError(source, fmt::format("'{}' is not COLSxROWS (inner corners, e.g. 9x6)", text));
   }
+  CalibrationBoard b;
+  b.cols = corners->width;
+  b.rows = corners->height;
   b.square_m = square_m;
   b.Check();
   return b;

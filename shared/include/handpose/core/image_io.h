@@ -4,6 +4,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 
 namespace handpose {
@@ -23,5 +24,9 @@ cv::Mat ReadBgrImage(const std::string& path);
 // Scales `image` down (area averaging, aspect kept) so that it fits within
 // `limit`; smaller images are left as they are. Returns the scale applied.
 double FitWithin(cv::Size limit, cv::Mat* image);
+
+// "640x480" (or a board's "9x6") as width x height; nothing when the text is
+// not two integers joined by an x. The values are not checked.
+std::optional<cv::Size> ParseWxH(const std::string& text);
 
 }  // namespace handpose
