@@ -1,10 +1,10 @@
 # handpose_builder: renders the posed hand off-screen (OSMesa) and builds pose
 # databases, test clips and test sets; handdb is its tool.
 handpose_library(NAME builder INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  SOURCES src/build_journal.cc src/database_builder.cc src/entry_renderer.cc src/scene_effects.cc
+  SOURCES src/build_journal.cc src/database_builder.cc src/entry_renderer.cc src/lens_renderer.cc src/scene_effects.cc
           src/natural_pose_prior.cc src/offscreen_renderer.cc src/pose_grid.cc src/progress_bar.cc
           src/synergy_motion.cc src/board_views.cc
-          src/test_clip.cc src/test_set.cc src/rgbd_clip.cc src/rgbd_scene.cc
+          src/test_clip.cc src/arm_motion.cc src/test_set.cc src/rgbd_clip.cc src/rgbd_scene.cc
   PUBLIC handpose_database handpose_hand handpose_rig handpose_features handpose_rgbd_io
          nlohmann_json::nlohmann_json  # test_clip.h: the conditions as JSON
   PRIVATE fmt::fmt PkgConfig::OSMESA TBB::tbb yaml-cpp opencv_videoio opencv_calib3d)

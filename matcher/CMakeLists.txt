@@ -12,7 +12,7 @@ if(HANDPOSE_BUILD_MATCHER)
             src/view_plausibility.cc src/placement.cc src/pose_estimator.cc src/pose_refiner.cc
             src/pose_search.cc
             src/result_writer.cc src/temporal_filter.cc src/stereo_source.cc src/pipeline.cc
-            src/robot_sink.cc src/calibration.cc src/operator_view.cc
+            src/robot_sink.cc src/calibration.cc src/operator_view.cc src/arm_pose.cc
     PUBLIC handpose_database handpose_features handpose_hand handpose_render handpose_robot
            opencv_videoio
     PRIVATE fmt::fmt TBB::tbb nlohmann_json::nlohmann_json opencv_calib3d ${CMAKE_DL_LIBS})

@@ -21,7 +21,7 @@ target_compile_definitions(handpose_core PRIVATE
 
 # The hand: the 21-DOF pose, the rigged mesh (glTF through assimp), forward kinematics.
 handpose_library(NAME hand INCLUDE ${inc}
-  SOURCES src/hand/hand_pose.cc src/hand/hand_model.cc src/hand/fingers.cc
+  SOURCES src/hand/hand_pose.cc src/hand/hand_model.cc src/hand/fingers.cc src/hand/arm.cc
   PUBLIC handpose_core Eigen3::Eigen
   PRIVATE fmt::fmt assimp::assimp nlohmann_json::nlohmann_json)
 

@@ -20,7 +20,7 @@ function(handpose_gtest name)
 endfunction()
 
 handpose_gtest(shared_tests
-  SOURCES shared/hand/hand_pose_test.cc shared/hand/hand_model_test.cc
+  SOURCES shared/hand/hand_pose_test.cc shared/hand/hand_model_test.cc shared/hand/arm_test.cc
           shared/features/feature_extractor_test.cc shared/features/run_pieces_test.cc
           shared/database/pose_database_test.cc
           shared/rig/camera_rig_test.cc shared/barrett/barrett_hand_test.cc
@@ -79,6 +79,7 @@ if(HANDPOSE_BUILD_MATCHER)
     SOURCES matcher/frame_source_test.cc matcher/view_plausibility_test.cc
             matcher/hand_extractor_test.cc matcher/pose_search_test.cc
             matcher/temporal_filter_test.cc matcher/operator_view_test.cc
+            matcher/arm_pose_test.cc
     LIBS handpose_matcher)
   # frame_source_test reads the pattern parser, internal to the matcher.
   target_include_directories(matcher_tests PRIVATE ${CMAKE_SOURCE_DIR}/matcher/src)
@@ -99,6 +100,11 @@ if(HANDPOSE_BUILD_MATCHER AND HANDPOSE_BUILD_BUILDER)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/handmatch_cli_test.sh ${HANDDB} ${HANDMATCH}
             ${grids}/small.yaml)
   set_tests_properties(handmatch_run_cli PROPERTIES TIMEOUT 300)
+  # The arm pose of paper section 3.4 on rendered arm clips, against the targets.
+  add_test(NAME handmatch_arm_pose_on_arm_clips
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/arm_pose_test.sh ${HANDDB} ${HANDMATCH}
+            ${grids}/small.yaml ${HANDPOSE_MODELS_DIR}/rigs/arm.yaml)
+  set_tests_properties(handmatch_arm_pose_on_arm_clips PROPERTIES TIMEOUT 300)
   add_test(NAME handmatch_eval_small
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/matcher/eval/eval_ci_test.sh ${HANDDB} ${HANDMATCH}
             ${grids}/small.yaml)

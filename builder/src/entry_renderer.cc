@@ -8,11 +8,10 @@ namespace handpose {
 
 EntryRenderer::EntryRenderer(const HandModel& model, const CameraRig& rig,
                              const FeatureExtractor& extractor, Handedness hand)
-    : model_(model),
-      rig_(rig),
-      extractor_(extractor),
-      hand_(hand),
-      renderer_(rig.cameras[0].width, rig.cameras[0].height) {}
+    : model_(model), rig_(rig), extractor_(extractor), hand_(hand) {
+  for (int cam = 0; cam < CameraRig::kNumCameras; ++cam)
+    cameras_[cam] = std::make_unique<LensRenderer>(rig.cameras[cam]);
+}
 
 DatabaseEntry EntryRenderer::Render(const HandPose& pose,
                                     std::array<cv::Mat, CameraRig::kNumCameras>* masks) {
@@ -26,7 +25,7 @@ DatabaseEntry EntryRenderer::Render(const HandPose& pose,
   }
   model_.Pose(stored, hand_, &mesh_);
   for (int cam = 0; cam < CameraRig::kNumCameras; ++cam) {
-    renderer_.RenderMask(mesh_, rig_.cameras[cam], &mask_);
+    cameras_[cam]->RenderMask(mesh_, &mask_);
     e.views[cam] = StoredView::From(extractor_.Extract(mask_));
     if (masks != nullptr) (*masks)[cam] = mask_.clone();
   }

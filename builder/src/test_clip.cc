@@ -11,11 +11,14 @@
 #include <fstream>
 #include <vector>
 
+#include "handpose/builder/arm_motion.h"
+#include "handpose/builder/lens_renderer.h"
 #include "handpose/builder/natural_pose_prior.h"
 #include "handpose/builder/offscreen_renderer.h"
 #include "handpose/builder/synergy_motion.h"
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
+#include "handpose/core/text_file.h"
 #include "handpose/rig/camera_rig.h"
 #include "scene_effects.h"
 
@@ -205,10 +208,10 @@ class ClipWriter {
         model_(HandModel::Load(o.mesh_path, o.shape)),
         rig_(CameraRig::Load(o.rig_path)),
         size_(rig_.cameras[0].width, rig_.cameras[0].height),
-        renderer_(size_.width, size_.height),
         noise_rng_(o.seed * 7 + 3) {
     for (int cam = 0; cam < 2; ++cam) {
       rig_.cameras[cam] = Perturbed(rig_.cameras[cam], o.conditions, o.seed, cam);
+      cameras_[cam] = std::make_unique<LensRenderer>(rig_.cameras[cam]);
       backgrounds_[cam] = Backdrop(cam);
       if (o.conditions.clutter) internal::AddShapes(&backgrounds_[cam], o.seed, cam);
       WriteImage(fmt::format("{}/background{}.png", o.out_dir, cam), backgrounds_[cam]);
@@ -236,8 +239,10 @@ class ClipWriter {
   const CameraRig& rig() const { return rig_; }
 
   // Frame f of the motion: the hand at `poses` (several instants within the
-  // frame when it is motion-blurred), or none; a camera failure or not.
-  void HandFrame(int f, const std::vector<HandPose>& poses, const CameraFailure* failure) {
+  // frame when it is motion-blurred), or none, with the whole arm at `arms`
+  // (one per pose) when the clip moves it; a camera failure or not.
+  void HandFrame(int f, const std::vector<HandPose>& poses, const std::vector<ArmPlacement>& arms,
+                 const CameraFailure* failure) {
     const ClipConditions& c = o_.conditions;
     // The lighting of this frame: the change since the background, and the drift so far.
     const double progress = o_.frames > 1 ? static_cast<double>(f) / (o_.frames - 1) : 0;
@@ -251,7 +256,8 @@ class ClipWriter {
         cv::Mat frame = backgrounds_[cam].clone();
         if (c.moving_object) MovingObject(f + static_cast<double>(k) / 3, cam, &frame);
         if (!poses.empty())
-          Compose(poses[k], cam, &frame, k == poses.size() / 2 ? &truth : nullptr);
+          Compose(poses[k], arms.empty() ? nullptr : &arms[k], cam, &frame,
+                  k == poses.size() / 2 ? &truth : nullptr);
         cv::accumulate(frame, sum);
       }
       sum.convertTo(frame_, CV_8UC3, 1.0 / std::max<size_t>(1, poses.size()));
@@ -264,9 +270,10 @@ class ClipWriter {
           fmt::format("{}/masks/cam{}/{:06d}.png", o_.out_dir, cam, o_.background_frames + f),
           truth);
     }
+    const size_t middle = poses.size() / 2;
     WriteTruth(o_.background_frames + f,
-               poses.empty() ? std::nullopt : std::optional<HandPose>(poses[poses.size() / 2]),
-               failure);
+               poses.empty() ? std::nullopt : std::optional<HandPose>(poses[middle]),
+               arms.empty() ? nullptr : &arms[middle], failure);
   }
 
  private:
@@ -300,7 +307,8 @@ class ClipWriter {
     return internal::SmoothBackground(size_, o_.seed, cam);
   }
 
-  // The skin colour, and a sleeve's cloth over the forearm from a random point on.
+  // The skin colour, and a sleeve's cloth over the forearm from a random point
+  // on (and over the upper arm, whose vertices come after the model's).
   ShadingOptions Shading() const {
     ShadingOptions s;
     s.skin_rgb = internal::SkinRgb(static_cast<int>(o_.conditions.skin));
@@ -316,12 +324,19 @@ class ClipWriter {
     return s;
   }
 
-  // The hand at `pose` over `frame`: its shadow first, then the shaded hand; its
-  // silhouette into *truth when asked.
-  void Compose(const HandPose& pose, int cam, cv::Mat* frame, cv::Mat* truth) {
+  // The hand at `pose` (and the arm at *arm) over `frame`: its shadow first,
+  // then the shaded hand; its silhouette into *truth when asked.
+  void Compose(const HandPose& pose, const ArmPlacement* arm, int cam, cv::Mat* frame,
+               cv::Mat* truth) {
     model_.Pose(pose, o_.hand, &mesh_);
-    renderer_.RenderShaded(mesh_, rig_.cameras[cam], shading_, &shaded_);
-    renderer_.RenderMask(mesh_, rig_.cameras[cam], &mask_);
+    if (arm != nullptr) {
+      PlaceArm(*arm, o_.shape, &mesh_);
+      // The sleeve goes on up the arm.
+      if (!shading_.vertex_rgb.empty())
+        shading_.vertex_rgb.resize(mesh_.positions.size(), shading_.vertex_rgb.back());
+    }
+    cameras_[cam]->RenderShaded(mesh_, shading_, &shaded_);
+    cameras_[cam]->RenderMask(mesh_, &mask_);
     if (o_.conditions.shadow) {
       // The light is above and to one side of each camera: the shadow falls below and beside.
       const cv::Point offset(cam == 0 ? 9 : -7, 11);
@@ -341,7 +356,8 @@ class ClipWriter {
     cv::rectangle(*frame, {x, y, w, h}, colour, cv::FILLED);
   }
 
-  void WriteTruth(int frame, const std::optional<HandPose>& pose, const CameraFailure* failure) {
+  void WriteTruth(int frame, const std::optional<HandPose>& pose, const ArmPlacement* arm,
+                  const CameraFailure* failure) {
     nlohmann::ordered_json j;
     j["frame"] = frame;
     j["time"] = frame / o_.fps;
@@ -356,15 +372,30 @@ class ClipWriter {
       }
       j["angles"] = angles;
       j["joints"] = joints;
+      if (arm != nullptr) AddArmTruth(*arm, &j);
     }
     truth_ << j.dump() << "\n";
+  }
+
+  // The arm's joints and the hand's placement, rig frame.
+  void AddArmTruth(const ArmPlacement& arm, nlohmann::ordered_json* j) const {
+    const auto xyz = [](const Eigen::Vector3d& v) { return std::array{v.x(), v.y(), v.z()}; };
+    const ArmJoints a = ArmJointsOf(arm, o_.shape);
+    (*j)["arm"] = {{"wrist", xyz(a.wrist)},
+                   {"elbow", xyz(a.elbow)},
+                   {"shoulder", xyz(a.shoulder)},
+                   {"wrist_vector", xyz(a.wrist_vector)},
+                   {"elbow_vector", xyz(a.elbow_vector)}};
+    const Eigen::Quaterniond q(arm.rig_from_hand.linear());
+    (*j)["placement"] = {{"position", xyz(a.wrist)},
+                         {"rotation", std::array{q.w(), q.x(), q.y(), q.z()}}};
   }
 
   const ClipOptions& o_;
   const HandModel model_;
   CameraRig rig_;
   const cv::Size size_;
-  OffscreenRenderer renderer_;
+  std::array<std::unique_ptr<LensRenderer>, 2> cameras_;  // through each camera's lens
   cv::RNG noise_rng_;
   std::array<cv::Mat, 2> backgrounds_;
   std::array<cv::VideoWriter, 2> videos_;
@@ -407,7 +438,9 @@ void WriteClipInfo(const ClipOptions& o, const CameraRig& rig) {
   meta["hand"] = HandednessName(o.hand);
   meta["hand_shape"] = nlohmann::json::parse(o.shape.ToJson());
   meta["rig"] = rig.ToYaml();  // as recorded, perturbations included
+  meta["arm"] = o.arm;
   std::ofstream(o.out_dir + "/clip.json") << meta.dump(2) << "\n";
+  WriteTextFile(o.out_dir + "/rig.yaml", rig.ToYaml());
 }
 
 }  // namespace
@@ -460,11 +493,16 @@ void WriteTestClip(const ClipOptions& o) {
         o.script.empty() ? nullptr : ScriptFailure(o.script, f / o.frames_per_pose);
     // A blurred frame is the mean of three instants a third of a frame apart.
     std::vector<HandPose> poses;
+    std::vector<ArmPlacement> arms;
     for (const double dt : o.conditions.motion_blur ? std::vector<double>{-1.0 / 3, 0, 1.0 / 3}
                                                     : std::vector<double>{0}) {
-      if (const auto p = PoseAt(o, std::max(0.0, f + dt))) poses.push_back(*p);
+      const double t = std::max(0.0, f + dt);
+      const auto p = PoseAt(o, t);
+      if (!p) continue;
+      poses.push_back(*p);
+      if (o.arm) arms.push_back(ArmMotionAt(o.seed, o.hand, t / o.frames_per_pose));
     }
-    writer.HandFrame(f, poses, failure);
+    writer.HandFrame(f, poses, arms, failure);
   }
   WriteClipInfo(o, writer.rig());
 }

@@ -42,6 +42,10 @@ Action AddClipCommand(CLI::App& app) {
                   "cap1 = a lens cap, glare0, glare1 = a white frame, noise0, noise1, dim, bright "
                   "= the scene's lighting x0.5, x1.7), each held for --frames-per-pose")
       ->delimiter(',');
+  cmd->add_flag("--arm", o->arm,
+                "the whole arm moves: forearm swung and moved, the upper arm in view; the truth "
+                "gains the wrist, elbow and shoulder (use a rig that sees the arm: "
+                "models/rigs/arm.yaml)");
   ClipConditions& c = o->conditions;
   cmd->add_option("--orbit", c.orbit_deg, "move each camera up to this many degrees round the hand")
       ->capture_default_str();

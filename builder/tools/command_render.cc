@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "handpose/builder/offscreen_renderer.h"
+#include "handpose/builder/lens_renderer.h"
 #include "handpose/core/default_paths.h"
 #include "handpose/core/image_io.h"
 
@@ -40,12 +40,12 @@ Action AddRenderCommand(CLI::App& app) {
     const PinholeCamera& camera = rig.cameras[args->camera];
     PosedMesh mesh;
     model.Pose(pose, args->hand == "left" ? Handedness::kLeft : Handedness::kRight, &mesh);
-    OffscreenRenderer renderer(camera.width, camera.height);
+    LensRenderer renderer(camera);  // through the camera's lens, as the database sees it
     cv::Mat image;
     if (args->shaded) {
-      renderer.RenderShaded(mesh, camera, ShadingOptions{}, &image);
+      renderer.RenderShaded(mesh, ShadingOptions{}, &image);
     } else {
-      renderer.RenderMask(mesh, camera, &image);
+      renderer.RenderMask(mesh, &image);
     }
     WriteImage(args->out, image);
     return 0;

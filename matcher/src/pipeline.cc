@@ -32,6 +32,13 @@ void Pipeline::Process(const StereoFrame& input, FrameResult* r) {
   r->latency_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   r->masks = &estimator_->last_masks();
+  if (arm_ != nullptr) {
+    const auto t1 = std::chrono::steady_clock::now();
+    r->arm = arm_->Estimate(*r->masks);
+    r->arm_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t1).count();
+    r->latency_us += r->arm_us;
+  }
   Estimate& e = r->estimate;
   if (!e.hand) return;
   r->joints = model_.JointPositions(e.pose, options_.hand);
@@ -61,6 +68,8 @@ FrameResult Pipeline::Step(const StereoFrame& input) {
   summary_.stages.refine_us += t.refine_us;
   summary_.stages.filter_us += t.filter_us;
   summary_.latency_us += result.latency_us;
+  summary_.arm_us += result.arm_us;
+  summary_.with_arm += result.arm && result.arm->found;
   summary_.with_hand += result.estimate.hand;
   ++summary_.frames;
   for (FrameSink* sink : sinks_) sink->Consume(&result);

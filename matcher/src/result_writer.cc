@@ -11,6 +11,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/image_io.h"
+#include "handpose/hand/arm.h"
 
 namespace handpose {
 namespace {
@@ -29,9 +30,35 @@ std::string CsvField(const std::string& s) {
   return out + "\"";
 }
 
+nlohmann::ordered_json Xyz(const Eigen::Vector3d& v) {
+  return {Round(v.x(), 1e5), Round(v.y(), 1e5), Round(v.z(), 1e5)};
+}
+
+// The arm's joints; with a hand estimate, also the hand's placement in the
+// rig frame: the estimate's joints (hand frame) turned by `rotation` and moved
+// to `position` are where the hand is.
+void AddArm(const FrameResult& r, nlohmann::ordered_json* j) {
+  const ArmEstimate& a = *r.arm;
+  if (!a.found) {
+    (*j)["arm"] = {{"found", false}, {"note", a.note}};
+    return;
+  }
+  (*j)["arm"] = {{"found", true},
+                 {"wrist", Xyz(a.wrist)},
+                 {"elbow", Xyz(a.elbow)},
+                 {"wrist_vector", Xyz(a.wrist_vector)},
+                 {"elbow_vector", a.elbow_vector ? Xyz(*a.elbow_vector) : nullptr},
+                 {"confidence", Round(a.confidence, 1e3)}};
+  if (!r.estimate.hand) return;
+  const Eigen::Quaterniond q = ForearmSwing(a.wrist_vector);
+  (*j)["placement"] = {
+      {"position", Xyz(a.wrist)},
+      {"rotation", {Round(q.w(), 1e6), Round(q.x(), 1e6), Round(q.y(), 1e6), Round(q.z(), 1e6)}}};
+}
+
 }  // namespace
 
-ResultWriter::ResultWriter(const std::string& path) : path_(path) {
+ResultWriter::ResultWriter(const std::string& path, bool arm) : path_(path), arm_(arm) {
   csv_ = path.size() > 4 && path.substr(path.size() - 4) == ".csv";
   out_ = path == "-" ? stdout : std::fopen(path.c_str(), "w");
   if (out_ == nullptr)
@@ -41,6 +68,12 @@ ResultWriter::ResultWriter(const std::string& path) : path_(path) {
         "frame,time,hand,camera,candidates,widenings,distance,confidence,latency_us";
     for (const DofInfo& d : DofTable()) header += fmt::format(",{}", d.name);
     for (const char* j : MeshJointNames()) header += fmt::format(",{0}_x,{0}_y,{0}_z", j);
+    if (arm_) {
+      header += ",arm_found";
+      for (const char* v : {"arm_wrist", "arm_elbow", "arm_wrist_vector", "arm_elbow_vector"})
+        header += fmt::format(",{0}_x,{0}_y,{0}_z", v);
+      header += ",arm_confidence";
+    }
     header += ",note";
     std::fprintf(out_, "%s\n", header.c_str());
   }
@@ -61,6 +94,18 @@ std::string ResultWriter::CsvRow(const FrameResult& r) const {
   for (int d = 0; d < kNumDofs; ++d) line += e.hand ? fmt::format(",{:.2f}", e.pose.deg[d]) : ",";
   for (const Eigen::Vector3d& j : r.joints) {
     line += e.hand ? fmt::format(",{:.5f},{:.5f},{:.5f}", j.x(), j.y(), j.z()) : ",,,";
+  }
+  if (arm_) {
+    const bool found = r.arm && r.arm->found;
+    line += found ? ",1" : ",0";
+    const auto xyz = [&](const std::optional<Eigen::Vector3d>& v) {
+      line += found && v ? fmt::format(",{:.5f},{:.5f},{:.5f}", v->x(), v->y(), v->z()) : ",,,";
+    };
+    xyz(found ? std::optional(r.arm->wrist) : std::nullopt);
+    xyz(found ? std::optional(r.arm->elbow) : std::nullopt);
+    xyz(found ? std::optional(r.arm->wrist_vector) : std::nullopt);
+    xyz(found ? r.arm->elbow_vector : std::nullopt);
+    line += found ? fmt::format(",{:.3f}", r.arm->confidence) : ",";
   }
   return line + "," + CsvField(e.note);
 }
@@ -99,6 +144,7 @@ std::string ResultJsonLine(const FrameResult& r) {
   }
   j["latency_us"] = std::round(r.latency_us);
   if (!e.note.empty()) j["note"] = e.note;
+  if (r.arm) AddArm(r, &j);
   if (r.robot) {
     j["robot"] = {{"wall", Round(r.robot->wall_s, 1e4)},
                   {"state", SafetyStateName(r.robot->command.state)},

@@ -29,6 +29,10 @@ Action AddEvalCommand(CLI::App& app) {
   auto no_placement = std::make_shared<bool>(false);
   cmd->add_flag("--no-placement-check", *no_placement,
                 "skip judging placement detection on each clip and its flips");
+  auto undistort = std::make_shared<bool>(false);
+  cmd->add_flag("--undistort", *undistort,
+                "undistort each clip's frames with the rig it was rendered through (its rig.yaml), "
+                "as handmatch run --cameras does");
   cmd->add_option("--max-finger-mae", *max_finger_mae,
                   "exit 1 when the headline set's finger MAE (synergy, else natural) is above "
                   "this (for CI)");
@@ -36,7 +40,7 @@ Action AddEvalCommand(CLI::App& app) {
     const PoseDatabase database = PoseDatabase::Open(*db);
     EstimatorOptions o = *options;
     o.search.thresholds = {*threshold, *threshold, *threshold};
-    const Evaluation ev = Evaluate(database, *db, *testset, o, !*no_placement);
+    const Evaluation ev = Evaluate(database, *db, *testset, o, {!*no_placement, *undistort});
     WriteEvaluationReport(ev, *out);
     std::printf("wrote %s/report.md\n", out->c_str());
     for (const auto& [name, g] : ev.groups) {

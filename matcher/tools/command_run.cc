@@ -38,6 +38,8 @@ struct RunArgs {
   double camera_fps = 0;
   bool lock_exposure = false;
   bool no_verify = false;
+  bool arm = false;
+  ArmOptions arm_options;
   EstimatorOptions options;
   std::string stage2 = "both";
   bool nearest = false, no_filter = false;
@@ -92,6 +94,11 @@ int Run(const RunArgs& a) {
   if (a.show) RequireDisplay();
   a.view.Check();
   if (!a.record.empty()) CheckVideoPath(a.record);
+  if (a.arm) {
+    a.arm_options.Check();
+    if (a.cameras.empty())
+      throw InputError("--arm", "the arm pose needs the cameras' calibration: --cameras RIG.yaml");
+  }
   // The structure is checked now; the checksums and values (a full read) on
   // another thread while the mesh loads and the background is taken, and
   // waited for before anything is written or sent.
@@ -104,7 +111,11 @@ int Run(const RunArgs& a) {
   std::unique_ptr<RobotSink> robot;
   if (!a.robots.empty())
     robot = std::make_unique<RobotSink>(RobotSinkOptions{a.robots, a.mapping, a.baud}, model, hand);
-  ResultWriter writer(a.out);
+  ResultWriter writer(a.out, a.arm);
+  std::unique_ptr<ArmEstimator> arm;
+  if (a.arm) {
+    arm = std::make_unique<ArmEstimator>(CameraRig::Load(a.cameras), source.size(), a.arm_options);
+  }
   std::unique_ptr<MaskWriter> masks;
   if (!a.masks.empty()) masks = std::make_unique<MaskWriter>(a.masks);
   if (content_check.valid()) content_check.get();
@@ -124,6 +135,7 @@ int Run(const RunArgs& a) {
   pipeline_options.parallel = a.threads == 2;
   pipeline_options.hand = hand;
   Pipeline pipeline(&source, &estimator, model, pipeline_options);
+  pipeline.SetArmEstimator(arm.get());
   if (robot) pipeline.AddSink(robot.get());  // first: the writer records what was sent
   pipeline.AddSink(&writer);
   if (masks) pipeline.AddSink(masks.get());
@@ -152,6 +164,10 @@ int Run(const RunArgs& a) {
       s.pairs_per_second(), s.latency_us / n, s.stages.extraction_us / n, s.stages.features_us / n,
       s.stages.search_us / n, s.stages.refine_us / n, s.stages.filter_us / n,
       usage.ru_maxrss / 1024.0);
+  if (arm) {
+    LogInfo("arm pose in {} frame pairs ({:.1f}%), mean {:.0f} us", s.with_arm,
+            100.0 * s.with_arm / n, s.arm_us / n);
+  }
   if (const std::string capture = source.CaptureSummary(); !capture.empty()) {
     LogInfo("{}", capture);
   }
@@ -180,6 +196,16 @@ Action AddRunCommand(CLI::App& app) {
   cmd->add_option("--bg1", a->bg1, "background image of camera 1");
   cmd->add_option("--cameras", a->cameras,
                   "the cameras' calibration (handmatch calibrate): frames are undistorted");
+  cmd->add_flag("--arm", a->arm,
+                "the arm pose too (paper section 3.4): wrist, elbow and their vectors in the "
+                "rig frame, and the hand's placement; needs --cameras");
+  cmd->add_option("--forearm-length", a->arm_options.forearm_length,
+                  "the operator's forearm, wrist to elbow, metres (measured in advance)")
+      ->capture_default_str();
+  cmd->add_option("--wrist-offset", a->arm_options.wrist_offset,
+                  "the wrist joint past the arm's narrowest section, as a share of the forearm "
+                  "length (0: the paper's rule)")
+      ->capture_default_str();
   cmd->add_option("--fps", a->fps,
                   fmt::format("frame rate of sources without one (image sequences: default {}); "
                               "overrides a video's",

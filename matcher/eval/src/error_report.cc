@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "handpose/core/error.h"
+#include "json_lines.h"
 
 namespace handpose {
 
@@ -117,31 +118,11 @@ HandPose AnglesOf(const nlohmann::json& angles, const std::string& path, long lo
   return p;
 }
 
-template <typename F>
-void ForEachLine(const std::string& path, F f) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open");
-  std::string text;
-  long long line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    if (text.empty()) continue;
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(path, fmt::format("line {}: not JSON", line));
-    }
-    if (!j.contains("frame")) throw InputError(path, fmt::format("line {}: no frame", line));
-    f(j, line);
-  }
-}
-
 }  // namespace
 
 std::map<long long, HandPose> ReadGroundTruth(const std::string& path) {
   std::map<long long, HandPose> truth;
-  ForEachLine(path, [&](const nlohmann::json& j, long long line) {
+  internal::ForEachJsonLine(path, [&](const nlohmann::json& j, long long line) {
     // A scripted clip's hand-away frames have no pose to compare with, and in
     // its camera-failure frames the right answer is "no hand".
     if (!j.value("hand", true) || j.contains("camera_failure")) return;
@@ -154,7 +135,7 @@ std::map<long long, HandPose> ReadGroundTruth(const std::string& path) {
 std::map<long long, HandPose> ReadEstimate(const std::string& path,
                                            std::vector<long long>* frames) {
   std::map<long long, HandPose> estimate;
-  ForEachLine(path, [&](const nlohmann::json& j, long long line) {
+  internal::ForEachJsonLine(path, [&](const nlohmann::json& j, long long line) {
     const long long frame = j["frame"].get<long long>();
     if (frames) frames->push_back(frame);
     if (j.value("hand", false)) estimate[frame] = AnglesOf(j["angles"], path, line);

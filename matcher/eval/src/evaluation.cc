@@ -70,9 +70,10 @@ class ClipRecorder : public FrameSink {
 // frames, then every frame pair; the masks judged when asked (once a clip is enough).
 ClipRecorder RunClip(const PoseDatabase& db, const HandModel& model,
                      const EstimatorOptions& options, const std::string& dir, int background_frames,
-                     bool judge_masks, double* seconds, int* pairs) {
+                     bool undistort, bool judge_masks, double* seconds, int* pairs) {
   CameraSourceOptions source_options;
   source_options.background_frames = background_frames;
+  if (undistort) source_options.cameras_rig = dir + "/rig.yaml";
   CameraStereoSource source(dir + "/cam0.avi", dir + "/cam1.avi", source_options);
   PoseEstimator estimator(db, options);
   Pipeline pipeline(&source, &estimator, model, PipelineOptions{});
@@ -171,7 +172,7 @@ double Evaluation::fps() const {
 
 Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
                     const std::string& testset_dir, const EstimatorOptions& options,
-                    bool check_placement) {
+                    const EvaluationOptions& evaluation) {
   const std::string index_path = testset_dir + "/testset.json";
   std::ifstream in(index_path);
   if (!in)
@@ -213,10 +214,13 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
     const std::string dir = testset_dir + "/" + clip.dir;
     const int k = c.value("background_frames", 10);
     const auto truth = ReadGroundTruth(dir + "/ground_truth.jsonl");
-    const ClipRecorder ours = RunClip(db, model, options, dir, k, true, &clip.seconds, &clip.pairs);
+    const bool undistort = evaluation.undistort;
+    const ClipRecorder ours =
+        RunClip(db, model, options, dir, k, undistort, true, &clip.seconds, &clip.pairs);
     double unused_s;
     int unused_n;
-    const ClipRecorder theirs = RunClip(db, model, paper, dir, k, false, &unused_s, &unused_n);
+    const ClipRecorder theirs =
+        RunClip(db, model, paper, dir, k, undistort, false, &unused_s, &unused_n);
     for (const auto& [frame, pose] : truth) {
       const auto a = ours.poses.find(frame), b = theirs.poses.find(frame);
       clip.ours.Add(pose, a == ours.poses.end() ? nullptr : &a->second);
@@ -228,7 +232,7 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
     clip.mask_iou = ours.iou;
     clip.free_frames = ours.free_frames;
     clip.false_hands = ours.false_hands;
-    if (check_placement) CheckPlacement(db, options, ours.first_masks, &clip);
+    if (evaluation.check_placement) CheckPlacement(db, options, ours.first_masks, &clip);
     LogInfo(
         "eval {:<28} finger MAE {:5.2f} (paper setting {:5.2f}, mean pose {:5.2f}, oracle "
         "{:5.2f}), hand {}/{}, mask IoU {:.3f}{}{}",

@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
-#include "handpose/builder/offscreen_renderer.h"
+#include "handpose/builder/lens_renderer.h"
 #include "handpose/database/database_format.h"
 #include "handpose/features/feature_extractor.h"
 #include "handpose/hand/hand_model.h"
@@ -31,7 +31,7 @@ class EntryRenderer {
   const CameraRig& rig_;
   const FeatureExtractor& extractor_;
   Handedness hand_;
-  OffscreenRenderer renderer_;
+  std::array<std::unique_ptr<LensRenderer>, CameraRig::kNumCameras> cameras_;
   PosedMesh mesh_;
   cv::Mat mask_;
 };

@@ -78,6 +78,10 @@ struct ClipOptions {
   // point, two, three, four, letter_y, letter_l; "away": the hand out of view),
   // each held for frames_per_pose, instead of the motion above.
   std::vector<std::string> script;
+  // The whole arm moves (arm_motion.h): the hand swung and moved in the rig
+  // frame, with the upper arm; the ground truth gains the arm's joints and the
+  // hand's placement. For a rig that sees the arm (models/rigs/arm.yaml).
+  bool arm = false;
   void Check() const;  // throws InputError
 };
 
@@ -85,7 +89,8 @@ struct ClipOptions {
 nlohmann::ordered_json ConditionsJson(const ClipConditions& c);
 
 // Writes cam0.avi, cam1.avi (MJPG), background0.png, background1.png,
-// ground_truth.jsonl, clip.json (options, conditions, the rig as recorded) and
+// ground_truth.jsonl, clip.json (options, conditions, the rig as recorded),
+// rig.yaml (the same rig, as a calibration for handmatch run --cameras) and
 // the true hand-and-forearm masks of every frame after the background frames,
 // masks/cam0/NNNNNN.png and masks/cam1/NNNNNN.png (frame numbers as in the
 // videos; all black when the hand is away), into out_dir (which must exist).

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "handpose/hand/hand_model.h"
+#include "handpose/matcher/arm_pose.h"
 #include "handpose/matcher/pose_estimator.h"
 #include "handpose/matcher/stereo_source.h"
 #include "handpose/robot/robot_output.h"
@@ -26,6 +27,10 @@ struct FrameResult {
   double latency_us = 0;                          // extraction to the filtered pose, wall time
   const std::array<cv::Mat, 2>* masks = nullptr;  // the hand masks, when input->usable
   std::optional<RobotFrame> robot;                // what was sent, once a robot sink has run
+  // The arm pose (rig frame), when the pipeline has an arm estimator and the
+  // frames were usable.
+  std::optional<ArmEstimate> arm;
+  double arm_us = 0;  // the arm pose's share of the frame's time, wall time
 };
 
 class FrameSink {
@@ -49,6 +54,8 @@ struct PipelineSummary {
   long long frames = 0, with_hand = 0;
   double latency_us = 0;  // summed over the frames
   StageTimes stages;      // summed over the frames
+  double arm_us = 0;      // summed over the frames
+  long long with_arm = 0;
   bool interrupted = false;
   double pairs_per_second() const { return latency_us > 0 ? 1e6 * frames / latency_us : 0; }
 };
@@ -63,6 +70,9 @@ class Pipeline {
   Pipeline(const std::array<BackgroundModel, 2>& background, PoseEstimator* estimator,
            const HandModel& model, const PipelineOptions& options);
   void AddSink(FrameSink* sink);
+  // The arm pose of every usable pair from the hand masks (it must outlive the
+  // pipeline); none by default.
+  void SetArmEstimator(const ArmEstimator* arm) { arm_ = arm; }
   // Runs until the source ends, max_frames, or *stop becomes non-zero (checked
   // between pairs: the pair in hand is finished and reaches every sink).
   // Whenever *recapture is non-zero (a key, a signal) it is reset and the
@@ -84,6 +94,7 @@ class Pipeline {
   const HandModel& model_;
   PipelineOptions options_;
   std::vector<FrameSink*> sinks_;
+  const ArmEstimator* arm_ = nullptr;
   PipelineSummary summary_;
 };
 

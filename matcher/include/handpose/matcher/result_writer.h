@@ -15,7 +15,9 @@ std::string ResultJsonLine(const FrameResult& r);
 
 class ResultWriter : public FrameSink {
  public:
-  explicit ResultWriter(const std::string& path);  // throws InputError
+  // `arm`: CSV rows gain the arm pose's columns (JSON lines have it whenever
+  // the frame result does). Throws InputError.
+  explicit ResultWriter(const std::string& path, bool arm = false);
   ~ResultWriter() override;
   ResultWriter(const ResultWriter&) = delete;
   ResultWriter& operator=(const ResultWriter&) = delete;
@@ -29,6 +31,7 @@ class ResultWriter : public FrameSink {
   std::string path_;
   std::FILE* out_ = nullptr;
   bool csv_ = false;
+  bool arm_ = false;
 };
 
 // Writes each usable pair's two hand masks side by side as DIR/mask_FRAME.png.

@@ -44,11 +44,18 @@ struct Evaluation {
   double fps() const;  // frame pairs per second of the pipeline, over all clips
 };
 
+struct EvaluationOptions {
+  bool check_placement = true;  // placement detection judged on every clip with a hand
+  // Each clip's frames undistorted with the rig it was rendered through (its
+  // rig.yaml, standing in for the cameras' calibration), as handmatch run
+  // --cameras does.
+  bool undistort = false;
+};
+
 // Runs every clip of testset_dir/testset.json. Throws InputError on a bad test set.
-// With check_placement, placement detection is judged on every clip with a hand.
 Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
                     const std::string& testset_dir, const EstimatorOptions& options,
-                    bool check_placement = true);
+                    const EvaluationOptions& evaluation = {});
 
 // The pose sets in the order they are reported, the headline first.
 const std::vector<std::string>& ReportedSets();
