@@ -4,7 +4,8 @@
 # ArmOptions on seed 3), handmatch run --arm with the clip's rig as the
 # cameras' calibration, then handmatch eval-file against the truth. The
 # targets of issue 15, on medians: wrist <= 1 cm, forearm direction <= 3
-# degrees, elbow <= 2 cm; and at least 90% of the frames with an arm pose.
+# degrees, elbow <= 2 cm; the hand's placement turned within 3 degrees of the
+# truth; and at least 90% of the frames with an arm pose.
 # Conditions: the nominal rig, the cameras moved (placed), noise with clutter,
 # a small and a large subject (each with its own forearm length, as given in
 # advance). And the mistakes: --arm without --cameras, a bad forearm length.
@@ -37,12 +38,15 @@ name, path = sys.argv[1], sys.argv[2]
 arm = json.load(open(path))["arm"]
 found = arm["found"] / arm["frames"]
 wrist, elbow, forearm = arm["wrist_m"]["median"], arm["elbow_m"]["median"], arm["forearm_deg"]["median"]
+rotation = arm["hand_rotation_deg"]["median"]  # the hand's placement: frames with a hand
 base = arm["baseline"]
 print(f"{name}: arm pose in {100 * found:.0f}%; median wrist {100 * wrist:.2f} cm, elbow "
       f"{100 * elbow:.2f} cm, forearm {forearm:.2f} deg, upper arm "
-      f"{arm['upper_arm_deg']['median']:.2f} deg (baseline {100 * base['wrist_m']['median']:.2f} "
-      f"cm, {100 * base['elbow_m']['median']:.2f} cm, {base['forearm_deg']['median']:.2f} deg)")
-sys.exit(0 if found >= 0.9 and wrist <= 0.01 and elbow <= 0.02 and forearm <= 3 else 1)
+      f"{arm['upper_arm_deg']['median']:.2f} deg, hand rotation {rotation:.2f} deg (baseline "
+      f"{100 * base['wrist_m']['median']:.2f} cm, {100 * base['elbow_m']['median']:.2f} cm, "
+      f"{base['forearm_deg']['median']:.2f} deg)")
+sys.exit(0 if found >= 0.9 and wrist <= 0.01 and elbow <= 0.02 and forearm <= 3 and rotation <= 3
+         else 1)
 PY
 }
 

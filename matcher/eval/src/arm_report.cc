@@ -38,9 +38,20 @@ std::map<long long, ArmRecord> ReadArms(const std::string& path) {
         throw InputError(path, fmt::format("line {}: the arm has no {}", line, key));
     }
     ArmRecord r{VectorOf(a["wrist"], path, line), VectorOf(a["elbow"], path, line),
-                VectorOf(a["wrist_vector"], path, line), std::nullopt};
+                VectorOf(a["wrist_vector"], path, line), std::nullopt, std::nullopt};
     if (a.contains("elbow_vector") && !a["elbow_vector"].is_null())
       r.elbow_vector = VectorOf(a["elbow_vector"], path, line);
+    if (j.contains("placement") && j["placement"].contains("rotation")) {
+      const nlohmann::json& q = j["placement"]["rotation"];
+      if (!q.is_array() || q.size() != 4 || !q[0].is_number() || !q[1].is_number() ||
+          !q[2].is_number() || !q[3].is_number()) {
+        throw InputError(
+            path, fmt::format("line {}: the placement's rotation is not [w, x, y, z]", line));
+      }
+      r.hand_rotation = Eigen::Quaterniond(q[0].get<double>(), q[1].get<double>(),
+                                           q[2].get<double>(), q[3].get<double>())
+                            .normalized();
+    }
     arms[j["frame"].get<long long>()] = r;
   });
   return arms;
@@ -59,6 +70,10 @@ void ArmReport::Add(const ArmRecord& truth, const ArmRecord* estimate) {
   forearm_deg_.push_back(AngleDeg(estimate->wrist_vector, truth.wrist_vector));
   if (estimate->elbow_vector && truth.elbow_vector)
     upper_deg_.push_back(AngleDeg(*estimate->elbow_vector, *truth.elbow_vector));
+  if (estimate->hand_rotation && truth.hand_rotation) {
+    rotation_deg_.push_back(estimate->hand_rotation->angularDistance(*truth.hand_rotation) * 180.0 /
+                            3.14159265358979323846);
+  }
 }
 
 ArmErrorStats ArmReport::Stats(std::vector<double> v) {
@@ -88,10 +103,11 @@ std::string ArmReport::Table() const {
   row("elbow", Elbow(), &be, 100, "cm");
   row("forearm direction", Forearm(), &bf, 1, "deg");
   row("upper arm direction", UpperArm(), nullptr, 1, "deg");
+  row("hand rotation", HandRotation(), nullptr, 1, "deg");
   t += fmt::format(
-      "(upper arm direction in {} frames; baseline: the wrist at the rig's origin, "
-      "the forearm straight down)",
-      UpperArm().count);
+      "(upper arm direction in {} frames, the hand's placement in {}; baseline: the wrist at the "
+      "rig's origin, the forearm straight down)",
+      UpperArm().count, HandRotation().count);
   return t;
 }
 
@@ -106,6 +122,7 @@ std::string ArmReport::Json() const {
                               {"elbow_m", stats(Elbow())},
                               {"forearm_deg", stats(Forearm())},
                               {"upper_arm_deg", stats(UpperArm())},
+                              {"hand_rotation_deg", stats(HandRotation())},
                               {"baseline",
                                {{"wrist_m", stats(BaselineWrist())},
                                 {"elbow_m", stats(BaselineElbow())},

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <map>
 #include <optional>
 #include <string>
@@ -19,10 +20,13 @@ namespace handpose {
 struct ArmRecord {
   Eigen::Vector3d wrist, elbow, wrist_vector;
   std::optional<Eigen::Vector3d> elbow_vector;
+  // The hand frame's rotation in the rig frame ("placement"), when the line has it.
+  std::optional<Eigen::Quaterniond> hand_rotation;
 };
 
 // frame -> arm, for the frames with an arm in the file (truth: hand in view;
-// estimate: "arm" found). Throws InputError naming the file and line.
+// estimate: "arm" found), with the "placement" rotation when the line has
+// one. Throws InputError naming the file and line.
 std::map<long long, ArmRecord> ReadArms(const std::string& path);
 
 struct ArmErrorStats {
@@ -40,6 +44,9 @@ class ArmReport {
   ArmErrorStats Elbow() const { return Stats(elbow_m_); }
   ArmErrorStats Forearm() const { return Stats(forearm_deg_); }
   ArmErrorStats UpperArm() const { return Stats(upper_deg_); }
+  // The hand's placement: the angle of the rotation between the true and the
+  // estimated hand frame, where both have one.
+  ArmErrorStats HandRotation() const { return Stats(rotation_deg_); }
   // The baseline's, over every frame.
   ArmErrorStats BaselineWrist() const { return Stats(baseline_wrist_m_); }
   ArmErrorStats BaselineElbow() const { return Stats(baseline_elbow_m_); }
@@ -50,7 +57,7 @@ class ArmReport {
  private:
   static ArmErrorStats Stats(std::vector<double> values);
   size_t frames_ = 0;
-  std::vector<double> wrist_m_, elbow_m_, forearm_deg_, upper_deg_;
+  std::vector<double> wrist_m_, elbow_m_, forearm_deg_, upper_deg_, rotation_deg_;
   std::vector<double> baseline_wrist_m_, baseline_elbow_m_, baseline_forearm_deg_;
 };
 
