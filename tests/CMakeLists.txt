@@ -42,8 +42,9 @@ set(robots ${HANDPOSE_MODELS_DIR}/robots)
 if(HANDPOSE_BUILD_BUILDER)
   handpose_gtest(builder_tests
     SOURCES builder/database_builder_test.cc builder/offscreen_renderer_test.cc
+            builder/lens_renderer_test.cc
             builder/pose_grid_test.cc builder/synergy_motion_test.cc
-    LIBS handpose_builder handpose_render)
+    LIBS handpose_builder handpose_render opencv_calib3d)
   set(HANDDB $<TARGET_FILE:handdb>)
   # The command line as a user runs it: render a mask, then read its features back.
   add_test(NAME handdb_render_then_features
