@@ -22,7 +22,10 @@
 // work. When the hand reaches the region's edge (it moved fast, or something
 // joined it) or nothing is found, the frame is done again whole, and every
 // kFullFrameEvery frames it is done whole anyway, so that the hand is found
-// again wherever it went.
+// again wherever it went. A last hand whose box touches no border of the frame
+// has lost its forearm (a gap at the wrist, a sleeve of the background's
+// colour): the region round it would never take the forearm back, so the next
+// frame is done whole too.
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -74,6 +77,14 @@ class StatisticalExtractor : public HandExtractor {
   void Classify(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);
   void TextureChanged();                            // into weak_: the background's texture is gone
   void Connect(const cv::Mat& bgr, cv::Mat* mask);  // hysteresis, small pieces, holes
+  // When the mask's largest piece touches no border of the frame and a piece
+  // that does comes within 2 * kBridgeGap of it, the gap between them is
+  // closed where it is near both: a wrist over a background of its own colour
+  // cuts the hand from its forearm, and a hand always comes with one.
+  void BridgeToForearm(cv::Mat* mask);
+  bool OnFrameBorder(const cv::Rect& box) const {
+    return box.x == 0 || box.y == 0 || box.br().x == size_.width || box.br().y == size_.height;
+  }
   // The frame inside `hole` (a contour of `kept`, the mask over kept_box_)
   // has the colour of the hand round it: the hand over a background of its
   // own colour, not a gap.
@@ -109,6 +120,7 @@ class StatisticalExtractor : public HandExtractor {
   static constexpr int kTrackReach = 24;      // pixels round the last hand worked on
   static constexpr int kEdgeClearance = 4;    // the hand keeps this far from the region's edge
   static constexpr int kFullFrameEvery = 15;  // frames
+  static constexpr int kBridgeGap = 6;        // BridgeToForearm's: half the widest gap closed
 
   ExtractorOptions o_;
   cv::Size size_;
@@ -120,8 +132,10 @@ class StatisticalExtractor : public HandExtractor {
   std::vector<cv::Vec3f> gain_grid_;
   std::array<std::vector<float>, 3> ratios_;  // Gain's samples, reused
 
-  cv::Rect region_;  // where the frame is segmented
-  cv::Rect work_;    // region_ with the texture window and the 3x3 median round it
+  RunPieces final_pieces_;             // BridgeToForearm's: the pieces of the trimmed mask
+  std::vector<cv::Rect> piece_boxes_;  // and their boxes (frame coordinates)
+  cv::Rect region_;                    // where the frame is segmented
+  cv::Rect work_;  // region_ with the texture window and the 3x3 median round it
   std::array<std::vector<float>, 3> row_;  // a row of the frame's channels, gained
   // Frame-sized buffers, valid over work_ (majority_: region-sized
   // at their top left; before_: TrimRim's): strong and weak evidence, the
@@ -397,6 +411,54 @@ void StatisticalExtractor::Connect(const cv::Mat& bgr, cv::Mat* mask) {
   if (!small_holes_.empty()) cv::drawContours(kept, small_holes_, -1, 255, cv::FILLED);
 }
 
+void StatisticalExtractor::BridgeToForearm(cv::Mat* mask) {
+  if (kept_box_.empty()) return;
+  // The pieces as the features will see them: after the trim, which may have
+  // cut a thin wrist.
+  FindRunPieces((*mask)(kept_box_), &final_pieces_);
+  const int hand = final_pieces_.Largest();
+  if (hand < 0) return;
+  std::vector<cv::Rect>& boxes = piece_boxes_;
+  boxes.assign(final_pieces_.count(), cv::Rect());
+  const auto frame_rect = [&](const PixelRun& run) {
+    return cv::Rect(kept_box_.x + run.from, kept_box_.y + run.y, run.to - run.from, 1);
+  };
+  for (const PixelRun& run : final_pieces_.runs) boxes[run.piece] |= frame_rect(run);
+  if (OnFrameBorder(boxes[hand])) return;
+  const cv::Rect near = Grown(boxes[hand], 2 * kBridgeGap + 1) & cv::Rect({}, size_);
+  cv::Mat hand_part = cv::Mat::zeros(near.size(), CV_8UC1), forearm = hand_part.clone();
+  for (const PixelRun& run : final_pieces_.runs) {
+    const bool is_hand = run.piece == hand;
+    if (!is_hand && !OnFrameBorder(boxes[run.piece])) continue;
+    const cv::Rect r = frame_rect(run) & near;
+    if (!r.empty()) (is_hand ? hand_part : forearm)(r - near.tl()).setTo(255);
+  }
+  if (cv::countNonZero(forearm) == 0) return;
+  // The closing's additions are kept only where they are within the widest
+  // gap of both pieces: between the hand and its forearm, not between fingers.
+  const cv::Mat close =
+      cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * kBridgeGap + 1, 2 * kBridgeGap + 1});
+  const cv::Mat reach =
+      cv::getStructuringElement(cv::MORPH_ELLIPSE, {4 * kBridgeGap + 1, 4 * kBridgeGap + 1});
+  cv::Mat near_hand, near_forearm;
+  cv::dilate(hand_part, near_hand, reach);
+  cv::dilate(forearm, near_forearm, reach);
+  const cv::Mat zone = near_hand & near_forearm & ((hand_part | forearm) == 0);
+  if (cv::countNonZero(zone) == 0) return;
+  cv::Mat joined;
+  cv::morphologyEx(hand_part | forearm, joined, cv::MORPH_CLOSE, close);
+  (*mask)(near) |= joined & zone;
+  // The hand now reaches the border through its forearm: its box, for tracking.
+  hand_box_ = boxes[hand];
+  for (const PixelRun& run : final_pieces_.runs) {
+    const cv::Rect inside = frame_rect(run) & near;
+    if (run.piece != hand && OnFrameBorder(boxes[run.piece]) && !inside.empty() &&
+        cv::countNonZero(near_hand(inside - near.tl())) > 0) {
+      hand_box_ |= boxes[run.piece];
+    }
+  }
+}
+
 bool StatisticalExtractor::HandColouredHole(const cv::Mat& bgr, const cv::Mat& kept,
                                             const std::vector<cv::Point>& hole) const {
   const int ring = 3;  // pixels of hand round the hole compared with it
@@ -571,13 +633,15 @@ ExtractionStats StatisticalExtractor::Extract(const cv::Mat& bgr, cv::Mat* mask)
   const cv::Vec3f gain = Gain(bgr);
   const cv::Vec3f inverse(1 / gain[0], 1 / gain[1], 1 / gain[2]);
   const cv::Rect frame({}, size_);
-  const bool track = !last_box_.empty() && ++frames_since_full_ < kFullFrameEvery;
+  const bool track =
+      !last_box_.empty() && OnFrameBorder(last_box_) && ++frames_since_full_ < kFullFrameEvery;
   Segment(bgr, inverse, track ? Grown(last_box_, kTrackReach) & frame : frame, mask);
   if (track && (hand_box_.empty() || ReachesEdge())) {
     Segment(bgr, inverse, frame, mask);
   }
   if (region_ == frame) frames_since_full_ = 0;
   TrimRim(bgr, inverse, mask);
+  BridgeToForearm(mask);
   last_box_ = hand_box_;
   Adapt(bgr, inverse);
   ExtractionStats stats;

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "handpose/core/error.h"
+#include "handpose/features/run_pieces.h"
 #include "synthetic_masks.h"
 
 namespace handpose {
@@ -127,6 +128,41 @@ TEST(StatisticalExtractor, FindsAHandThatJumped) {
     extractor->Extract(Frame(bg, hand, 1.0), &mask);
     EXPECT_GT(IoU(mask, hand), 0.97) << wrist_x;
   }
+}
+
+// The box of the largest piece of a mask, as the features take it.
+cv::Rect LargestPieceBox(const cv::Mat& mask) {
+  RunPieces pieces;
+  FindRunPieces(mask, &pieces);
+  cv::Rect box;
+  for (const PixelRun& run : pieces.runs) {
+    if (run.piece == pieces.Largest()) box |= cv::Rect(run.from, run.y, run.to - run.from, 1);
+  }
+  return box;
+}
+
+// A wrist over a background of its own colour cuts the hand from its forearm:
+// the gap is closed, so that the hand still enters from the border; a shape
+// farther from a piece at the border stays apart.
+TEST(StatisticalExtractor, JoinsAHandToItsForearmAcrossACamouflagedWrist) {
+  const cv::Mat bg = Background();
+  BackgroundModel model;
+  for (int i = 0; i < 5; ++i) model.Add(bg);
+  const cv::Mat hand = test::SyntheticHand(0);
+  cv::Mat frame = Frame(bg, hand, 1.0);
+  const cv::Rect wrist(0, 168, 320, 8);  // below the wrist point: the forearm only
+  bg(wrist).copyTo(frame(wrist));
+  cv::Mat mask;
+  HandExtractor::Create({}, model)->Extract(frame, &mask);
+  EXPECT_EQ(LargestPieceBox(mask).br().y, 240);
+  EXPECT_GT(IoU(mask, hand), 0.95);
+
+  cv::Mat apart = bg.clone(), shapes = cv::Mat::zeros(bg.size(), CV_8UC1);
+  cv::circle(shapes, {160, 80}, 40, cv::Scalar(255), cv::FILLED);
+  cv::rectangle(shapes, cv::Rect(150, 150, 20, 90), cv::Scalar(255), cv::FILLED);  // 30 px below
+  apart.setTo(cv::Scalar(140, 170, 220), shapes);
+  HandExtractor::Create({}, model)->Extract(apart, &mask);
+  EXPECT_LT(LargestPieceBox(mask).br().y, 130);
 }
 
 TEST(HandExtractor, RefusesBadOptionsAndNoBackground) {
