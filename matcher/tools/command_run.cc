@@ -88,6 +88,12 @@ CameraSourceOptions SourceOptionsOf(const RunArgs& a, const PoseDatabase& db) {
 }
 
 int Run(const RunArgs& a) {
+  // First: a Ctrl-C during the start-up (the database check, the background,
+  // the placement) then ends the run as soon as it starts, with its summary,
+  // rather than being lost (a background job inherits SIGINT ignored) or
+  // killing it.
+  InstallStopSignals();
+  InstallBackgroundSignal();
   EstimatorOptions options = EstimatorOptionsOf(a);
   options.Check();
   const Handedness hand = ParseHandedness(a.hand, "--hand");
@@ -150,8 +156,6 @@ int Run(const RunArgs& a) {
     viewer = std::make_unique<ViewSink>(v, view.get());
     pipeline.AddSink(viewer.get());
   }
-  InstallStopSignals();
-  InstallBackgroundSignal();
   const PipelineSummary s = pipeline.Run(&g_stop_signals, &g_background_requests);
   const double n = std::max<long long>(s.frames, 1);
   rusage usage{};

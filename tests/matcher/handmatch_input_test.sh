@@ -109,7 +109,11 @@ set +e
 "$handmatch" run --db "$dir/db.h5" --cam0 "$dir/long/cam0.avi" --cam1 "$dir/long/cam1.avi" \
   --realtime --out "$dir/int.jsonl" 2> "$dir/int.err" &
 pid=$!
-sleep 2
+# Once a dozen lines are out (however long the start-up takes on this machine).
+for _ in $(seq 600); do
+  [ "$(wc -l < "$dir/int.jsonl" 2> /dev/null || echo 0)" -gt 11 ] && break
+  sleep 0.1
+done
 kill -INT "$pid"
 wait "$pid"
 rc=$?
