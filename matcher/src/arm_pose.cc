@@ -182,17 +182,10 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
   return s;
 }
 
-// The closest approach of the two cameras' rays through pixels x0 and x1: the
-// midpoint, and the gap between the rays.
-Eigen::Vector3d Midpoint(const std::array<PinholeCamera, 2>& cams,
-                         const std::array<Eigen::Vector2d, 2>& x, double* gap) {
-  std::array<Eigen::Vector3d, 2> centre, ray;
-  for (int k = 0; k < 2; ++k) {
-    const Eigen::Isometry3d hand_from_camera = cams[k].camera_from_hand.inverse();
-    centre[k] = hand_from_camera.translation();
-    ray[k] = (hand_from_camera.linear() * (Intrinsics(cams[k]).inverse() * x[k].homogeneous()))
-                 .normalized();
-  }
+// The closest approach of two rays (centre, unit direction): the midpoint,
+// and the gap between the rays.
+Eigen::Vector3d Midpoint(const std::array<Eigen::Vector3d, 2>& centre,
+                         const std::array<Eigen::Vector3d, 2>& ray, double* gap) {
   // Minimise |c0 + a r0 - c1 - b r1|.
   const Eigen::Vector3d w = centre[0] - centre[1];
   const double b = ray[0].dot(ray[1]), d = ray[0].dot(w), e = ray[1].dot(w);
@@ -286,6 +279,11 @@ ArmEstimator::ArmEstimator(const CameraRig& cameras, cv::Size frame_size, const 
     cameras_[k] = Scaled(cameras.cameras[k],
                          static_cast<double>(frame_size.width) / cameras.cameras[k].width);
   }
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Isometry3d hand_from_camera = cameras_[k].camera_from_hand.inverse();
+    centre_[k] = hand_from_camera.translation();
+    ray_from_pixel_[k] = hand_from_camera.linear() * Intrinsics(cameras_[k]).inverse();
+  }
   // Camera 1 -> camera 0: x0 = R x1 + t; E = [t]x R; F = K0^-T E K1^-1.
   const Eigen::Isometry3d zero_from_one =
       cameras_[0].camera_from_hand * cameras_[1].camera_from_hand.inverse();
@@ -312,7 +310,10 @@ std::vector<ArmEstimator::Section> ArmEstimator::Triangulate(
       const double t = d0 / (d0 - d1);
       const Eigen::Vector2d x0 = zero.centres[j] + t * (zero.centres[j + 1] - zero.centres[j]);
       double gap = 0;
-      const Eigen::Vector3d point = Midpoint(cameras_, {x0, one.centres[i]}, &gap);
+      const std::array<Eigen::Vector2d, 2> x{x0, one.centres[i]};
+      std::array<Eigen::Vector3d, 2> ray;
+      for (int k = 0; k < 2; ++k) ray[k] = (ray_from_pixel_[k] * x[k].homogeneous()).normalized();
+      const Eigen::Vector3d point = Midpoint(centre_, ray, &gap);
       if (gap > kMaxRayGap) break;
       const double r0_px = zero.radii[j] + t * (zero.radii[j + 1] - zero.radii[j]);
       const double depth0 = (cameras_[0].camera_from_hand * point).z();

@@ -84,7 +84,10 @@ class ArmEstimator {
   std::vector<Section> Triangulate(const std::array<CentreLine, 2>& lines) const;
 
   std::array<PinholeCamera, 2> cameras_;  // at the frame size
-  Eigen::Matrix3d fundamental_;           // camera 1 pixel -> epipolar line in camera 0
+  // Per camera, its centre and pixel -> ray direction, rig frame.
+  std::array<Eigen::Vector3d, 2> centre_;
+  std::array<Eigen::Matrix3d, 2> ray_from_pixel_;
+  Eigen::Matrix3d fundamental_;  // camera 1 pixel -> epipolar line in camera 0
   ArmOptions options_;
 };
 
