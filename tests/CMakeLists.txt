@@ -33,7 +33,9 @@ add_executable(convert_frames tools/convert_frames.cc)
 target_link_libraries(convert_frames PRIVATE opencv_imgcodecs opencv_videoio CLI11::CLI11)
 
 if(HANDPOSE_BUILD_RGBD)
-  handpose_gtest(rgbd_tests SOURCES matcher/rgbd/skin_classifier_test.cc LIBS handpose_rgbd)
+  handpose_gtest(rgbd_tests
+    SOURCES matcher/rgbd/skin_classifier_test.cc matcher/rgbd/euclidean_clusters_test.cc
+    LIBS handpose_rgbd handpose_pcl)
 endif()
 
 set(grids ${HANDPOSE_MODELS_DIR}/grids)

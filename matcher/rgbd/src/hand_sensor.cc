@@ -1,10 +1,7 @@
 #include "handpose/rgbd/hand_sensor.h"
 
-#include <pcl/filters/passthrough.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/surface/convex_hull.h>
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
@@ -15,6 +12,7 @@
 #include <numeric>
 
 #include "handpose/core/error.h"
+#include "handpose/rgbd/euclidean_clusters.h"
 
 namespace handpose {
 
@@ -232,35 +230,37 @@ std::vector<SensedHand> HandSensor::Process(const RgbdFrame& frame) {
   const auto start = std::chrono::steady_clock::now();
   timings_ = {};
   if (frame.depth.empty() || frame.bgr.empty()) return {};  // a frame that could not be read
-  // 1. The point cloud of the registered depth, coloured: round the hands of
-  // the last frame while there are some (the paper's tracking step: the search
+  // 1-2. The point cloud of the registered depth, coloured, band-passed to
+  // the workspace as it is made (eq. 1: nine in ten of a room's points are
+  // outside it, and a point not made costs nothing): round the hands of the
+  // last frame while there are some (the paper's tracking step: the search
   // need not cover the frame), the whole frame every few frames for new hands.
   const Window w = SearchWindow(frame.depth.size());
-  Cloud::Ptr cloud(new Cloud);
-  cloud->reserve(static_cast<size_t>(w.box.area()) / 2);
+  Cloud::Ptr band(new Cloud);
+  band->reserve(static_cast<size_t>(w.box.area()) / 4);
   const double unit = 1.0 / k_.depth_units_per_m;
+  const float near = static_cast<float>(w.near_m), far = static_cast<float>(w.far_m);
+  std::vector<double> ray_x(w.box.width);  // x / z of each column
+  for (int i = 0; i < w.box.width; ++i) ray_x[i] = (w.box.x + i - k_.cx) / k_.fx;
   for (int y = w.box.y; y < w.box.y + w.box.height; ++y) {
-    const uint16_t* d = frame.depth.ptr<uint16_t>(y);
-    const cv::Vec3b* c = frame.bgr.ptr<cv::Vec3b>(y);
-    for (int x = w.box.x; x < w.box.x + w.box.width; ++x) {
-      if (d[x] == 0) continue;
+    const uint16_t* d = frame.depth.ptr<uint16_t>(y) + w.box.x;
+    const cv::Vec3b* c = frame.bgr.ptr<cv::Vec3b>(y) + w.box.x;
+    const double ray_y = (y - k_.cy) / k_.fy;
+    for (int i = 0; i < w.box.width; ++i) {
+      const float z = static_cast<float>(d[i] * unit);  // no depth (0) is outside the band
+      if (z < near || z > far) continue;
       pcl::PointXYZRGB p;
-      p.z = static_cast<float>(d[x] * unit);
-      p.x = static_cast<float>((x - k_.cx) / k_.fx * p.z);
-      p.y = static_cast<float>((y - k_.cy) / k_.fy * p.z);
-      p.b = c[x][0], p.g = c[x][1], p.r = c[x][2];
-      cloud->push_back(p);
+      p.z = z;
+      p.x = static_cast<float>(ray_x[i] * z);
+      p.y = static_cast<float>(ray_y * z);
+      p.b = c[i][0], p.g = c[i][1], p.r = c[i][2];
+      band->push_back(p);
     }
   }
   timings_.cloud = Ms(start);
-  // 2-3. Band-pass to the workspace, then the voxel grid (eq. 2-3).
+  // 3. The voxel grid (eq. 2-3).
   auto t = std::chrono::steady_clock::now();
-  Cloud::Ptr band(new Cloud), sampled(new Cloud);
-  pcl::PassThrough<pcl::PointXYZRGB> pass;
-  pass.setInputCloud(cloud);
-  pass.setFilterFieldName("z");
-  pass.setFilterLimits(static_cast<float>(w.near_m), static_cast<float>(w.far_m));
-  pass.filter(*band);
+  Cloud::Ptr sampled(new Cloud);
   pcl::VoxelGrid<pcl::PointXYZRGB> grid;
   grid.setInputCloud(band);
   const float leaf = static_cast<float>(o_.voxel_m);
@@ -274,27 +274,24 @@ std::vector<SensedHand> HandSensor::Process(const RgbdFrame& frame) {
     if (skin_.IsSkin(p.r, p.g, p.b)) skin->push_back(p);
   }
   timings_.skin = Ms(t);
-  // 5. Clusters of skin points (k-d tree).
+  // 5. Clusters of skin points (euclidean_clusters.h: PCL's clusters, by a grid).
   t = std::chrono::steady_clock::now();
-  std::vector<pcl::PointIndices> clusters;
+  std::vector<std::vector<int>> clusters;
   if (skin->size() >= static_cast<size_t>(o_.min_cluster_points)) {
-    pcl::search::KdTree<pcl::PointXYZRGB>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZRGB>);
-    tree->setInputCloud(skin);
-    pcl::EuclideanClusterExtraction<pcl::PointXYZRGB> ec;
-    ec.setClusterTolerance(o_.cluster_tolerance_m);
-    ec.setMinClusterSize(o_.min_cluster_points);
-    ec.setMaxClusterSize(static_cast<int>(skin->size()));
-    ec.setSearchMethod(tree);
-    ec.setInputCloud(skin);
-    ec.extract(clusters);
+    std::vector<Eigen::Vector3f> xyz(skin->size());
+    for (size_t i = 0; i < skin->size(); ++i) xyz[i] = (*skin)[i].getVector3fMap();
+    EuclideanClusterOptions eo;
+    eo.tolerance_m = o_.cluster_tolerance_m;
+    eo.min_points = o_.min_cluster_points;
+    clusters = EuclideanClusters(xyz, eo);
   }
   timings_.cluster = Ms(t);
   // 6. The descriptor decides which clusters are hands.
   t = std::chrono::steady_clock::now();
   std::vector<SensedHand> hands;
-  std::vector<const pcl::PointIndices*> hand_clusters;
-  for (const pcl::PointIndices& c : clusters) {
-    if (auto h = Impl::Describe(*skin, c.indices, o_, k_, previous_)) {
+  std::vector<const std::vector<int>*> hand_clusters;
+  for (const std::vector<int>& c : clusters) {
+    if (auto h = Impl::Describe(*skin, c, o_, k_, previous_)) {
       hands.push_back(*h);
       hand_clusters.push_back(&c);
     }
@@ -313,7 +310,7 @@ std::vector<SensedHand> HandSensor::Process(const RgbdFrame& frame) {
     }
     std::vector<Hsv> colours;
     for (const auto* cluster : hand_clusters) {
-      for (const int i : cluster->indices) {
+      for (const int i : *cluster) {
         const auto& p = (*skin)[i];
         if ((Eigen::Vector3d(p.x, p.y, p.z) - first.palm.xyz).norm() < reach)
           colours.push_back(ToHsv(p.r, p.g, p.b));

@@ -1,11 +1,12 @@
 // The RGB-D hand sensor of Gil et al. 2014 (sections 2-3): from a colour frame
 // and its registered depth to every hand in view, each with its fingertips and
-// palm centre in 3D (sensor frame, metres) and in the image. The steps, each
-// through PCL where PCL has it: band-pass on depth (PassThrough), a voxel grid
-// (VoxelGrid), skin (skin_classifier.h), Euclidean clustering on a k-d tree
-// (EuclideanClusterExtraction), per cluster the 2-D convex hull (ConvexHull)
-// as the hand descriptor with the paper's vertex-count and semantic rules, and
-// tracking of the hands and fingertips from frame to frame.
+// palm centre in 3D (sensor frame, metres) and in the image. The steps: the
+// band-pass on depth as the cloud is made, a voxel grid (PCL's VoxelGrid), skin
+// (skin_classifier.h), Euclidean clustering (euclidean_clusters.h: PCL's
+// EuclideanClusterExtraction's clusters, by a hash grid rather than its k-d
+// tree, which cost 3-6 us a point), per cluster the 2-D convex hull (PCL's
+// ConvexHull) as the hand descriptor with the paper's vertex-count and
+// semantic rules, and tracking of the hands and fingertips from frame to frame.
 #pragma once
 
 #include <Eigen/Core>
