@@ -20,6 +20,10 @@ using Cloud = pcl::PointCloud<pcl::PointXYZRGB>;
 
 // A hand whose palm is within this of one in the last frame is that hand.
 constexpr double kSameHandM = 0.12;
+// The palm's plane: fitted this many times, each to the points of the disc
+// within kPalmPlaneM of the last fit (a palm is flat to about a centimetre).
+constexpr int kPalmFits = 3;
+constexpr double kPalmPlaneM = 0.01;
 
 void HandSensorOptions::Check() const {
   if (!(near_m > 0 && far_m > near_m))
@@ -95,15 +99,23 @@ ClusterImage Rasterise(const Cloud& cloud, const std::vector<int>& idx, const Rg
   return im;
 }
 
-// The width (metres) of the mask across direction `along` (unit, pixels) at `at`.
+// The width (metres) of the mask across direction `along` (unit, pixels) at
+// `at`, or, when `at` is off the mask, through the nearest mask pixel at most
+// `search_px` across: a finger does not point at the palm's centre, so a
+// point back from its tip towards the centre may fall beside it.
 double WidthAcross(const ClusterImage& im, const Eigen::Vector2d& at, const Eigen::Vector2d& along,
-                   double metres_per_px) {
+                   double metres_per_px, double search_px) {
   const Eigen::Vector2d across(-along.y(), along.x());
-  if (!im.Inside(at)) return 0;
+  Eigen::Vector2d start = at;
+  for (double s = 1; !im.Inside(start) && s <= search_px; s += 1) {
+    const Eigen::Vector2d right = at + s * across, left = at - s * across;
+    start = im.Inside(right) ? right : left;
+  }
+  if (!im.Inside(start)) return 0;
   double width = 1;
   for (const double side : {-1.0, 1.0}) {
     for (double s = 1; s < 200; s += 1, width += 1) {
-      if (!im.Inside(at + side * s * across)) break;
+      if (!im.Inside(start + side * s * across)) break;
     }
   }
   return width * metres_per_px;
@@ -147,27 +159,50 @@ struct Palm {
 
 std::optional<Palm> PalmAt(const Cloud& cloud, const std::vector<int>& idx, const ClusterImage& im,
                            const Eigen::Vector2d& px, double r_px, const RgbdIntrinsics& k) {
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), mean = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  int n = 0, disc = 0;
+  // The disc's points: those inside the circle in the image. A thumb or a
+  // finger bent towards the sensor is inside it too, in front of the palm, and
+  // tilts a plane fitted to them all: fit, keep the points near the plane,
+  // fit again.
+  std::vector<Eigen::Vector3d> disc;
+  std::vector<bool> central;  // within half the radius: the centre's points
   for (size_t i = 0; i < idx.size(); ++i) {
     const double from_centre = (im.px[i] - px).norm();
     if (from_centre > r_px) continue;
     const auto& p = cloud[idx[i]];
-    const Eigen::Vector3d q(p.x, p.y, p.z);
-    mean += q;
-    scatter += q * q.transpose();
-    ++disc;
-    if (from_centre <= 0.5 * r_px) centre += q, ++n;
+    disc.emplace_back(p.x, p.y, p.z);
+    central.push_back(from_centre <= 0.5 * r_px);
   }
-  if (n == 0 || disc < 10) return std::nullopt;
+  if (disc.size() < 10) return std::nullopt;
+  std::vector<bool> inlier(disc.size(), true);
+  Eigen::Vector3d mean, normal;
+  for (int fit = 0; fit < kPalmFits; ++fit) {
+    mean.setZero();
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    int n = 0;
+    for (size_t i = 0; i < disc.size(); ++i) {
+      if (!inlier[i]) continue;
+      mean += disc[i];
+      scatter += disc[i] * disc[i].transpose();
+      ++n;
+    }
+    if (n < 10) return std::nullopt;
+    mean /= n;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(scatter / n - mean * mean.transpose());
+    normal = pca.eigenvectors().col(0);
+    for (size_t i = 0; i < disc.size(); ++i) {
+      inlier[i] = std::abs((disc[i] - mean).dot(normal)) < kPalmPlaneM;
+    }
+  }
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (size_t i = 0; i < disc.size(); ++i) {
+    if (central[i] && inlier[i]) centre += disc[i], ++n;
+  }
+  if (n == 0) return std::nullopt;
   Palm palm;
   palm.xyz = centre / n;
   palm.px = px;
-  mean /= disc;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(scatter / disc -
-                                                           mean * mean.transpose());
-  palm.normal = pca.eigenvectors().col(0);
+  palm.normal = normal;
   if (palm.normal.dot(palm.xyz) > 0) palm.normal = -palm.normal;
   palm.m_per_px = palm.xyz.z() / k.fx;
   palm.r_px = r_px;
@@ -431,8 +466,9 @@ std::vector<SensedPoint> HandSensor::Impl::Fingertips(const ClusterImage& im, co
     bool finger = free_m > 0.006;
     for (const double share : {0.35, 0.7}) {
       const double back_m = std::min(share * free_m, share * 0.036);
-      const double width = WidthAcross(im, peak + back_m / palm.m_per_px * towards_palm,
-                                       towards_palm, palm.m_per_px);
+      const double width =
+          WidthAcross(im, peak + back_m / palm.m_per_px * towards_palm, towards_palm, palm.m_per_px,
+                      0.5 * o.finger_width_m / palm.m_per_px);
       finger = finger && width > 0 && width <= o.finger_width_m;
     }
     if (finger) tips.push_back({p, im.px[nearest]});
