@@ -24,6 +24,10 @@ constexpr double kSameHandM = 0.12;
 // within kPalmPlaneM of the last fit (a palm is flat to about a centimetre).
 constexpr int kPalmFits = 3;
 constexpr double kPalmPlaneM = 0.01;
+// A curled finger's tip is within this of its highest point.
+constexpr double kTipSearchM = 0.02;
+// A palm candidate's radius is at least this share of the largest one's.
+constexpr double kSmallestPalmShare = 0.65;
 
 void HandSensorOptions::Check() const {
   if (!(near_m > 0 && far_m > near_m))
@@ -381,10 +385,15 @@ std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
   // bare forearm) with the most fingertips round it.
   std::optional<Palm> palm;
   std::vector<SensedPoint> tips;
+  double largest_r_px = 0;  // of the candidates of a hand's size
   for (const auto& [px, r_px] : PalmCandidates(im)) {
     const auto candidate = PalmAt(cloud, idx, im, px, r_px, k);
     // A hand is 0.1-0.3 m across: a face or a table is not.
     if (!candidate || candidate->r_m < 0.015 || candidate->r_m > 0.07) continue;
+    // A circle much smaller than the largest sits between the fingers' bases,
+    // and the palm seen from there has the fingertips in the wrong order round it.
+    largest_r_px = std::max(largest_r_px, r_px);
+    if (r_px < kSmallestPalmShare * largest_r_px) continue;
     std::vector<SensedPoint> found = Fingertips(im, *candidate, o, xyz);
     if (!palm || found.size() > tips.size()) palm = candidate, tips = std::move(found);
   }
@@ -490,7 +499,17 @@ std::vector<SensedPoint> HandSensor::Impl::Fingertips(const ClusterImage& im, co
     bool apart = true;
     for (const Eigen::Vector3d& q : taken) apart = apart && (q - p).norm() > 0.02;
     taken.push_back(p);  // a lower point near it is the same finger
-    if (apart) tips.push_back({p, im.px[i]});
+    if (!apart) continue;
+    // The highest point of a finger that also points sideways (a thumb
+    // towards the sensor and out) is short of its tip: the tip is the point
+    // of that finger, out of the palm's plane, farthest from the palm.
+    int tip = i;
+    for (const auto& [h2, j] : high) {
+      if ((xyz(j) - p).norm() < kTipSearchM &&
+          (xyz(j) - palm.xyz).norm() > (xyz(tip) - palm.xyz).norm())
+        tip = j;
+    }
+    tips.push_back({xyz(tip), im.px[tip]});
   }
   // More than five: the wrist's corners came in; the fingertips are the farthest.
   if (tips.size() > 5) {

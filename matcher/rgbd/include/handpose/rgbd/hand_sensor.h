@@ -37,7 +37,7 @@ struct HandSensorOptions {
   int min_vertices = 7, max_vertices = 15;
   // A fingertip: a hull vertex at least this many palm radii from the palm
   // centre, whose finger is at most finger_width_m wide just below the tip.
-  double tip_palm_radii = 1.3;
+  double tip_palm_radii = 1.2;
   double finger_width_m = 0.032;
   double max_reach_m = 0.15;     // no fingertip is farther from its palm centre
   double curl_height_m = 0.025;  // a curled finger's tip stands this far out of the palm
