@@ -80,7 +80,9 @@ void SkinClassifier::Learn(const std::vector<Hsv>& hand) {
   }
   t.s_min = std::max(0.05f, Quantile(s, 0.02) - 0.05f);
   t.s_max = std::min(0.95f, Quantile(s, 0.98) + 0.05f);
-  t.v_min = std::max(0.04f, Quantile(v, 0.02) * 0.8f);
+  // A finger curled away from the light is darker than the hand it was
+  // learned from (its tip lost, dark skin the most): a wide margin below.
+  t.v_min = std::max(0.04f, Quantile(v, 0.02) * 0.7f);
   t.v_max = std::min(1.0f, Quantile(v, 0.98) * 1.2f);
   recent_.push_back(t);
   if (recent_.size() > 5) recent_.erase(recent_.begin());
