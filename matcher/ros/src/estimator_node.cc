@@ -6,6 +6,8 @@
 //   ~mirror0, ~mirror1, ~cam0, ~cam1, ~fps, ~realtime, ~background_frames (10),
 //   ~frame_id (hand), ~wait_for_subscribers (0: wait for none, up to 10 s).
 // Exit codes as the tools' (docs/exit-codes.md); a stream's end ends the node.
+#include <map>
+
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 #include "handpose/core/log.h"
@@ -98,7 +100,7 @@ class TopicStereoSource {
         OnImage(cam, m);
       };
       subscribers_[cam] =
-          node->subscribe<Image>("cam" + std::to_string(cam) + "/image", 30, callback);
+          node->subscribe<Image>("cam" + std::to_string(cam) + "/image", kQueuedImages, callback);
     }
   }
   // Pairs (usable or not) waiting, oldest first.
@@ -107,19 +109,28 @@ class TopicStereoSource {
   bool have_background() const { return taken_ >= background_frames_; }
 
  private:
+  // The two topics arrive each in order but not in step with each other (a
+  // camera's next image may come before the other's current one), so images
+  // wait by stamp for their partner; a pair made means any older image still
+  // alone lost its partner.
   void OnImage(int cam, const ImagePtr& m) {
-    latest_[cam] = m;
-    if (!latest_[0] || !latest_[1] || latest_[0]->header.stamp != latest_[1]->header.stamp) return;
+    auto at = waiting_.emplace(m->header.stamp, std::array<ImagePtr, 2>{}).first;
+    at->second[cam] = m;
+    if (!at->second[0] || !at->second[1]) {
+      if (waiting_.size() > kQueuedImages) waiting_.erase(waiting_.begin());  // a camera is silent
+      return;
+    }
+    const std::array<ImagePtr, 2> pair = at->second;
+    waiting_.erase(waiting_.begin(), std::next(at));
     StereoFrame f;
     f.index = next_index_++;
-    f.time_s = latest_[0]->header.stamp.toSec();
-    for (int c = 0; c < 2; ++c) f.problem += ImageOfMessage(*latest_[c], &f.images[c]);
+    f.time_s = pair[0]->header.stamp.toSec();
+    for (int c = 0; c < 2; ++c) f.problem += ImageOfMessage(*pair[c], &f.images[c]);
     f.usable = f.problem.empty() && f.images[0].size() == f.images[1].size();
     if (f.usable && f.images[0].size() != size_ && !size_.empty()) {
       f.usable = false;
       f.problem = "the frames changed size";
     }
-    latest_ = {};
     if (!f.usable) {
       if (have_background()) pending_.push_back(std::move(f));
       return;
@@ -133,9 +144,13 @@ class TopicStereoSource {
     pending_.push_back(std::move(f));
   }
 
+  // Nothing is taken from the topics while the placement is being found (a
+  // second or two on a busy machine): the queue keeps the images that arrive
+  // meanwhile, 5 s of 30 fps cameras, where a short one lost pairs.
+  static constexpr uint32_t kQueuedImages = 150;
   int background_frames_, taken_ = 0;
   std::array<ros::Subscriber, 2> subscribers_;
-  std::array<ImagePtr, 2> latest_;
+  std::map<ros::Time, std::array<ImagePtr, 2>> waiting_;  // by stamp, one camera's so far
   std::vector<StereoFrame> pending_;
   cv::Size size_;
   long long next_index_ = 0;
