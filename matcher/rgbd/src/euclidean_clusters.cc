@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <numeric>
 
+#include "handpose/core/union_find.h"
+
 namespace handpose {
 namespace {
 
@@ -49,20 +51,6 @@ class CellTable {
   std::vector<int> heads_;
 };
 
-int Root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];  // path halving
-    i = parent[i];
-  }
-  return i;
-}
-
-void Join(std::vector<int>& parent, int a, int b) {
-  a = Root(parent, a);
-  b = Root(parent, b);
-  if (a != b) parent[std::max(a, b)] = std::min(a, b);  // a cluster's root is its lowest index
-}
-
 }  // namespace
 
 std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3f>& points,
@@ -90,7 +78,7 @@ std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3
     const Eigen::Vector3i& c = cells[i];
     const auto join_near = [&](int j) {
       for (; j >= 0; j = next[j]) {
-        if ((points[i] - points[j]).squaredNorm() <= tolerance2) Join(parent, i, j);
+        if ((points[i] - points[j]).squaredNorm() <= tolerance2) UnionFindJoin(parent, i, j);
       }
     };
     join_near(next[i]);
@@ -108,7 +96,7 @@ std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3
   std::vector<std::vector<int>> clusters;
   for (int i = 0; i < n; ++i) {
     if (!finite[i]) continue;
-    const int root = Root(parent, i);
+    const int root = UnionFindRoot(parent, i);
     if (cluster_of[root] < 0) {
       cluster_of[root] = static_cast<int>(clusters.size());
       clusters.emplace_back();

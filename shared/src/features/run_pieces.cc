@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "handpose/core/union_find.h"
+
 namespace handpose {
 namespace {
 
@@ -33,21 +35,6 @@ void AppendRowRuns(const uint8_t* p, int width, int y, std::vector<PixelRun>* ru
   }
 }
 
-int Root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];  // path halving
-  return i;
-}
-
-void Join(std::vector<int>& parent, int a, int b) {
-  a = Root(parent, a);
-  b = Root(parent, b);
-  if (a < b) {
-    parent[b] = a;
-  } else {
-    parent[a] = b;
-  }
-}
-
 }  // namespace
 
 int RunPieces::Largest() const {
@@ -74,16 +61,16 @@ void FindRunPieces(const cv::Mat& binary, RunPieces* out) {
     for (size_t i = current; i < runs.size(); ++i) {
       while (j < current && runs[j].to < runs[i].from) ++j;
       for (size_t k = j; k < current && runs[k].from <= runs[i].to; ++k) {
-        Join(parent, static_cast<int>(i), static_cast<int>(k));
+        UnionFindJoin(parent, static_cast<int>(i), static_cast<int>(k));
       }
     }
     previous = current;
   }
-  // Join keeps the lower run as a root, so a piece's root is its first run
+  // UnionFindJoin keeps the lower run as a root, so a piece's root is its first run
   // and is numbered before any other run of it: raster order.
   out->area.clear();
   for (size_t i = 0; i < runs.size(); ++i) {
-    const int root = Root(parent, static_cast<int>(i));
+    const int root = UnionFindRoot(parent, static_cast<int>(i));
     if (root == static_cast<int>(i)) {
       runs[i].piece = out->count();
       out->area.push_back(0);
