@@ -20,6 +20,11 @@ void ToPlanes(const uint8_t* bgr, int n, const cv::Vec3f& gain, float* b, float*
 // valid one pixel round `region` inside the frame. `out` is region-sized.
 void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& region, cv::Mat* out);
 
+// The pixels of `box` set in the binary image `mask` (0 or 255) with a
+// 4-neighbour not set, in raster order, into `out`; past the image's edge
+// counts as set. Pixels round `box` are read where the image has them.
+void OutlinePixels(const cv::Mat& mask, const cv::Rect& box, std::vector<cv::Point>* out);
+
 // Sums of a, a * a and a * b over the square windows of the pixels of `area`,
 // row after row, for float images a and b of the same size. The sums slide
 // down the rows (two rows a step, whatever the window). Rows and columns past

@@ -94,10 +94,9 @@ class StatisticalExtractor : public HandExtractor {
                cv::Mat* mask);  // edge pixels less than half hand
   // The share of p's colour that is the hand's (0: its background's, 1: the
   // colour of the core nearby); NaN when nothing tells (no core nearby, or the
-  // hand's colour there is its background's).
-  // core_sums_ and core_count_ must hold the core over `box`.
-  float HandShare(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, const cv::Rect& box,
-                  cv::Point p) const;
+  // hand's colour there is its background's). `core` is the core over `box`.
+  float HandShare(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, const cv::Mat& core,
+                  const cv::Rect& box, cv::Point p) const;
   bool OnOutline(const cv::Mat& mask, cv::Point p) const;  // a 4-neighbour is not set
   bool ReachesEdge() const;  // the hand comes near an inner edge of region_
   void Adapt(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // away from last_box_
@@ -137,14 +136,13 @@ class StatisticalExtractor : public HandExtractor {
   cv::Rect region_;                    // where the frame is segmented
   cv::Rect work_;  // region_ with the texture window and the 3x3 median round it
   std::array<std::vector<float>, 3> row_;  // a row of the frame's channels, gained
-  // Frame-sized buffers, valid over work_ (majority_: region-sized
-  // at their top left; before_: TrimRim's): strong and weak evidence, the
-  // squared colour distance to the background, the frame's brightness.
-  cv::Mat strong_, weak_, distance_, brightness_, majority_, before_;
+  // Frame-sized buffers, valid over work_ (majority_: region-sized at their
+  // top left): strong and weak evidence, the squared colour distance to the
+  // background, the frame's brightness.
+  cv::Mat strong_, weak_, distance_, brightness_, majority_;
   // TrimRim's, at their top left: the largest distance_ of each pixel's
-  // window; the mask two pixels in from its outline (the core), the frame
-  // there, and their integral images (sums of colour and of 255 per pixel).
-  cv::Mat nearby_, core_, core_colour_, core_sums_, core_count_;
+  // window; the mask two pixels in from its outline (the core).
+  cv::Mat nearby_, core_;
   std::vector<cv::Point> candidates_, trimmed_;  // TrimRim's, reused
   // The background's brightness, its window mean and variance; where it is textured.
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
@@ -167,10 +165,7 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
   for (auto& row : row_) row.resize(size_.width);
   for (auto& sums : sums_) sums.resize(size_.width);
   for (cv::Mat* m : {&distance_, &brightness_, &nearby_}) m->create(size_, CV_32FC1);
-  for (cv::Mat* m : {&strong_, &weak_, &majority_, &before_, &core_}) m->create(size_, CV_8UC1);
-  core_colour_.create(size_, CV_8UC3);
-  core_sums_.create(size_ + cv::Size(1, 1), CV_32SC3);
-  core_count_.create(size_ + cv::Size(1, 1), CV_32SC1);
+  for (cv::Mat* m : {&strong_, &weak_, &majority_, &core_}) m->create(size_, CV_8UC1);
 }
 
 void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread) {
@@ -506,12 +501,8 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   // pass trimmed.
   const cv::Rect& box = kept_box_;
   if (box.empty()) return;
-  cv::Mat inner = Head(before_, box.size());
-  // The frame's edge does not make an outline: the erosion's border is "set".
-  cv::erode((*mask)(box), inner, cv::getStructuringElement(cv::MORPH_CROSS, {3, 3}));
-  cv::bitwise_xor((*mask)(box), inner, inner);  // set, with a neighbour not set
-  cv::findNonZero(inner, candidates_);
-  for (cv::Point& p : candidates_) p += box.tl();
+  // The frame's edge does not make an outline: past it counts as set.
+  OutlinePixels(*mask, box, &candidates_);
   // "Nearby" once for all passes: the window's maximum filter over the box and
   // two pixels round it, inside work_ (distance_ is this frame's there only).
   const cv::Rect around = Grown(box, 2) & work_;
@@ -521,14 +512,6 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
              {-1, -1}, 1, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
   cv::Mat core = Head(core_, box.size());
   cv::erode((*mask)(box), core, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
-  // HandShare's window sums from integral images: four reads a pixel, not 25.
-  cv::Mat colour = Head(core_colour_, box.size());
-  colour.setTo(0);
-  bgr(box).copyTo(colour, core);
-  cv::Mat sums = Head(core_sums_, box.size() + cv::Size(1, 1));
-  cv::Mat count = Head(core_count_, box.size() + cv::Size(1, 1));
-  cv::integral(colour, sums, CV_32S);
-  cv::integral(core, count, CV_32S);
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
     trimmed_.clear();
     for (const cv::Point& p : candidates_) {
@@ -537,7 +520,7 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
       const bool faint =
           nearby.at<float>(p - around.tl()) > distance_.at<float>(p) / (kRimShare * kRimShare);
       if (!faint) continue;
-      const float share = HandShare(bgr, ig, box, p);
+      const float share = HandShare(bgr, ig, core, box, p);
       const bool trim = std::isnan(share) || share < kMinHandShare;
       if (trim) trimmed_.push_back(p);
     }
@@ -552,17 +535,23 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   }
 }
 
-float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, const cv::Rect& box,
-                                      cv::Point p) const {
-  // The 5x5 window round p, inside box, in the integral images' coordinates.
-  const cv::Rect w = (cv::Rect(p.x - 2, p.y - 2, 5, 5) & box) - box.tl();
-  const auto window_sum = [&w](const cv::Mat& integral, auto zero) {
-    using T = decltype(zero);
-    return integral.at<T>(w.br().y, w.br().x) - integral.at<T>(w.y, w.br().x) -
-           integral.at<T>(w.br().y, w.x) + integral.at<T>(w.y, w.x);
-  };
-  const int n = window_sum(core_count_, int{}) / 255;
-  const cv::Vec3i sum = window_sum(core_sums_, cv::Vec3i{});
+float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, const cv::Mat& core,
+                                      const cv::Rect& box, cv::Point p) const {
+  // The core's pixels of the 5x5 window round p, inside box: their number and
+  // colour. Summed here rather than from integral images over the box: only
+  // the faint outline pixels ask, a few percent of the box's.
+  const cv::Rect w = cv::Rect(p.x - 2, p.y - 2, 5, 5) & box;
+  int n = 0;
+  cv::Vec3i sum(0, 0, 0);
+  for (int y = w.y; y < w.br().y; ++y) {
+    const uint8_t* c = core.ptr<uint8_t>(y - box.y) + (w.x - box.x);
+    const cv::Vec3b* f = bgr.ptr<cv::Vec3b>(y) + w.x;
+    for (int x = 0; x < w.width; ++x) {
+      if (!c[x]) continue;
+      ++n;
+      sum += cv::Vec3i(f[x]);
+    }
+  }
   if (n == 0) return NAN;
   const size_t i = static_cast<size_t>(p.y) * size_.width + p.x;
   const cv::Vec3f background(mb_[i], mg_[i], mr_[i]);
