@@ -545,11 +545,11 @@ float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, c
   cv::Vec3i sum(0, 0, 0);
   for (int y = w.y; y < w.br().y; ++y) {
     const uint8_t* c = core.ptr<uint8_t>(y - box.y) + (w.x - box.x);
-    const cv::Vec3b* f = bgr.ptr<cv::Vec3b>(y) + w.x;
-    for (int x = 0; x < w.width; ++x) {
-      if (!c[x]) continue;
-      ++n;
-      sum += cv::Vec3i(f[x]);
+    const uint8_t* f = bgr.ptr<uint8_t>(y) + 3 * w.x;
+    for (int x = 0; x < w.width; ++x) {  // branch-free: the core's edge is in most windows
+      const int in = c[x] >> 7;
+      n += in;
+      for (int k = 0; k < 3; ++k) sum[k] += in * f[3 * x + k];
     }
   }
   if (n == 0) return NAN;
