@@ -14,18 +14,11 @@ void ToPlanes(const uint8_t* bgr, int n, const cv::Vec3f& gain, float* b, float*
                                           cv::vx_setall_f32(gain[2])};
   const int q = cv::v_float32::nlanes;
   for (; x + cv::v_uint8::nlanes <= n; x += cv::v_uint8::nlanes) {
-    std::array<cv::v_uint8, 3> v;
-    cv::v_load_deinterleave(bgr + 3 * x, v[0], v[1], v[2]);
+    std::array<std::array<cv::v_float32, 4>, 3> f;
+    LoadGained(bgr + 3 * x, k, &f);
     float* out[3] = {b + x, g + x, r + x};
     for (int c = 0; c < 3; ++c) {
-      cv::v_uint16 lo, hi;
-      cv::v_expand(v[c], lo, hi);
-      std::array<cv::v_uint32, 4> w;
-      cv::v_expand(lo, w[0], w[1]);
-      cv::v_expand(hi, w[2], w[3]);
-      for (int i = 0; i < 4; ++i) {
-        cv::v_store(out[c] + i * q, cv::v_cvt_f32(cv::v_reinterpret_as_s32(w[i])) * k[c]);
-      }
+      for (int j = 0; j < 4; ++j) cv::v_store(out[c] + j * q, f[c][j]);
     }
   }
 #endif

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <opencv2/core/hal/intrin.hpp>
 #include <optional>
 #include <vector>
 
@@ -13,6 +14,26 @@ namespace handpose {
 
 // A row of n 8-bit BGR pixels as three float planes, each times its gain.
 void ToPlanes(const uint8_t* bgr, int n, const cv::Vec3f& gain, float* b, float* g, float* r);
+
+#if CV_SIMD
+// The next v_uint8::nlanes pixels of 8-bit BGR as float vectors, each channel
+// times its gain: (*out)[c][j] holds channel c of pixels j * v_float32::nlanes
+// on. The arithmetic of ToPlanes.
+inline void LoadGained(const uint8_t* bgr, const std::array<cv::v_float32, 3>& gain,
+                       std::array<std::array<cv::v_float32, 4>, 3>* out) {
+  std::array<cv::v_uint8, 3> v;
+  cv::v_load_deinterleave(bgr, v[0], v[1], v[2]);
+  for (int c = 0; c < 3; ++c) {
+    cv::v_uint16 lo, hi;
+    cv::v_expand(v[c], lo, hi);
+    std::array<cv::v_uint32, 4> w;
+    cv::v_expand(lo, w[0], w[1]);
+    cv::v_expand(hi, w[2], w[3]);
+    for (int j = 0; j < 4; ++j)
+      (*out)[c][j] = cv::v_cvt_f32(cv::v_reinterpret_as_s32(w[j])) * gain[c];
+  }
+}
+#endif
 
 // Over `region` of the frame-sized binary images `weak` and `strong` (0 or
 // 255): 255 where `weak`'s 3x3 median is (5 of the 9 set, the frame's edge

@@ -135,7 +135,7 @@ class StatisticalExtractor : public HandExtractor {
   std::vector<cv::Rect> piece_boxes_;  // and their boxes (frame coordinates)
   cv::Rect region_;                    // where the frame is segmented
   cv::Rect work_;  // region_ with the texture window and the 3x3 median round it
-  std::array<std::vector<float>, 3> row_;  // a row of the frame's channels, gained
+  std::array<std::vector<float>, 3> row_;  // Adapt's: a row of the frame's channels, gained
   // Frame-sized buffers, valid over work_ (majority_: region-sized at their
   // top left): strong and weak evidence, the squared colour distance to the
   // background, the frame's brightness.
@@ -231,18 +231,17 @@ cv::Vec3f StatisticalExtractor::Gain(const cv::Mat& bgr) {
 }
 
 void StatisticalExtractor::Classify(const cv::Mat& bgr, const cv::Vec3f& ig) {
-  // Planar floats, so that the loop below vectorises; 8-bit evidence out.
+  // The frame's bytes to floats in the loop, the background's planar floats
+  // (so that it vectorises); 8-bit evidence out.
   const float shadow = static_cast<float>(o_.shadow_darkest);
   const float brighter = static_cast<float>(o_.brighter);
   const float strong2 = static_cast<float>(o_.strong_sigmas * o_.strong_sigmas);
   const float weak2 = static_cast<float>(o_.weak_sigmas * o_.weak_sigmas);
   // Over a background this dark (the sum of its channels) colour means nothing.
   const float dark3 = static_cast<float>(3 * o_.dark_background);
-  const float *pb = row_[0].data(), *pg = row_[1].data(), *pr = row_[2].data();
   for (int y = work_.y; y < work_.br().y; ++y) {
     const int n = work_.width;
-    ToPlanes(bgr.ptr<uint8_t>(y) + 3 * work_.x, n, ig, row_[0].data(), row_[1].data(),
-             row_[2].data());
+    const uint8_t* frame = bgr.ptr<uint8_t>(y) + 3 * work_.x;
     const size_t at = static_cast<size_t>(y) * size_.width + work_.x;
     const float *mb = &mb_[at], *mg = &mg_[at], *mr = &mr_[at], *imm = &inv_mm_[at];
     const float *n2 = &noise2_[at], *bm = &bright_margin_[at];
@@ -259,13 +258,16 @@ void StatisticalExtractor::Classify(const cv::Mat& bgr, const cv::Vec3f& ig) {
                         vs2 = cv::vx_setall_f32(strong2), vw2 = cv::vx_setall_f32(weak2),
                         kb = cv::vx_setall_f32(0.114f), kg = cv::vx_setall_f32(0.587f),
                         kr = cv::vx_setall_f32(0.299f);
+    const std::array<cv::v_float32, 3> vig = {cv::vx_setall_f32(ig[0]), cv::vx_setall_f32(ig[1]),
+                                              cv::vx_setall_f32(ig[2])};
     constexpr int q = cv::v_float32::nlanes;
     for (; i + 4 * q <= n; i += 4 * q) {
+      std::array<std::array<cv::v_float32, 4>, 3> pixels;  // the frame's, gained
+      LoadGained(frame + 3 * i, vig, &pixels);
       std::array<cv::v_int32, 4> vs, vw;
       for (int j = 0; j < 4; ++j) {
         const int k = i + j * q;
-        const cv::v_float32 b = cv::vx_load(pb + k), g = cv::vx_load(pg + k),
-                            r = cv::vx_load(pr + k);
+        const cv::v_float32 b = pixels[0][j], g = pixels[1][j], r = pixels[2][j];
         const cv::v_float32 ub = cv::vx_load(mb + k), ug = cv::vx_load(mg + k),
                             ur = cv::vx_load(mr + k);
         const cv::v_float32 raw = (b * ub + g * ug + r * ur) * cv::vx_load(imm + k);
@@ -287,7 +289,8 @@ void StatisticalExtractor::Classify(const cv::Mat& bgr, const cv::Vec3f& ig) {
     }
 #endif
     for (; i < n; ++i) {
-      const float b = pb[i], g = pg[i], r = pr[i];
+      const float b = frame[3 * i] * ig[0], g = frame[3 * i + 1] * ig[1],
+                  r = frame[3 * i + 2] * ig[2];
       const float raw = (b * mb[i] + g * mg[i] + r * mr[i]) * imm[i];
       const float alpha = mb[i] + mg[i] + mr[i] < dark3 ? 1.0f : raw;
       const float db = b - alpha * mb[i], dg = g - alpha * mg[i], dr = r - alpha * mr[i];
