@@ -102,7 +102,7 @@ class StatisticalExtractor : public HandExtractor {
   void Adapt(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // away from last_box_
   // Columns [from, to) of a row of the mean towards row_ (the frame's) at `rate`.
   void BlendRow(int from, int to, float rate, float* mb, float* mg, float* mr, float* inv_mm) const;
-  int GainColumns() const { return (size_.width + kGainStride / 2 - 1) / kGainStride; }
+  int GainColumns() const { return (size_.width + gain_stride_ / 2 - 1) / gain_stride_; }
 
   static constexpr float kRimShare = 0.45f;     // TrimRim's: of the window's largest distance
   static constexpr int kNearbyRadius = 3;       // TrimRim's window is 7x7
@@ -112,10 +112,12 @@ class StatisticalExtractor : public HandExtractor {
   // four times a webcam's noise): the tuning seed's clutter gains, pinch gaps
   // (whose background differs from the hand) stay.
   static constexpr double kHoleColourMatch = 12.0;
-  static constexpr int kTrimPasses = 3;       // TrimRim's
-  static constexpr int kAdaptRowStride = 4;   // Adapt updates every 4th row a frame
-  static constexpr int kTextureRadius = 2;    // the texture window is 5x5
-  static constexpr int kGainStride = 8;       // pixels between Gain's samples, both ways
+  static constexpr int kTrimPasses = 3;      // TrimRim's
+  static constexpr int kAdaptRowStride = 4;  // Adapt updates every 4th row a frame
+  static constexpr int kTextureRadius = 2;   // the texture window is 5x5
+  // Gain's samples: a grid of about this many, whatever the frame's size (a
+  // median of a few hundred is steady to a fraction of a grey level).
+  static constexpr double kGainSamples = 300;
   static constexpr int kTrackReach = 24;      // pixels round the last hand worked on
   static constexpr int kEdgeClearance = 4;    // the hand keeps this far from the region's edge
   static constexpr int kFullFrameEvery = 15;  // frames
@@ -123,6 +125,7 @@ class StatisticalExtractor : public HandExtractor {
 
   ExtractorOptions o_;
   cv::Size size_;
+  int gain_stride_;  // pixels between Gain's samples, both ways
   // Per pixel, planar for the inner loop: the background mean's channels and
   // 1 / (mu . mu + 1) (they adapt); the noise variance; the brightness margin.
   std::vector<float> mb_, mg_, mr_, inv_mm_, noise2_, bright_margin_;
@@ -160,7 +163,10 @@ class StatisticalExtractor : public HandExtractor {
 
 StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
                                            const BackgroundModel& background)
-    : o_(options), size_(background.size()) {
+    : o_(options),
+      size_(background.size()),
+      gain_stride_(
+          std::max(1, static_cast<int>(std::lround(std::sqrt(size_.area() / kGainSamples))))) {
   Precompute(background.Mean(), background.Spread());
   for (auto& row : row_) row.resize(size_.width);
   for (auto& sums : sums_) sums.resize(size_.width);
@@ -195,8 +201,8 @@ void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread
       bright_margin_[i] = static_cast<float>(o_.weak_sigmas) * noise / std::sqrt(mm / 3 + 1.0f);
     }
   }
-  for (int y = kGainStride / 2; y < size_.height; y += kGainStride) {
-    for (int x = kGainStride / 2; x < size_.width; x += kGainStride) {
+  for (int y = gain_stride_ / 2; y < size_.height; y += gain_stride_) {
+    for (int x = gain_stride_ / 2; x < size_.width; x += gain_stride_) {
       gain_grid_.push_back(mean.at<cv::Vec3f>(y, x));
     }
   }
@@ -209,9 +215,9 @@ cv::Vec3f StatisticalExtractor::Gain(const cv::Mat& bgr) {
   const cv::Rect away = last_box_.empty() ? cv::Rect() : Grown(last_box_, 8);
   for (auto& r : ratios_) r.clear();
   const cv::Vec3f* m = gain_grid_.data();
-  for (int y = kGainStride / 2; y < size_.height; y += kGainStride) {
+  for (int y = gain_stride_ / 2; y < size_.height; y += gain_stride_) {
     const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
-    for (int x = kGainStride / 2; x < size_.width; x += kGainStride, ++m) {
+    for (int x = gain_stride_ / 2; x < size_.width; x += gain_stride_, ++m) {
       if (away.contains({x, y})) continue;
       const cv::Vec3b& v = p[x];
       if (v[0] > 250 || v[1] > 250 || v[2] > 250 || (*m)[0] < 10 || (*m)[1] < 10 || (*m)[2] < 10) {
@@ -606,9 +612,9 @@ void StatisticalExtractor::Adapt(const cv::Mat& bgr, const cv::Vec3f& ig) {
     float *mb = &mb_[row], *mg = &mg_[row], *mr = &mr_[row];
     BlendRow(0, skip_from, a, mb, mg, mr, &inv_mm_[row]);
     BlendRow(skip_to, width, a, mb, mg, mr, &inv_mm_[row]);
-    if (y % kGainStride != kGainStride / 2) continue;
-    cv::Vec3f* grid = &gain_grid_[static_cast<size_t>(y / kGainStride) * GainColumns()];
-    for (int x = kGainStride / 2; x < width; x += kGainStride) *grid++ = {mb[x], mg[x], mr[x]};
+    if (y % gain_stride_ != gain_stride_ / 2) continue;
+    cv::Vec3f* grid = &gain_grid_[static_cast<size_t>(y / gain_stride_) * GainColumns()];
+    for (int x = gain_stride_ / 2; x < width; x += gain_stride_) *grid++ = {mb[x], mg[x], mr[x]};
   }
 }
 
