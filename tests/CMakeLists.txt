@@ -82,9 +82,10 @@ if(HANDPOSE_BUILD_MATCHER)
     SOURCES matcher/frame_source_test.cc matcher/view_plausibility_test.cc
             matcher/hand_extractor_test.cc matcher/pose_search_test.cc
             matcher/temporal_filter_test.cc matcher/operator_view_test.cc
-            matcher/arm_pose_test.cc
+            matcher/arm_pose_test.cc matcher/extraction_kernels_test.cc
     LIBS handpose_matcher)
-  # frame_source_test reads the pattern parser, internal to the matcher.
+  # frame_source_test reads the pattern parser and extraction_kernels_test the
+  # extractor's kernels, internal to the matcher.
   target_include_directories(matcher_tests PRIVATE ${CMAKE_SOURCE_DIR}/matcher/src)
   handpose_gtest(robot_tests
     SOURCES matcher/robot/barrett_mapping_test.cc matcher/robot/safety_guard_test.cc

@@ -1,0 +1,81 @@
+// The statistical extractor's pixel kernels against OpenCV's own operations,
+// which are the reference.
+#include "extraction_kernels.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <random>
+
+namespace handpose {
+namespace {
+
+// Random blobs and speckle over a 0/255 image, some touching its edges.
+cv::Mat RandomMask(uint32_t seed, cv::Size size) {
+  std::mt19937 rng(seed);
+  cv::Mat mask = cv::Mat::zeros(size, CV_8UC1);
+  std::uniform_int_distribution<int> x(-10, size.width + 10), y(-10, size.height + 10), r(2, 25);
+  for (int i = 0; i < 12; ++i) cv::circle(mask, {x(rng), y(rng)}, r(rng), 255, cv::FILLED);
+  for (int i = 0; i < 200; ++i) {
+    const cv::Point p(x(rng), y(rng));
+    if (cv::Rect({}, size).contains(p)) mask.at<uint8_t>(p) ^= 255;
+  }
+  return mask;
+}
+
+// What TrimRim used before OutlinePixels: an erosion by a cross (past the
+// image's edge "set"), the difference, the pixels left.
+std::vector<cv::Point> OutlineByErosion(const cv::Mat& mask, const cv::Rect& box) {
+  cv::Mat inner;
+  cv::erode(mask(box), inner, cv::getStructuringElement(cv::MORPH_CROSS, {3, 3}));
+  cv::bitwise_xor(mask(box), inner, inner);
+  std::vector<cv::Point> points;
+  cv::findNonZero(inner, points);
+  for (cv::Point& p : points) p += box.tl();
+  return points;
+}
+
+TEST(OutlinePixels, AreTheErosionsDifference) {
+  const cv::Size size(67, 45);
+  for (uint32_t seed = 0; seed < 40; ++seed) {
+    const cv::Mat mask = RandomMask(seed, size);
+    for (const cv::Rect& box : {cv::Rect({}, size), cv::Rect(0, 0, 20, 45), cv::Rect(7, 5, 30, 21),
+                                cv::Rect(50, 30, 17, 15), cv::Rect(3, 0, 1, 1)}) {
+      std::vector<cv::Point> outline;
+      OutlinePixels(mask, box, &outline);
+      EXPECT_EQ(outline, OutlineByErosion(mask, box)) << "seed " << seed << " box " << box;
+    }
+  }
+}
+
+TEST(OutlinePixels, OfAFilledImageIsEmptyAndOfALonePixelThePixel) {
+  const cv::Mat full(10, 12, CV_8UC1, cv::Scalar(255));
+  std::vector<cv::Point> outline;
+  OutlinePixels(full, cv::Rect(0, 0, 12, 10), &outline);
+  EXPECT_TRUE(outline.empty());  // the image's edge does not make an outline
+  cv::Mat lone = cv::Mat::zeros(10, 12, CV_8UC1);
+  lone.at<uint8_t>(4, 5) = 255;
+  OutlinePixels(lone, cv::Rect(0, 0, 12, 10), &outline);
+  EXPECT_EQ(outline, std::vector<cv::Point>{cv::Point(5, 4)});
+}
+
+TEST(MedianOrSeed, IsTheMedianBlurOrTheSeed) {
+  const cv::Size size(61, 40);
+  for (uint32_t seed = 0; seed < 20; ++seed) {
+    const cv::Mat weak = RandomMask(seed, size);
+    cv::Mat seeds = cv::Mat::zeros(size, CV_8UC1);
+    seeds.at<uint8_t>(seed % size.height, (7 * seed) % size.width) = 255;
+    cv::Mat median;
+    cv::medianBlur(weak, median, 3);
+    for (const cv::Rect& region :
+         {cv::Rect({}, size), cv::Rect(1, 1, 30, 20), cv::Rect(20, 10, 41, 30)}) {
+      cv::Mat out(region.size(), CV_8UC1);
+      MedianOrSeed(weak, seeds, region, &out);
+      const cv::Mat expected = median(region) | seeds(region);
+      EXPECT_EQ(cv::countNonZero(out != expected), 0) << "seed " << seed << " region " << region;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace handpose
