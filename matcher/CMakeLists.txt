@@ -16,6 +16,14 @@ if(HANDPOSE_BUILD_MATCHER)
     PUBLIC handpose_database handpose_features handpose_hand handpose_render handpose_robot
            opencv_videoio
     PRIVATE fmt::fmt TBB::tbb nlohmann_json::nlohmann_json opencv_calib3d ${CMAKE_DL_LIBS})
+  # The extractor's pixel loops are plain loops for GCC to vectorise; it does
+  # so for their selects and compares only when it may assume that float
+  # operations do not trap (they never do here: no exceptions are enabled).
+  # The results are the same bits either way.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    set_source_files_properties(src/extraction_kernels.cc PROPERTIES COMPILE_OPTIONS
+                                -fno-trapping-math)
+  endif()
 
   if(HANDPOSE_BUILD_RGBD)
     add_subdirectory(rgbd)

@@ -1,34 +1,73 @@
 #include "extraction_kernels.h"
 
-#include <opencv2/core/hal/intrin.hpp>
-
 #include <algorithm>
 #include <optional>
 
 namespace handpose {
 
-void ToPlanes(const uint8_t* bgr, int n, const cv::Vec3f& gain, float* b, float* g, float* r) {
-  int x = 0;
-#if CV_SIMD
-  const std::array<cv::v_float32, 3> k = {cv::vx_setall_f32(gain[0]), cv::vx_setall_f32(gain[1]),
-                                          cv::vx_setall_f32(gain[2])};
-  const int q = cv::v_float32::nlanes;
-  for (; x + cv::v_uint8::nlanes <= n; x += cv::v_uint8::nlanes) {
-    std::array<std::array<cv::v_float32, 4>, 3> f;
-    LoadGained(bgr + 3 * x, k, &f);
-    float* out[3] = {b + x, g + x, r + x};
-    for (int c = 0; c < 3; ++c) {
-      for (int j = 0; j < 4; ++j) cv::v_store(out[c] + j * q, f[c][j]);
-    }
-  }
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define HANDPOSE_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define HANDPOSE_VECTOR_CLONES
 #endif
-  for (; x < n; ++x) {
-    b[x] = bgr[3 * x] * gain[0];
-    g[x] = bgr[3 * x + 1] * gain[1];
-    r[x] = bgr[3 * x + 2] * gain[2];
+
+HANDPOSE_VECTOR_CLONES
+void ClassifyRow(int n, const uint8_t* __restrict bgr, const cv::Vec3f& gain,
+                 const float* __restrict mb, const float* __restrict mg, const float* __restrict mr,
+                 const float* __restrict inv_mm, const float* __restrict noise2,
+                 const float* __restrict bright_margin, const ColourTest& test,
+                 uint8_t* __restrict strong, uint8_t* __restrict weak, float* __restrict distance,
+                 float* __restrict brightness) {
+  const float g0 = gain[0], g1 = gain[1], g2 = gain[2];
+  const float shadow = test.shadow, brighter = test.brighter, strong2 = test.strong2,
+              weak2 = test.weak2, dark3 = test.dark3;
+  for (int i = 0; i < n; ++i) {
+    const float b = bgr[3 * i] * g0, g = bgr[3 * i + 1] * g1, r = bgr[3 * i + 2] * g2;
+    const float raw = (b * mb[i] + g * mg[i] + r * mr[i]) * inv_mm[i];
+    const float alpha = mb[i] + mg[i] + mr[i] < dark3 ? 1.0f : raw;
+    const float db = b - alpha * mb[i], dg = g - alpha * mg[i], dr = r - alpha * mr[i];
+    const float cd2 = db * db + dg * dg + dr * dr;
+    const float eb = b - mb[i], eg = g - mg[i], er = r - mr[i];
+    distance[i] = eb * eb + eg * eg + er * er;
+    brightness[i] = b * 0.114f + g * 0.587f + r * 0.299f;
+    // Non-short-circuit, so that the loop has no branch.
+    const bool is_strong = (cd2 > strong2 * noise2[i]) | (alpha < shadow) | (alpha > brighter);
+    const bool is_weak = is_strong | (cd2 > weak2 * noise2[i]) | (alpha - 1.0f > bright_margin[i]);
+    strong[i] = static_cast<uint8_t>(-static_cast<int>(is_strong));
+    weak[i] = static_cast<uint8_t>(-static_cast<int>(is_weak));
   }
 }
 
+HANDPOSE_VECTOR_CLONES
+void TextureHiddenRow(int n, const float* __restrict sa, const float* __restrict saa,
+                      const float* __restrict sab, const float* __restrict mb,
+                      const float* __restrict vb, float per_pixel, float min_var, float max_ncc2,
+                      uint8_t* __restrict weak) {
+  for (int x = 0; x < n; ++x) {
+    const float mi = sa[x] * per_pixel;
+    const float vi = std::max(saa[x] * per_pixel - mi * mi, 0.0f);
+    const float cov = sab[x] * per_pixel - mi * mb[x];
+    // ncc < max_ncc, without a root or a division: cov < max * sqrt(vi * vb);
+    // over a textured background only (a plain one tells nothing).
+    const int hidden = (vb[x] >= min_var) & ((cov <= 0) | (cov * cov < max_ncc2 * vi * vb[x]));
+    weak[x] |= static_cast<uint8_t>(-hidden);
+  }
+}
+
+HANDPOSE_VECTOR_CLONES
+void BlendTowards(int n, const uint8_t* __restrict bgr, const cv::Vec3f& gain, float rate,
+                  float* __restrict mb, float* __restrict mg, float* __restrict mr,
+                  float* __restrict inv_mm) {
+  const float g0 = gain[0], g1 = gain[1], g2 = gain[2];
+  for (int x = 0; x < n; ++x) {
+    mb[x] += rate * (bgr[3 * x] * g0 - mb[x]);
+    mg[x] += rate * (bgr[3 * x + 1] * g1 - mg[x]);
+    mr[x] += rate * (bgr[3 * x + 2] * g2 - mr[x]);
+    inv_mm[x] = 1.0f / (mb[x] * mb[x] + mg[x] * mg[x] + mr[x] * mr[x] + 1.0f);
+  }
+}
+
+HANDPOSE_VECTOR_CLONES
 void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& region,
                   cv::Mat* out) {
   const int w = region.width, width = weak.cols, height = weak.rows;
@@ -81,6 +120,34 @@ void OutlinePixels(const cv::Mat& mask, const cv::Rect& box, std::vector<cv::Poi
   }
 }
 
+namespace {
+
+// The column sums of WindowSums: row `in` (a_in, b_in) added, then row `out`
+// (a_out, b_out) times keep_out (-1, or 0 for none), each as a sum of its own.
+HANDPOSE_VECTOR_CLONES
+void SlideColumns(int n, const float* __restrict a_in, const float* __restrict b_in,
+                  const float* __restrict a_out, const float* __restrict b_out, float keep_out,
+                  float* __restrict sa, float* __restrict saa, float* __restrict sab) {
+  for (int i = 0; i < n; ++i) {
+    const float ai = a_in[i], ao = a_out[i];
+    const float vo = keep_out * ao;
+    sa[i] = (sa[i] + ai) + vo;
+    saa[i] = (saa[i] + ai * ai) + vo * ao;
+    sab[i] = (sab[i] + ai * b_in[i]) + vo * b_out[i];
+  }
+}
+
+// out[x] = c[x] + c[x + 1] + ... + c[x + taps - 1], added left to right.
+HANDPOSE_VECTOR_CLONES
+void AddTaps(int n, int taps, const float* __restrict c, float* __restrict out) {
+  for (int x = 0; x < n; ++x) out[x] = c[x];
+  for (int d = 1; d < taps; ++d) {
+    for (int x = 0; x < n; ++x) out[x] += c[x + d];
+  }
+}
+
+}  // namespace
+
 WindowSums::WindowSums(const cv::Mat& a, const cv::Mat& b, int radius, const cv::Rect& area,
                        const cv::Rect& bounds)
     : a_(a), b_(b), radius_(radius), area_(area), bounds_(bounds), y_(area.y) {
@@ -92,39 +159,16 @@ void WindowSums::SlideRows(int in, std::optional<int> out) {
   const auto row = [this](const cv::Mat& m, int y) {
     return m.ptr<float>(std::clamp(y, bounds_.y, bounds_.br().y - 1));
   };
-  const float *a_in = row(a_, in), *b_in = row(b_, in);
-  const float *a_out = row(a_, out.value_or(in)), *b_out = row(b_, out.value_or(in));
-  const float keep_out = out ? -1.0f : 0.0f;  // -1: subtract row `out`
-  float* __restrict sa = columns_[0].data();
-  float* __restrict saa = columns_[1].data();
-  float* __restrict sab = columns_[2].data();
+  float* sa = columns_[0].data();
+  float* saa = columns_[1].data();
+  float* sab = columns_[2].data();
   const int n = static_cast<int>(columns_[0].size());
   const int from = area_.x - radius_;  // the column of index 0
-  // Columns inside bounds, then those past its edges (repeating them). Row
-  // `in` added before row `out` is taken off, each as a sum of its own: the
-  // same arithmetic as two passes, in one.
+  // Columns inside bounds, then those past its edges (repeating them).
   const int lo = std::max(0, bounds_.x - from), hi = std::min(n, bounds_.br().x - from);
-  int i = lo;
-#if CV_SIMD
-  // By hand: seven arrays are too many for the compiler's alias checks.
-  const cv::v_float32 vkeep = cv::vx_setall_f32(keep_out);
-  for (; i + cv::v_float32::nlanes <= hi; i += cv::v_float32::nlanes) {
-    const int j = from + i;
-    const cv::v_float32 ai = cv::vx_load(a_in + j), ao = cv::vx_load(a_out + j);
-    const cv::v_float32 vo = vkeep * ao;
-    cv::v_store(sa + i, (cv::vx_load(sa + i) + ai) + vo);
-    cv::v_store(saa + i, (cv::vx_load(saa + i) + ai * ai) + vo * ao);
-    cv::v_store(sab + i,
-                (cv::vx_load(sab + i) + ai * cv::vx_load(b_in + j)) + vo * cv::vx_load(b_out + j));
-  }
-#endif
-  for (; i < hi; ++i) {
-    const float ai = a_in[from + i], ao = a_out[from + i];
-    const float vo = keep_out * ao;
-    sa[i] = (sa[i] + ai) + vo;
-    saa[i] = (saa[i] + ai * ai) + vo * ao;
-    sab[i] = (sab[i] + ai * b_in[from + i]) + vo * b_out[from + i];
-  }
+  const int x = from + lo;
+  SlideColumns(hi - lo, row(a_, in) + x, row(b_, in) + x, row(a_, out.value_or(in)) + x,
+               row(b_, out.value_or(in)) + x, out ? -1.0f : 0.0f, sa + lo, saa + lo, sab + lo);
   for (int e = 0; e < lo; ++e) {
     sa[e] = sa[lo], saa[e] = saa[lo], sab[e] = sab[lo];
   }
@@ -137,25 +181,7 @@ void WindowSums::NextRow(float* sum_a, float* sum_aa, float* sum_ab) {
   if (y_ > area_.y) SlideRows(y_ + radius_, y_ - radius_ - 1);
   ++y_;
   float* out[3] = {sum_a, sum_aa, sum_ab};
-  const int width = area_.width, taps = 2 * radius_ + 1;
-  for (int k = 0; k < 3; ++k) {
-    const float* c = columns_[k].data();
-    float* __restrict o = out[k];
-    int x = 0;
-#if CV_SIMD
-    // The window's columns added left to right, as in the tail.
-    for (; x + cv::v_float32::nlanes <= width; x += cv::v_float32::nlanes) {
-      cv::v_float32 sum = cv::vx_load(c + x);
-      for (int d = 1; d < taps; ++d) sum = sum + cv::vx_load(c + x + d);
-      cv::v_store(o + x, sum);
-    }
-#endif
-    for (; x < width; ++x) {
-      float sum = c[x];
-      for (int d = 1; d < taps; ++d) sum += c[x + d];
-      o[x] = sum;
-    }
-  }
+  for (int k = 0; k < 3; ++k) AddTaps(area_.width, 2 * radius_ + 1, columns_[k].data(), out[k]);
 }
 
 }  // namespace handpose

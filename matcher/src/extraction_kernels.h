@@ -1,39 +1,53 @@
-// Pixel loops of the statistical extractor (statistical_extractor.cc) that
-// are not about hands: format conversion, a binary median, window sums.
-// Internal to the matcher library.
+// Pixel loops of the statistical extractor (statistical_extractor.cc): the
+// colour and texture tests, the background's update, a binary median, the
+// outline, window sums. Internal to the matcher library.
+//
+// Written as plain loops that GCC vectorises; on x86-64 each is compiled twice,
+// for AVX2 and for the baseline (SSE2), and the first call picks what the CPU
+// has. Element by element the arithmetic is the same in both (no FMA, no
+// reordering), so every machine gives the same bits.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
-#include <opencv2/core/hal/intrin.hpp>
 #include <optional>
 #include <vector>
 
 namespace handpose {
 
-// A row of n 8-bit BGR pixels as three float planes, each times its gain.
-void ToPlanes(const uint8_t* bgr, int n, const cv::Vec3f& gain, float* b, float* g, float* r);
+// The statistical extractor's per-pixel test against its background model
+// (statistical_extractor.cc says what it means). The constants of a run:
+struct ColourTest {
+  float shadow = 0;    // alpha below this: darker than a shadow
+  float brighter = 0;  // alpha above this: brighter than the background can get
+  float strong2 = 0;   // colour distortion^2 over noise^2 above this: strong
+  float weak2 = 0;     // ... above this: weak
+  float dark3 = 0;     // a background whose channels sum to less: a plain difference
+};
 
-#if CV_SIMD
-// The next v_uint8::nlanes pixels of 8-bit BGR as float vectors, each channel
-// times its gain: (*out)[c][j] holds channel c of pixels j * v_float32::nlanes
-// on. The arithmetic of ToPlanes.
-inline void LoadGained(const uint8_t* bgr, const std::array<cv::v_float32, 3>& gain,
-                       std::array<std::array<cv::v_float32, 4>, 3>* out) {
-  std::array<cv::v_uint8, 3> v;
-  cv::v_load_deinterleave(bgr, v[0], v[1], v[2]);
-  for (int c = 0; c < 3; ++c) {
-    cv::v_uint16 lo, hi;
-    cv::v_expand(v[c], lo, hi);
-    std::array<cv::v_uint32, 4> w;
-    cv::v_expand(lo, w[0], w[1]);
-    cv::v_expand(hi, w[2], w[3]);
-    for (int j = 0; j < 4; ++j)
-      (*out)[c][j] = cv::v_cvt_f32(cv::v_reinterpret_as_s32(w[j])) * gain[c];
-  }
-}
-#endif
+// One row of n pixels: `bgr` the frame's bytes, `gain` per channel; the
+// background's mean channels mb, mg, mr, 1 / (mu . mu + 1), noise variance and
+// brightness margin per pixel. Out: strong and weak (0 or 255), the squared
+// colour distance to the mean and the brightness, per pixel.
+void ClassifyRow(int n, const uint8_t* bgr, const cv::Vec3f& gain, const float* mb, const float* mg,
+                 const float* mr, const float* inv_mm, const float* noise2,
+                 const float* bright_margin, const ColourTest& test, uint8_t* strong, uint8_t* weak,
+                 float* distance, float* brightness);
+
+// One row of n pixels of the texture test: from the frame's brightness window
+// sums (sa, saa, and sab with the background's brightness), the background's
+// window mean mb and variance vb, `per_pixel` 1 / the window's pixels: where
+// the background is textured (vb >= min_var) and the frame's normalised
+// correlation with it is under sqrt(max_ncc2), `weak` is set (255).
+void TextureHiddenRow(int n, const float* sa, const float* saa, const float* sab, const float* mb,
+                      const float* vb, float per_pixel, float min_var, float max_ncc2,
+                      uint8_t* weak);
+
+// n pixels of the background's mean (channels mb, mg, mr, and 1 / (mu . mu +
+// 1)) moved towards the frame's (`bgr`, times `gain`) by `rate`.
+void BlendTowards(int n, const uint8_t* bgr, const cv::Vec3f& gain, float rate, float* mb,
+                  float* mg, float* mr, float* inv_mm);
 
 // Over `region` of the frame-sized binary images `weak` and `strong` (0 or
 // 255): 255 where `weak`'s 3x3 median is (5 of the 9 set, the frame's edge

@@ -26,7 +26,6 @@
 // has lost its forearm (a gap at the wrist, a sleeve of the background's
 // colour): the region round it would never take the forearm back, so the next
 // frame is done whole too.
-#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <fmt/format.h>
@@ -52,15 +51,6 @@ cv::Rect Grown(const cv::Rect& r, int by) {
 // The top-left `size` of a frame-sized buffer: the regions worked on change
 // size every frame, and reallocating costs more than the work (page faults).
 cv::Mat Head(const cv::Mat& buffer, cv::Size size) { return buffer(cv::Rect({}, size)); }
-
-#if CV_SIMD
-// Sixteen lanes of four float-compare masks (all bits set or none) as bytes
-// (255 or 0), in order.
-cv::v_int8 PackMasks(const std::array<cv::v_int32, 4>& m) {
-  return cv::v_pack(cv::v_pack(m[0], m[1]), cv::v_pack(m[2], m[3]));
-}
-
-#endif
 
 class StatisticalExtractor : public HandExtractor {
  public:
@@ -100,8 +90,6 @@ class StatisticalExtractor : public HandExtractor {
   bool OnOutline(const cv::Mat& mask, cv::Point p) const;  // a 4-neighbour is not set
   bool ReachesEdge() const;  // the hand comes near an inner edge of region_
   void Adapt(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // away from last_box_
-  // Columns [from, to) of a row of the mean towards row_ (the frame's) at `rate`.
-  void BlendRow(int from, int to, float rate, float* mb, float* mg, float* mr, float* inv_mm) const;
   int GainColumns() const { return (size_.width + gain_stride_ / 2 - 1) / gain_stride_; }
 
   static constexpr float kRimShare = 0.45f;     // TrimRim's: of the window's largest distance
@@ -138,7 +126,6 @@ class StatisticalExtractor : public HandExtractor {
   std::vector<cv::Rect> piece_boxes_;  // and their boxes (frame coordinates)
   cv::Rect region_;                    // where the frame is segmented
   cv::Rect work_;  // region_ with the texture window and the 3x3 median round it
-  std::array<std::vector<float>, 3> row_;  // Adapt's: a row of the frame's channels, gained
   // Frame-sized buffers, valid over work_ (majority_: region-sized at their
   // top left): strong and weak evidence, the squared colour distance to the
   // background, the frame's brightness.
@@ -168,7 +155,6 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
       gain_stride_(
           std::max(1, static_cast<int>(std::lround(std::sqrt(size_.area() / kGainSamples))))) {
   Precompute(background.Mean(), background.Spread());
-  for (auto& row : row_) row.resize(size_.width);
   for (auto& sums : sums_) sums.resize(size_.width);
   for (cv::Mat* m : {&distance_, &brightness_, &nearby_}) m->create(size_, CV_32FC1);
   for (cv::Mat* m : {&strong_, &weak_, &majority_, &core_}) m->create(size_, CV_8UC1);
@@ -237,78 +223,20 @@ cv::Vec3f StatisticalExtractor::Gain(const cv::Mat& bgr) {
 }
 
 void StatisticalExtractor::Classify(const cv::Mat& bgr, const cv::Vec3f& ig) {
-  // The frame's bytes to floats in the loop, the background's planar floats
-  // (so that it vectorises); 8-bit evidence out.
-  const float shadow = static_cast<float>(o_.shadow_darkest);
-  const float brighter = static_cast<float>(o_.brighter);
-  const float strong2 = static_cast<float>(o_.strong_sigmas * o_.strong_sigmas);
-  const float weak2 = static_cast<float>(o_.weak_sigmas * o_.weak_sigmas);
+  // The background's planar floats, so that the loop vectorises; 8-bit evidence out.
+  ColourTest test;
+  test.shadow = static_cast<float>(o_.shadow_darkest);
+  test.brighter = static_cast<float>(o_.brighter);
+  test.strong2 = static_cast<float>(o_.strong_sigmas * o_.strong_sigmas);
+  test.weak2 = static_cast<float>(o_.weak_sigmas * o_.weak_sigmas);
   // Over a background this dark (the sum of its channels) colour means nothing.
-  const float dark3 = static_cast<float>(3 * o_.dark_background);
+  test.dark3 = static_cast<float>(3 * o_.dark_background);
   for (int y = work_.y; y < work_.br().y; ++y) {
-    const int n = work_.width;
-    const uint8_t* frame = bgr.ptr<uint8_t>(y) + 3 * work_.x;
     const size_t at = static_cast<size_t>(y) * size_.width + work_.x;
-    const float *mb = &mb_[at], *mg = &mg_[at], *mr = &mr_[at], *imm = &inv_mm_[at];
-    const float *n2 = &noise2_[at], *bm = &bright_margin_[at];
-    uint8_t* __restrict s = strong_.ptr<uint8_t>(y) + work_.x;
-    uint8_t* __restrict w = weak_.ptr<uint8_t>(y) + work_.x;
-    float* __restrict d = distance_.ptr<float>(y) + work_.x;
-    float* __restrict lum = brightness_.ptr<float>(y) + work_.x;
-    int i = 0;
-#if CV_SIMD
-    // OpenCV's portable SIMD (SSE, NEON, AVX2 as built), four float vectors
-    // packed into one of bytes; the same arithmetic as the scalar tail.
-    const cv::v_float32 one = cv::vx_setall_f32(1), vshadow = cv::vx_setall_f32(shadow),
-                        vbright = cv::vx_setall_f32(brighter), vdark = cv::vx_setall_f32(dark3),
-                        vs2 = cv::vx_setall_f32(strong2), vw2 = cv::vx_setall_f32(weak2),
-                        kb = cv::vx_setall_f32(0.114f), kg = cv::vx_setall_f32(0.587f),
-                        kr = cv::vx_setall_f32(0.299f);
-    const std::array<cv::v_float32, 3> vig = {cv::vx_setall_f32(ig[0]), cv::vx_setall_f32(ig[1]),
-                                              cv::vx_setall_f32(ig[2])};
-    constexpr int q = cv::v_float32::nlanes;
-    for (; i + 4 * q <= n; i += 4 * q) {
-      std::array<std::array<cv::v_float32, 4>, 3> pixels;  // the frame's, gained
-      LoadGained(frame + 3 * i, vig, &pixels);
-      std::array<cv::v_int32, 4> vs, vw;
-      for (int j = 0; j < 4; ++j) {
-        const int k = i + j * q;
-        const cv::v_float32 b = pixels[0][j], g = pixels[1][j], r = pixels[2][j];
-        const cv::v_float32 ub = cv::vx_load(mb + k), ug = cv::vx_load(mg + k),
-                            ur = cv::vx_load(mr + k);
-        const cv::v_float32 raw = (b * ub + g * ug + r * ur) * cv::vx_load(imm + k);
-        const cv::v_float32 alpha = cv::v_select(ub + ug + ur < vdark, one, raw);
-        const cv::v_float32 db = b - alpha * ub, dg = g - alpha * ug, dr = r - alpha * ur;
-        const cv::v_float32 cd2 = db * db + dg * dg + dr * dr;
-        const cv::v_float32 eb = b - ub, eg = g - ug, er = r - ur;
-        cv::v_store(d + k, eb * eb + eg * eg + er * er);
-        cv::v_store(lum + k, b * kb + g * kg + r * kr);
-        const cv::v_float32 noise2 = cv::vx_load(n2 + k);
-        const cv::v_float32 strong = (cd2 > vs2 * noise2) | (alpha < vshadow) | (alpha > vbright);
-        const cv::v_float32 weak =
-            strong | (cd2 > vw2 * noise2) | ((alpha - one) > cv::vx_load(bm + k));
-        vs[j] = cv::v_reinterpret_as_s32(strong);  // all bits set: -1, packs to 255
-        vw[j] = cv::v_reinterpret_as_s32(weak);
-      }
-      cv::v_store(reinterpret_cast<schar*>(s + i), PackMasks(vs));
-      cv::v_store(reinterpret_cast<schar*>(w + i), PackMasks(vw));
-    }
-#endif
-    for (; i < n; ++i) {
-      const float b = frame[3 * i] * ig[0], g = frame[3 * i + 1] * ig[1],
-                  r = frame[3 * i + 2] * ig[2];
-      const float raw = (b * mb[i] + g * mg[i] + r * mr[i]) * imm[i];
-      const float alpha = mb[i] + mg[i] + mr[i] < dark3 ? 1.0f : raw;
-      const float db = b - alpha * mb[i], dg = g - alpha * mg[i], dr = r - alpha * mr[i];
-      const float cd2 = db * db + dg * dg + dr * dr;
-      const float eb = b - mb[i], eg = g - mg[i], er = r - mr[i];
-      d[i] = eb * eb + eg * eg + er * er;
-      lum[i] = b * 0.114f + g * 0.587f + r * 0.299f;
-      const bool strong = cd2 > strong2 * n2[i] || alpha < shadow || alpha > brighter;
-      const bool weak = strong || cd2 > weak2 * n2[i] || alpha - 1.0f > bm[i];
-      s[i] = strong ? 255 : 0;
-      w[i] = weak ? 255 : 0;
-    }
+    ClassifyRow(work_.width, bgr.ptr<uint8_t>(y) + 3 * work_.x, ig, &mb_[at], &mg_[at], &mr_[at],
+                &inv_mm_[at], &noise2_[at], &bright_margin_[at], test,
+                strong_.ptr<uint8_t>(y) + work_.x, weak_.ptr<uint8_t>(y) + work_.x,
+                distance_.ptr<float>(y) + work_.x, brightness_.ptr<float>(y) + work_.x);
   }
   TextureChanged();
 }
@@ -332,38 +260,8 @@ void StatisticalExtractor::TextureChanged() {
     const float *sa = sums_[0].data(), *saa = sums_[1].data(), *sab = sums_[2].data();
     const float* mb = bg_lum_mean_.ptr<float>(y) + near.x;
     const float* vb = bg_lum_var_.ptr<float>(y) + near.x;
-    uint8_t* __restrict w = weak_.ptr<uint8_t>(y) + near.x;
-    int x = 0;
-#if CV_SIMD
-    // By hand: the compiler does not vectorise the tail's mix of float and byte.
-    // The same arithmetic in the same order.
-    const cv::v_float32 vpp = cv::vx_setall_f32(per_pixel), vmin = cv::vx_setall_f32(min_var),
-                        vmax = cv::vx_setall_f32(max_ncc2), zero = cv::vx_setzero_f32();
-    constexpr int q = cv::v_float32::nlanes;
-    for (; x + 4 * q <= near.width; x += 4 * q) {
-      std::array<cv::v_int32, 4> hidden;
-      for (int j = 0; j < 4; ++j) {
-        const int k = x + j * q;
-        const cv::v_float32 mi = cv::vx_load(sa + k) * vpp;
-        const cv::v_float32 vi = cv::v_max(cv::vx_load(saa + k) * vpp - mi * mi, zero);
-        const cv::v_float32 cov = cv::vx_load(sab + k) * vpp - mi * cv::vx_load(mb + k);
-        const cv::v_float32 vbk = cv::vx_load(vb + k);
-        hidden[j] = cv::v_reinterpret_as_s32((vbk >= vmin) &
-                                             ((cov <= zero) | (cov * cov < vmax * vi * vbk)));
-      }
-      schar* out = reinterpret_cast<schar*>(w + x);
-      cv::v_store(out, cv::vx_load(out) | PackMasks(hidden));
-    }
-#endif
-    for (; x < near.width; ++x) {
-      const float mi = sa[x] * per_pixel;
-      const float vi = std::max(saa[x] * per_pixel - mi * mi, 0.0f);
-      const float cov = sab[x] * per_pixel - mi * mb[x];
-      // ncc < max_ncc, without a root or a division: cov < max * sqrt(vi * vb);
-      // over a textured background only (a plain one tells nothing).
-      const int hidden = (vb[x] >= min_var) & ((cov <= 0) | (cov * cov < max_ncc2 * vi * vb[x]));
-      w[x] |= static_cast<uint8_t>(-hidden);
-    }
+    uint8_t* w = weak_.ptr<uint8_t>(y) + near.x;
+    TextureHiddenRow(near.width, sa, saa, sab, mb, vb, per_pixel, min_var, max_ncc2, w);
   }
 }
 
@@ -581,20 +479,6 @@ bool StatisticalExtractor::OnOutline(const cv::Mat& mask, cv::Point p) const {
          (p.y + 1 < size_.height && !mask.at<uint8_t>(p.y + 1, p.x));
 }
 
-void StatisticalExtractor::BlendRow(int from, int to, float rate, float* __restrict mb,
-                                    float* __restrict mg, float* __restrict mr,
-                                    float* __restrict inv_mm) const {
-  const float* __restrict b = row_[0].data();
-  const float* __restrict g = row_[1].data();
-  const float* __restrict r = row_[2].data();
-  for (int x = from; x < to; ++x) {
-    mb[x] += rate * (b[x] - mb[x]);
-    mg[x] += rate * (g[x] - mg[x]);
-    mr[x] += rate * (r[x] - mr[x]);
-    inv_mm[x] = 1.0f / (mb[x] * mb[x] + mg[x] * mg[x] + mr[x] * mr[x] + 1.0f);
-  }
-}
-
 void StatisticalExtractor::Adapt(const cv::Mat& bgr, const cv::Vec3f& ig) {
   if (o_.adapt_rate <= 0) return;
   // A quarter of the rows a frame, in turn: the background changes slowly, and
@@ -608,10 +492,11 @@ void StatisticalExtractor::Adapt(const cv::Mat& bgr, const cv::Vec3f& ig) {
     const int skip_from = row_has_hand ? std::clamp(hand.x, 0, width) : width;
     const int skip_to = row_has_hand ? std::clamp(hand.x + hand.width, 0, width) : width;
     const size_t row = static_cast<size_t>(y) * width;
-    ToPlanes(bgr.ptr<uint8_t>(y), width, ig, row_[0].data(), row_[1].data(), row_[2].data());
-    float *mb = &mb_[row], *mg = &mg_[row], *mr = &mr_[row];
-    BlendRow(0, skip_from, a, mb, mg, mr, &inv_mm_[row]);
-    BlendRow(skip_to, width, a, mb, mg, mr, &inv_mm_[row]);
+    const uint8_t* frame = bgr.ptr<uint8_t>(y);
+    float *mb = &mb_[row], *mg = &mg_[row], *mr = &mr_[row], *inv_mm = &inv_mm_[row];
+    BlendTowards(skip_from, frame, ig, a, mb, mg, mr, inv_mm);
+    BlendTowards(width - skip_to, frame + 3 * skip_to, ig, a, mb + skip_to, mg + skip_to,
+                 mr + skip_to, inv_mm + skip_to);
     if (y % gain_stride_ != gain_stride_ / 2) continue;
     cv::Vec3f* grid = &gain_grid_[static_cast<size_t>(y / gain_stride_) * GainColumns()];
     for (int x = gain_stride_ / 2; x < width; x += gain_stride_) *grid++ = {mb[x], mg[x], mr[x]};
