@@ -4,12 +4,14 @@
 // rig); each benchmark iteration extracts the features of one of them in turn.
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <random>
 #include <vector>
 
 #include "handpose/builder/offscreen_renderer.h"
 #include "handpose/core/default_paths.h"
+#include "handpose/features/chamfer_distance.h"
 #include "handpose/features/feature_extractor.h"
 #include "handpose/features/hand_region.h"
 #include "handpose/features/reference_point.h"
@@ -82,6 +84,29 @@ void BM_ReferencePoint(benchmark::State& state) {
     benchmark::DoNotOptimize(FindReferencePoint(regions[i++ % regions.size()].mask));
 }
 BENCHMARK(BM_ReferencePoint)->Unit(benchmark::kMicrosecond);
+
+// The reference point's distance transform, ours beside OpenCV's (the same bits).
+void BM_ChamferDistance(benchmark::State& state) {
+  std::vector<HandRegion> regions;
+  for (const cv::Mat& m : Masks()) regions.push_back(LargestComponent(m));
+  ChamferDistance chamfer;
+  cv::Mat distance;
+  size_t i = 0;
+  for (auto _ : state) chamfer.Compute(regions[i++ % regions.size()].mask, &distance);
+}
+BENCHMARK(BM_ChamferDistance)->Unit(benchmark::kMicrosecond);
+
+void BM_OpenCvDistanceTransform(benchmark::State& state) {
+  std::vector<HandRegion> regions;
+  for (const cv::Mat& m : Masks()) regions.push_back(LargestComponent(m));
+  cv::Mat distance;
+  size_t i = 0;
+  for (auto _ : state) {
+    cv::distanceTransform(regions[i++ % regions.size()].mask, distance, cv::DIST_L2,
+                          cv::DIST_MASK_5, CV_32F);
+  }
+}
+BENCHMARK(BM_OpenCvDistanceTransform)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace handpose

@@ -3,13 +3,9 @@
 #include <algorithm>
 #include <optional>
 
-namespace handpose {
+#include "handpose/core/vector_clones.h"
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define HANDPOSE_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define HANDPOSE_VECTOR_CLONES
-#endif
+namespace handpose {
 
 HANDPOSE_VECTOR_CLONES
 void ClassifyRow(int n, const uint8_t* __restrict bgr, const cv::Vec3f& gain,

@@ -2,10 +2,8 @@
 // colour and texture tests, the background's update, a binary median, the
 // outline, window sums. Internal to the matcher library.
 //
-// Written as plain loops that GCC vectorises; on x86-64 each is compiled twice,
-// for AVX2 and for the baseline (SSE2), and the first call picks what the CPU
-// has. Element by element the arithmetic is the same in both (no FMA, no
-// reordering), so every machine gives the same bits.
+// Written as plain loops that GCC vectorises, each compiled for AVX2 and the
+// baseline (handpose/core/vector_clones.h): every machine gives the same bits.
 #pragma once
 
 #include <array>

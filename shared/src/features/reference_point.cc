@@ -4,11 +4,15 @@
 
 #include <vector>
 
+#include "handpose/features/chamfer_distance.h"
+
 namespace handpose {
 
 ReferencePoint FindReferencePoint(const cv::Mat& mask) {
-  cv::Mat dist;
-  cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_5, CV_32F);
+  // Kept between calls: the matcher calls this per frame.
+  thread_local ChamferDistance chamfer;
+  thread_local cv::Mat dist;
+  chamfer.Compute(mask, &dist);
   double max_value = 0;
   cv::minMaxLoc(dist, nullptr, &max_value);
   // The maximum is often a ridge (a palm is longer than wide): every pixel within

@@ -1,0 +1,32 @@
+// The distance of each set pixel of a binary image to the nearest unset one,
+// by the 5x5 chamfer (Borgefors 1986: steps of 1, 1.4 and 2.1969 for the
+// straight, diagonal and knight's moves), the approximation of the Euclidean
+// distance that cv::distanceTransform(DIST_L2, DIST_MASK_5) makes, with the
+// same result to the bit (the test holds it to OpenCV): distances in 1/65536
+// pixel steps, the image's outside counting as set (far from anything unset;
+// a pixel that nothing unset reaches gets 8,192).
+// Two passes like OpenCV's, with the moves to the rows before (or after)
+// taken for a whole row at once, so that they vectorise, and only the move
+// along the row in order.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace handpose {
+
+class ChamferDistance {
+ public:
+  // `mask` CV_8UC1 (non-zero: set) into `distance` (CV_32FC1, the mask's size; 0 where unset).
+  void Compute(const cv::Mat& mask, cv::Mat* distance);
+
+ private:
+  // The distances in 1/65536 pixel, with a border of two pixels round the
+  // image; reused between calls.
+  std::vector<uint32_t> steps_;
+  std::vector<uint32_t> across_;  // a row's best move from the other rows
+};
+
+}  // namespace handpose
