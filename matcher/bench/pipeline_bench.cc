@@ -7,6 +7,7 @@
 //   build/bin/bench_pipeline --db DB.h5 --clip CLIP [--repeat 5] [--refine-repeat 1]
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include "handpose/core/default_paths.h"
@@ -51,6 +52,40 @@ void PrintPipelineRows(const PoseDatabase& db, const std::vector<std::array<cv::
   }
 }
 
+// Extraction alone: both cameras of every pair, one thread, each method. The
+// methods take turns, a pass over the clip each with extractors made afresh,
+// and each keeps its fastest pass: what ran just before (another method's
+// buffers, the machine's other work) otherwise moves a row by 10-20%.
+void PrintExtractionRows(const std::vector<std::array<cv::Mat, 2>>& frames,
+                         const std::array<BackgroundModel, 2>& background, int repeat) {
+  const std::array<std::pair<const char*, ExtractionMethod>, 2> methods = {
+      std::pair{"statistical (default)", ExtractionMethod::kStatistical},
+      std::pair{"hsv (the paper's)", ExtractionMethod::kHsv}};
+  std::array<double, 2> best_us = {1e300, 1e300};
+  for (int r = 0; r < repeat; ++r) {
+    for (size_t m = 0; m < methods.size(); ++m) {
+      ExtractorOptions o;
+      o.method = methods[m].second;
+      std::array<std::unique_ptr<HandExtractor>, 2> extractors{
+          HandExtractor::Create(o, background[0]), HandExtractor::Create(o, background[1])};
+      cv::Mat mask;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (const auto& pair : frames) {
+        for (int cam = 0; cam < 2; ++cam) extractors[cam]->Extract(pair[cam], &mask);
+      }
+      const double us =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
+          static_cast<double>(frames.size());
+      best_us[m] = std::min(best_us[m], us);
+    }
+  }
+  for (size_t m = 0; m < methods.size(); ++m) {
+    std::printf("extraction alone, %-22s %6.0f us per frame pair (fastest of %d passes)\n",
+                methods[m].first, best_us[m], repeat);
+  }
+  std::printf("extraction alone, statistical / hsv      %6.2f\n", best_us[0] / best_us[1]);
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"bench_pipeline: frames to angles"};
   std::string db_path, clip;
@@ -84,26 +119,7 @@ int main(int argc, char** argv) {
     const HandModel model = LoadDatabaseHand(db.header(), DefaultMeshPath(), db_path);
     PrintPipelineRows(db, frames, background, model, false, repeat);
     if (refine_repeat > 0) PrintPipelineRows(db, frames, background, model, true, refine_repeat);
-    // Extraction alone: both cameras of every pair, one thread, each method.
-    for (const auto& [name, method] :
-         {std::pair{"statistical (default)", ExtractionMethod::kStatistical},
-          std::pair{"hsv (the paper's)", ExtractionMethod::kHsv}}) {
-      ExtractorOptions o;
-      o.method = method;
-      std::array<std::unique_ptr<HandExtractor>, 2> extractors{
-          HandExtractor::Create(o, background[0]), HandExtractor::Create(o, background[1])};
-      cv::Mat mask;
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int r = 0; r < repeat; ++r) {
-        for (const auto& pair : frames) {
-          for (int cam = 0; cam < 2; ++cam) extractors[cam]->Extract(pair[cam], &mask);
-        }
-      }
-      const double us =
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
-          (static_cast<double>(repeat) * frames.size());
-      std::printf("extraction alone, %-22s %6.0f us per frame pair\n", name, us);
-    }
+    PrintExtractionRows(frames, background, repeat);
   } catch (const InputError& e) {
     std::fprintf(stderr, "bench_pipeline: %s\n", e.what());
     return 2;
