@@ -93,23 +93,19 @@ void OutlinePixels(const cv::Mat& mask, const cv::Rect& box, std::vector<cv::Poi
   const int width = mask.cols;
   std::vector<uint8_t> edge(box.width);
   for (int y = box.y; y < box.br().y; ++y) {
-    // A row or column past the image's edge stands in as the pixel's own:
-    // where the pixel is set, that is "set".
+    // The inner columns branch-free, so that they vectorise (a row past the
+    // image's edge stands in as the pixel's own: where it is set, "set");
+    // the image's first and last columns through OnOutline.
     const uint8_t* m = mask.ptr<uint8_t>(y);
     const uint8_t* up = y > 0 ? mask.ptr<uint8_t>(y - 1) : m;
     const uint8_t* down = y + 1 < mask.rows ? mask.ptr<uint8_t>(y + 1) : m;
     uint8_t* __restrict e = edge.data() - box.x;
-    const auto at = [&](int x) {
-      const uint8_t left = m[x > 0 ? x - 1 : x], right = m[x + 1 < width ? x + 1 : x];
-      return static_cast<uint8_t>(m[x] & ~(up[x] & down[x] & left & right));
-    };
-    // The inner columns branch-free, so that they vectorise; the image's edge apart.
     const int from = std::max(box.x, 1), to = std::min(box.br().x, width - 1);
-    for (int x = box.x; x < from; ++x) e[x] = at(x);
+    for (int x = box.x; x < from; ++x) e[x] = OnOutline(mask, {x, y});
     for (int x = from; x < to; ++x) {
       e[x] = static_cast<uint8_t>(m[x] & ~(up[x] & down[x] & m[x - 1] & m[x + 1]));
     }
-    for (int x = std::max(to, box.x); x < box.br().x; ++x) e[x] = at(x);
+    for (int x = std::max(to, box.x); x < box.br().x; ++x) e[x] = OnOutline(mask, {x, y});
     for (int x = box.x; x < box.br().x; ++x) {
       if (e[x]) out->emplace_back(x, y);
     }

@@ -53,9 +53,17 @@ void BlendTowards(int n, const uint8_t* bgr, const cv::Vec3f& gain, float rate, 
 // valid one pixel round `region` inside the frame. `out` is region-sized.
 void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& region, cv::Mat* out);
 
-// The pixels of `box` set in the binary image `mask` (0 or 255) with a
-// 4-neighbour not set, in raster order, into `out`; past the image's edge
-// counts as set. Pixels round `box` are read where the image has them.
+// Whether p is on the outline of the binary image `mask`: set, with a
+// 4-neighbour not set; past the image's edge counts as set.
+inline bool OnOutline(const cv::Mat& mask, cv::Point p) {
+  return mask.at<uint8_t>(p) && ((p.x > 0 && !mask.at<uint8_t>(p.y, p.x - 1)) ||
+                                 (p.x + 1 < mask.cols && !mask.at<uint8_t>(p.y, p.x + 1)) ||
+                                 (p.y > 0 && !mask.at<uint8_t>(p.y - 1, p.x)) ||
+                                 (p.y + 1 < mask.rows && !mask.at<uint8_t>(p.y + 1, p.x)));
+}
+
+// The outline pixels (OnOutline) of `box` of `mask` (0 or 255), in raster
+// order, into `out`. Pixels round `box` are read where the image has them.
 void OutlinePixels(const cv::Mat& mask, const cv::Rect& box, std::vector<cv::Point>* out);
 
 // Sums of a, a * a and a * b over the square windows of the pixels of `area`,

@@ -87,7 +87,6 @@ class StatisticalExtractor : public HandExtractor {
   // hand's colour there is its background's). `core` is the core over `box`.
   float HandShare(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, const cv::Mat& core,
                   const cv::Rect& box, cv::Point p) const;
-  bool OnOutline(const cv::Mat& mask, cv::Point p) const;  // a 4-neighbour is not set
   bool ReachesEdge() const;  // the hand comes near an inner edge of region_
   void Adapt(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // away from last_box_
   int GainColumns() const { return (size_.width + gain_stride_ / 2 - 1) / gain_stride_; }
@@ -422,7 +421,7 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
     trimmed_.clear();
     for (const cv::Point& p : candidates_) {
-      if (!mask->at<uint8_t>(p) || !OnOutline(*mask, p)) continue;
+      if (!OnOutline(*mask, p)) continue;
       // d < share^2 x the window's maximum (squared distances, so the share squared).
       const bool faint =
           nearby.at<float>(p - around.tl()) > distance_.at<float>(p) / (kRimShare * kRimShare);
@@ -469,14 +468,6 @@ float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, c
   // The hand looks like its background here: no share to tell.
   if (contrast < kMinContrast * kMinContrast * noise2_[i]) return NAN;
   return pixel.dot(hand) / contrast;
-}
-
-bool StatisticalExtractor::OnOutline(const cv::Mat& mask, cv::Point p) const {
-  // Past the frame's edge counts as set, as in TrimRim's erosion.
-  return (p.x > 0 && !mask.at<uint8_t>(p.y, p.x - 1)) ||
-         (p.x + 1 < size_.width && !mask.at<uint8_t>(p.y, p.x + 1)) ||
-         (p.y > 0 && !mask.at<uint8_t>(p.y - 1, p.x)) ||
-         (p.y + 1 < size_.height && !mask.at<uint8_t>(p.y + 1, p.x));
 }
 
 void StatisticalExtractor::Adapt(const cv::Mat& bgr, const cv::Vec3f& ig) {
