@@ -28,6 +28,27 @@ constexpr double kPalmPlaneM = 0.01;
 constexpr double kTipSearchM = 0.02;
 // A palm candidate's radius is at least this share of the largest one's.
 constexpr double kSmallestPalmShare = 0.65;
+// An outer contour of fewer points is a speck, not a finger cut off in the image.
+constexpr size_t kMinOutlinePoints = 12;
+// The palm's disc fills holes up to this (m^2, about 5 x 5 cm): skin missed
+// in a highlight, depth missing; a pinch's gap is smaller than the palm anyway.
+constexpr double kPalmHoleM2 = 0.0025;
+// An outline peak's 3-D position: the cluster point within this of it
+// farthest from the palm (the outline's own point may lie on the finger's
+// side, the tip's depth lost at its edge).
+constexpr double kPeakRadiusPx = 6;
+// Tips nearer than this are one finger's (both sides of a thin finger).
+constexpr double kSameTipM = 0.015;
+// A tip in front of the palm that ends this near a tip found is that finger,
+// bent forwards, not another finger curled.
+constexpr double kTipApartM = 0.025;
+// Of more than five candidates, the five a hand's fingers can be: round the
+// palm's centre in the image they span at most kMostFingerSpan (thumb to
+// little finger), and no gap between two but the wrist's is wider than
+// kMostFingerGap (the thumb's); the farthest from the palm such set.
+constexpr size_t kMostCandidates = 12;
+constexpr double kMostFingerSpan = 170 * M_PI / 180;
+constexpr double kMostFingerGap = 90 * M_PI / 180;
 
 void HandSensorOptions::Check() const {
   if (!(near_m > 0 && far_m > near_m))
@@ -58,7 +79,9 @@ struct ClusterImage {
   cv::Rect box;
   cv::Mat mask;   // CV_8UC1, box-sized: the voxels' gaps closed, fingers apart
   cv::Mat solid;  // the same closed more: the palm whole (for its inscribed circle)
-  std::vector<Eigen::Vector2d> outline;  // the mask's largest outer contour, image pixels
+  // The mask's outer contours, image pixels: a finger's base may be lost to
+  // the sensor's holes, the finger joined to its hand in 3-D only.
+  std::vector<std::vector<Eigen::Vector2d>> outlines;
   bool Inside(const Eigen::Vector2d& p) const {
     const int x = static_cast<int>(std::lround(p.x())) - box.x;
     const int y = static_cast<int>(std::lround(p.y())) - box.y;
@@ -66,13 +89,27 @@ struct ClusterImage {
   }
 };
 
+// Fills the holes of `mask` up to `max_px` pixels: skin not seen (a highlight,
+// a shadow) or depth missing in the palm.
+void FillHoles(double max_px, cv::Mat* mask) {
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> hierarchy;
+  cv::findContours(mask->clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+  for (size_t i = 0; i < contours.size(); ++i) {
+    if (hierarchy[i][3] >= 0 && cv::contourArea(contours[i]) <= max_px)
+      cv::drawContours(*mask, contours, static_cast<int>(i), 255, cv::FILLED);
+  }
+}
+
 ClusterImage Rasterise(const Cloud& cloud, const std::vector<int>& idx, const RgbdIntrinsics& k) {
   ClusterImage im;
   double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+  double mean_z = 0;
   for (const int i : idx) {
     const auto& p = cloud[i];
     const Eigen::Vector2d q(k.fx * p.x / p.z + k.cx, k.fy * p.y / p.z + k.cy);
     im.px.push_back(q);
+    mean_z += p.z / static_cast<double>(idx.size());
     x0 = std::min(x0, q.x()), y0 = std::min(y0, q.y());
     x1 = std::max(x1, q.x()), y1 = std::max(y1, q.y());
   }
@@ -90,15 +127,16 @@ ClusterImage Rasterise(const Cloud& cloud, const std::vector<int>& idx, const Rg
   // also the depth's holes.
   cv::morphologyEx(im.mask, im.solid, cv::MORPH_CLOSE,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7}));
+  FillHoles(kPalmHoleM2 * std::pow(k.fx / mean_z, 2), &im.solid);
   cv::morphologyEx(im.mask, im.mask, cv::MORPH_CLOSE,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(im.mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  if (!contours.empty()) {
-    const auto& largest =
-        *std::max_element(contours.begin(), contours.end(),
-                          [](const auto& a, const auto& b) { return a.size() < b.size(); });
-    for (const cv::Point& q : largest) im.outline.push_back({q.x + im.box.x, q.y + im.box.y});
+  for (const std::vector<cv::Point>& contour : contours) {
+    if (contour.size() < kMinOutlinePoints) continue;  // a speck
+    im.outlines.emplace_back();
+    for (const cv::Point& q : contour)
+      im.outlines.back().push_back({q.x + im.box.x, q.y + im.box.y});
   }
   return im;
 }
@@ -125,16 +163,10 @@ double WidthAcross(const ClusterImage& im, const Eigen::Vector2d& at, const Eige
   return width * metres_per_px;
 }
 
-// The points of the cluster's outline farthest from the palm locally (each the
-// maximum within a finger's breadth of outline either side), beyond `min_px`.
-std::vector<Eigen::Vector2d> OutlinePeaks(const ClusterImage& im, const Eigen::Vector2d& palm_px,
-                                          double min_px) {
-  const std::vector<Eigen::Vector2d>& outline = im.outline;
+// OutlinePeaks's for one closed outline and its distances `d`.
+void AddPeaks(const std::vector<Eigen::Vector2d>& outline, const std::vector<double>& d, int window,
+              double min_px, std::vector<Eigen::Vector2d>* peaks) {
   const int n = static_cast<int>(outline.size());
-  std::vector<double> d(n);
-  for (int i = 0; i < n; ++i) d[i] = (outline[i] - palm_px).norm();
-  const int window = std::max(3, static_cast<int>(min_px / 3));
-  std::vector<Eigen::Vector2d> peaks;
   for (int i = 0; i < n; ++i) {
     if (d[i] < min_px) continue;
     bool peak = true;
@@ -143,7 +175,22 @@ std::vector<Eigen::Vector2d> OutlinePeaks(const ClusterImage& im, const Eigen::V
       // Ties go to the first of a flat top.
       peak = other < d[i] || (other == d[i] && k >= 0);
     }
-    if (peak) peaks.push_back(outline[i]);
+    if (peak) peaks->push_back(outline[i]);
+  }
+}
+
+// The points of the cluster's outlines farthest from the palm locally (each the
+// maximum within a finger's breadth of outline either side), beyond `min_px`.
+std::vector<Eigen::Vector2d> OutlinePeaks(const ClusterImage& im, const Eigen::Vector2d& palm_px,
+                                          double min_px) {
+  std::vector<Eigen::Vector2d> peaks;
+  for (const std::vector<Eigen::Vector2d>& outline : im.outlines) {
+    const int n = static_cast<int>(outline.size());
+    std::vector<double> d(n);
+    for (int i = 0; i < n; ++i) d[i] = (outline[i] - palm_px).norm();
+    // At most half the outline either side: no point is compared with itself.
+    const int window = std::min(std::max(3, static_cast<int>(min_px / 3)), (n - 1) / 2);
+    AddPeaks(outline, d, window, min_px, &peaks);
   }
   return peaks;
 }
@@ -252,10 +299,19 @@ struct HandSensor::Impl {
                                             const std::vector<SensedHand>& previous);
   template <typename Xyz>
   static int HullVertices(const ClusterImage& im, double merge_m, Xyz xyz);
+  // A fingertip found: on the outline, or in front of the palm (a finger
+  // curled towards the sensor), whose direction from the palm centre in the
+  // image says nothing of which finger it is.
+  struct Tip {
+    SensedPoint at;
+    bool in_front = false;
+  };
   template <typename Xyz>
-  static std::vector<SensedPoint> Fingertips(const ClusterImage& im, const Palm& palm,
-                                             const HandSensorOptions& o, Xyz xyz);
-  static void Label(const std::vector<SensedPoint>& tips, const SensedPoint& palm, Handedness hand,
+  static std::vector<Tip> Fingertips(const ClusterImage& im, const Palm& palm,
+                                     const HandSensorOptions& o, Xyz xyz);
+  // At most five of `tips` (farthest from the palm first): a hand's.
+  static std::vector<Tip> FiveOfThem(const std::vector<Tip>& tips, const Palm& palm);
+  static void Label(const std::vector<Tip>& tips, const SensedPoint& palm, Handedness hand,
                     const SensedHand* previous, SensedHand* out);
 };
 
@@ -384,7 +440,7 @@ std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
   // The palm (a large inscribed circle: the centroid of eq. 12 moves towards a
   // bare forearm) with the most fingertips round it.
   std::optional<Palm> palm;
-  std::vector<SensedPoint> tips;
+  std::vector<Tip> tips;
   double largest_r_px = 0;  // of the candidates of a hand's size
   for (const auto& [px, r_px] : PalmCandidates(im)) {
     const auto candidate = PalmAt(cloud, idx, im, px, r_px, k);
@@ -394,7 +450,7 @@ std::optional<SensedHand> HandSensor::Impl::Describe(const Cloud& cloud,
     // and the palm seen from there has the fingertips in the wrong order round it.
     largest_r_px = std::max(largest_r_px, r_px);
     if (r_px < kSmallestPalmShare * largest_r_px) continue;
-    std::vector<SensedPoint> found = Fingertips(im, *candidate, o, xyz);
+    std::vector<Tip> found = Fingertips(im, *candidate, o, xyz);
     if (!palm || found.size() > tips.size()) palm = candidate, tips = std::move(found);
   }
   if (!palm) return std::nullopt;
@@ -448,21 +504,25 @@ int HandSensor::Impl::HullVertices(const ClusterImage& im, double merge_m, Xyz x
 }
 
 template <typename Xyz>
-std::vector<SensedPoint> HandSensor::Impl::Fingertips(const ClusterImage& im, const Palm& palm,
-                                                      const HandSensorOptions& o, Xyz xyz) {
+std::vector<HandSensor::Impl::Tip> HandSensor::Impl::Fingertips(const ClusterImage& im,
+                                                                const Palm& palm,
+                                                                const HandSensorOptions& o,
+                                                                Xyz xyz) {
   // The hull finds a finger only when its tip sticks out of the hull of the
   // others (an index shorter than the middle finger and the thumb often does
   // not), so the candidates are the peaks of the outline's distance from the
   // palm; each must be far from the palm, within a hand's reach, and end
   // something finger-wide.
-  std::vector<SensedPoint> tips;
+  std::vector<Tip> tips;
   for (const Eigen::Vector2d& peak : OutlinePeaks(im, palm.px, o.tip_palm_radii * palm.r_px)) {
-    // The cluster point nearest the outline's peak carries its 3-D position.
+    // The cluster point near the outline's peak farthest from the palm carries
+    // its 3-D position.
     int nearest = -1;
-    double best_d = 4.0;  // pixels
+    double best_reach = 0;
     for (size_t i = 0; i < im.px.size(); ++i) {
-      const double d = (im.px[i] - peak).norm();
-      if (d < best_d) best_d = d, nearest = static_cast<int>(i);
+      if ((im.px[i] - peak).squaredNorm() > kPeakRadiusPx * kPeakRadiusPx) continue;
+      const double r = (xyz(static_cast<int>(i)) - palm.xyz).norm();
+      if (r > best_reach) best_reach = r, nearest = static_cast<int>(i);
     }
     if (nearest < 0) continue;
     const Eigen::Vector3d p = xyz(nearest);
@@ -480,7 +540,7 @@ std::vector<SensedPoint> HandSensor::Impl::Fingertips(const ClusterImage& im, co
                       0.5 * o.finger_width_m / palm.m_per_px);
       finger = finger && width > 0 && width <= o.finger_width_m;
     }
-    if (finger) tips.push_back({p, im.px[nearest]});
+    if (finger) tips.push_back({{p, im.px[nearest]}, false});
   }
   // A finger curled towards the sensor ends inside the outline, in front of
   // the palm: its tip is a peak of the height above the palm's plane (the
@@ -493,7 +553,7 @@ std::vector<SensedPoint> HandSensor::Impl::Fingertips(const ClusterImage& im, co
   }
   std::sort(high.begin(), high.end(), std::greater<>());
   std::vector<Eigen::Vector3d> taken;
-  for (const SensedPoint& t : tips) taken.push_back(t.xyz);
+  for (const Tip& t : tips) taken.push_back(t.at.xyz);
   for (const auto& [h, i] : high) {
     const Eigen::Vector3d p = xyz(i);
     bool apart = true;
@@ -509,57 +569,116 @@ std::vector<SensedPoint> HandSensor::Impl::Fingertips(const ClusterImage& im, co
           (xyz(j) - palm.xyz).norm() > (xyz(tip) - palm.xyz).norm())
         tip = j;
     }
-    tips.push_back({xyz(tip), im.px[tip]});
-  }
-  // More than five: the wrist's corners came in; the fingertips are the farthest.
-  if (tips.size() > 5) {
-    std::sort(tips.begin(), tips.end(), [&](const SensedPoint& a, const SensedPoint& b) {
-      return (a.xyz - palm.xyz).norm() > (b.xyz - palm.xyz).norm();
+    // Moved out to a tip found: a finger bent forwards, not curled.
+    const bool new_finger = std::none_of(tips.begin(), tips.end(), [&](const Tip& t) {
+      return (t.at.xyz - xyz(tip)).norm() < kTipApartM;
     });
-    tips.resize(5);
+    if (new_finger) tips.push_back({{xyz(tip), im.px[tip]}, true});
   }
-  return tips;
+  // Farthest first: a tip near a farther one is that finger again (a curled
+  // finger's tip moved out to its end, both sides of a thin finger's outline),
+  // and of more than five the wrist's corners came in.
+  std::sort(tips.begin(), tips.end(), [&](const Tip& a, const Tip& b) {
+    return (a.at.xyz - palm.xyz).norm() > (b.at.xyz - palm.xyz).norm();
+  });
+  std::vector<Tip> apart;
+  for (const Tip& t : tips) {
+    const bool alone = std::none_of(apart.begin(), apart.end(), [&](const Tip& a) {
+      return (a.at.xyz - t.at.xyz).norm() < kSameTipM;
+    });
+    if (alone) apart.push_back(t);
+  }
+  return FiveOfThem(apart, palm);
 }
 
-void HandSensor::Impl::Label(const std::vector<SensedPoint>& tips, const SensedPoint& palm,
-                             Handedness hand, const SensedHand* previous, SensedHand* out) {
-  const int n = static_cast<int>(tips.size());
+std::vector<HandSensor::Impl::Tip> HandSensor::Impl::FiveOfThem(const std::vector<Tip>& tips,
+                                                                const Palm& palm) {
+  if (tips.size() <= kNumFingers) return tips;
+  // Those in front of the palm were looked for; of the outline's the farthest
+  // from the palm that a hand's fingers can span, round the palm's centre in
+  // the image: a forearm's end (a sleeve of a skin-like colour) or the
+  // wrist's corners lie across the wrist's gap from the fingers.
+  std::vector<Tip> chosen, outline;
+  for (const Tip& t : tips)
+    (t.in_front && chosen.size() < kNumFingers ? chosen : outline).push_back(t);
+  outline.resize(std::min<size_t>(outline.size(), kMostCandidates));
+  const int want = kNumFingers - static_cast<int>(chosen.size());
+  const int n = static_cast<int>(outline.size());
+  int best_mask = (1 << want) - 1;  // none spans little enough: the farthest
+  double best_reach = -1;
+  for (int mask = 0; mask < (1 << n); ++mask) {
+    if (__builtin_popcount(mask) != want) continue;
+    std::vector<double> angles;
+    double reach = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!(mask & (1 << i))) continue;
+      angles.push_back(Angle(palm.px, outline[i].at.px));
+      reach += (outline[i].at.xyz - palm.xyz).norm();
+    }
+    std::sort(angles.begin(), angles.end());
+    std::vector<double> gaps = {angles.front() + 2 * M_PI - angles.back()};
+    for (size_t i = 1; i < angles.size(); ++i) gaps.push_back(angles[i] - angles[i - 1]);
+    std::sort(gaps.begin(), gaps.end(), std::greater<>());
+    // The widest gap is the wrist's; the next is at most the thumb's.
+    const bool hand_like =
+        2 * M_PI - gaps[0] <= kMostFingerSpan && (gaps.size() < 2 || gaps[1] <= kMostFingerGap);
+    if (hand_like && reach > best_reach) best_reach = reach, best_mask = mask;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (best_mask & (1 << i)) chosen.push_back(outline[i]);
+  }
+  return chosen;
+}
+
+void HandSensor::Impl::Label(const std::vector<Tip>& tips, const SensedPoint& palm, Handedness hand,
+                             const SensedHand* previous, SensedHand* out) {
   // Round the palm the fingers come in order with the wrist in the widest gap;
   // for a right hand with its palm to the sensor the thumb is at the end of
-  // increasing image angle, for a left hand at the other.
+  // increasing image angle, for a left hand at the other. Only the outline's
+  // tips have a direction that tells: a tip in front of the palm (a thumb
+  // curled across it) may lie anywhere round its centre, even in the wrist's
+  // gap. Those come after the others, at the thumb's end.
   std::vector<std::pair<double, int>> by_angle;
-  for (int i = 0; i < n; ++i) by_angle.push_back({Angle(palm.px, tips[i].px), i});
+  for (int i = 0; i < static_cast<int>(tips.size()); ++i) {
+    if (!tips[i].in_front) by_angle.push_back({Angle(palm.px, tips[i].at.px), i});
+  }
   std::sort(by_angle.begin(), by_angle.end());
+  const int on_outline = static_cast<int>(by_angle.size());
   int after_gap = 0;
   double widest = -1;
-  for (int i = 0; i < n; ++i) {
-    const double next = i + 1 < n ? by_angle[i + 1].first : by_angle[0].first + 2 * M_PI;
+  for (int i = 0; i < on_outline; ++i) {
+    const double next = i + 1 < on_outline ? by_angle[i + 1].first : by_angle[0].first + 2 * M_PI;
     if (next - by_angle[i].first > widest)
-      widest = next - by_angle[i].first, after_gap = (i + 1) % n;
+      widest = next - by_angle[i].first, after_gap = (i + 1) % on_outline;
   }
-  std::vector<SensedPoint> ordered;  // little ... thumb
-  for (int i = 0; i < n; ++i) ordered.push_back(tips[by_angle[(after_gap + i) % n].second]);
+  std::vector<SensedPoint> ordered;  // little ... thumb, then those in front
+  for (int i = 0; i < on_outline; ++i) {
+    ordered.push_back(tips[by_angle[(after_gap + i) % on_outline].second].at);
+  }
   if (hand == Handedness::kLeft) std::reverse(ordered.begin(), ordered.end());
+  for (const Tip& t : tips) {
+    if (t.in_front) ordered.push_back(t.at);
+  }
+  const int n = static_cast<int>(ordered.size());
 
-  // Tracked: the labels in finger order (fingers do not cross) that move the
-  // tips least from where each was last seen, relative to the palm; a label
-  // never seen costs a fixed 3 cm.
+  // Tracked: the labels that move the tips least from where each was last
+  // seen, relative to the palm, the outline's tips in finger order (fingers do
+  // not cross), those in front taking any; a label never seen costs a fixed 3 cm.
   if (previous != nullptr) {
     double best = 1e18;
-    std::vector<int> best_labels;
-    for (int mask = 0; mask < (1 << kNumFingers); ++mask) {
-      if (__builtin_popcount(mask) != n) continue;
-      std::vector<int> labels;  // descending: little first, as `ordered`
-      for (int f = kNumFingers - 1; f >= 0; --f) {
-        if (mask & (1 << f)) labels.push_back(f);
-      }
+    std::array<int, kNumFingers> labels, best_labels{};
+    std::iota(labels.begin(), labels.end(), 0);
+    do {  // tips i < n take labels[i]
+      bool in_order = true;
+      for (int i = 0; i + 1 < on_outline; ++i) in_order = in_order && labels[i] > labels[i + 1];
+      if (!in_order) continue;
       double cost = 0;
       for (int i = 0; i < n; ++i) {
         const auto& was = previous->last_seen[labels[i]];
         cost += was ? ((ordered[i].xyz - palm.xyz) - *was).norm() : 0.03;
       }
       if (cost < best) best = cost, best_labels = labels;
-    }
+    } while (std::next_permutation(labels.begin(), labels.end()));
     if (best / n < 0.04) {
       for (int i = 0; i < n; ++i) out->tips[best_labels[i]] = ordered[i];
       return;

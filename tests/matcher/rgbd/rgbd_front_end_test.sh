@@ -35,7 +35,12 @@ grep -q '"counts"' "$dir/sim.jsonl" || fail "the simulated hand received no comm
 # The evaluation against the clip's truth: one line with the paper's rates.
 "$handmatch" rgbd-eval --input "$dir/clip" --json > "$dir/eval.json"
 grep -q '"frames":60' "$dir/eval.json" || fail "rgbd-eval did not evaluate 60 frames"
-grep -q '"five":' "$dir/eval.json" || fail "rgbd-eval printed no five-finger rate"
+five=$(sed -n 's/.*"five":\([0-9.]*\).*/\1/p' "$dir/eval.json")
+[ -n "$five" ] || fail "rgbd-eval printed no five-finger rate"
+# The paper's criterion on this clip (93.3% when a thumb curled in front of
+# the palm took its label from its direction round the palm's centre: the
+# little finger's, the others shifted by one).
+awk -v f="$five" 'BEGIN { exit !(f >= 97) }' || fail "five fingers correct in only $five% of frames"
 
 # Bad input: one line naming the file, exit 2; no device: exit 3.
 expect 2 "$dir/none: no such RGB-D folder" "$handmatch" rgbd --input "$dir/none"
@@ -54,4 +59,4 @@ grep -q "d8/rgb/000005.png" "$dir/d8.err" || fail "no warning for the missing co
 [ "$(wc -l < "$dir/d8.jsonl")" -eq 60 ] || fail "the run did not go on past the bad frames"
 grep '"frame":3,' "$dir/d8.jsonl" | grep -q '"hands":\[\]' || fail "the bad frame has a hand"
 expect 3 "no Kinect found" "$handmatch" rgbd --input kinect
-echo "rgbd_front_end_test: ok ($with_tips frames with a thumb, $tracking tracking)"
+echo "rgbd_front_end_test: ok ($with_tips frames with a thumb, $tracking tracking, five fingers $five%)"

@@ -40,7 +40,7 @@ struct HandSensorOptions {
   double tip_palm_radii = 1.2;
   double finger_width_m = 0.032;
   double max_reach_m = 0.15;     // no fingertip is farther from its palm centre
-  double curl_height_m = 0.025;  // a curled finger's tip stands this far out of the palm
+  double curl_height_m = 0.020;  // a curled finger's tip stands this far out of the palm
   SkinMode skin = SkinMode::kAdaptive;
   Handedness hand = Handedness::kRight;  // the operator's (labels thumb and little finger)
   int forget_after_frames = 30;          // lost this long: the skin model starts again
