@@ -34,8 +34,8 @@ constexpr size_t kMinOutlinePoints = 12;
 // in a highlight, depth missing; a pinch's gap is smaller than the palm anyway.
 constexpr double kPalmHoleM2 = 0.0025;
 // An outline peak's 3-D position: the cluster point within this of it
-// farthest from the palm (the outline's own point may lie on the finger's
-// side, the tip's depth lost at its edge).
+// farthest from the palm (a finger pointing partly at the sensor ends nearer
+// than the outline shows, and the tip's edge has lost its depth).
 constexpr double kPeakRadiusPx = 6;
 // Tips nearer than this are one finger's (both sides of a thin finger).
 constexpr double kSameTipM = 0.015;
@@ -603,6 +603,7 @@ std::vector<HandSensor::Impl::Tip> HandSensor::Impl::FiveOfThem(const std::vecto
     (t.in_front && chosen.size() < kNumFingers ? chosen : outline).push_back(t);
   outline.resize(std::min<size_t>(outline.size(), kMostCandidates));
   const int want = kNumFingers - static_cast<int>(chosen.size());
+  if (want == 0) return chosen;
   const int n = static_cast<int>(outline.size());
   int best_mask = (1 << want) - 1;  // none spans little enough: the farthest
   double best_reach = -1;
