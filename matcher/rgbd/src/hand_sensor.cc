@@ -95,10 +95,13 @@ void FillHoles(double max_px, cv::Mat* mask) {
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
   cv::findContours(mask->clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+  std::vector<std::vector<cv::Point>> small;
   for (size_t i = 0; i < contours.size(); ++i) {
     if (hierarchy[i][3] >= 0 && cv::contourArea(contours[i]) <= max_px)
-      cv::drawContours(*mask, contours, static_cast<int>(i), 255, cv::FILLED);
+      small.push_back(contours[i]);
   }
+  // One fill for all of them, as the statistical extractor fills its holes.
+  if (!small.empty()) cv::drawContours(*mask, small, -1, 255, cv::FILLED);
 }
 
 ClusterImage Rasterise(const Cloud& cloud, const std::vector<int>& idx, const RgbdIntrinsics& k) {
