@@ -129,22 +129,23 @@ void SlideColumns(int n, const float* __restrict a_in, const float* __restrict b
   }
 }
 
-// out[x] = c[x] + c[x + 1] + ... + c[x + taps - 1], added left to right.
+// out[x] = c[x] + c[x + 1] + ... + c[x + 2 * kRadius], added left to right.
 HANDPOSE_VECTOR_CLONES
-void AddTaps(int n, int taps, const float* __restrict c, float* __restrict out) {
-  for (int x = 0; x < n; ++x) out[x] = c[x];
-  for (int d = 1; d < taps; ++d) {
-    for (int x = 0; x < n; ++x) out[x] += c[x + d];
+void AddTaps(int n, const float* __restrict c, float* __restrict out) {
+  for (int x = 0; x < n; ++x) {
+    float sum = c[x];
+    for (int d = 1; d <= 2 * WindowSums::kRadius; ++d) sum += c[x + d];
+    out[x] = sum;
   }
 }
 
 }  // namespace
 
-WindowSums::WindowSums(const cv::Mat& a, const cv::Mat& b, int radius, const cv::Rect& area,
+WindowSums::WindowSums(const cv::Mat& a, const cv::Mat& b, const cv::Rect& area,
                        const cv::Rect& bounds)
-    : a_(a), b_(b), radius_(radius), area_(area), bounds_(bounds), y_(area.y) {
-  for (auto& c : columns_) c.assign(area.width + 2 * radius, 0.0f);
-  for (int y = area.y - radius; y <= area.y + radius; ++y) SlideRows(y, std::nullopt);
+    : a_(a), b_(b), area_(area), bounds_(bounds), y_(area.y) {
+  for (auto& c : columns_) c.assign(area.width + 2 * kRadius, 0.0f);
+  for (int y = area.y - kRadius; y <= area.y + kRadius; ++y) SlideRows(y, std::nullopt);
 }
 
 void WindowSums::SlideRows(int in, std::optional<int> out) {
@@ -155,7 +156,7 @@ void WindowSums::SlideRows(int in, std::optional<int> out) {
   float* saa = columns_[1].data();
   float* sab = columns_[2].data();
   const int n = static_cast<int>(columns_[0].size());
-  const int from = area_.x - radius_;  // the column of index 0
+  const int from = area_.x - kRadius;  // the column of index 0
   // Columns inside bounds, then those past its edges (repeating them).
   const int lo = std::max(0, bounds_.x - from), hi = std::min(n, bounds_.br().x - from);
   const int x = from + lo;
@@ -170,10 +171,10 @@ void WindowSums::SlideRows(int in, std::optional<int> out) {
 }
 
 void WindowSums::NextRow(float* sum_a, float* sum_aa, float* sum_ab) {
-  if (y_ > area_.y) SlideRows(y_ + radius_, y_ - radius_ - 1);
+  if (y_ > area_.y) SlideRows(y_ + kRadius, y_ - kRadius - 1);
   ++y_;
   float* out[3] = {sum_a, sum_aa, sum_ab};
-  for (int k = 0; k < 3; ++k) AddTaps(area_.width, 2 * radius_ + 1, columns_[k].data(), out[k]);
+  for (int k = 0; k < 3; ++k) AddTaps(area_.width, columns_[k].data(), out[k]);
 }
 
 }  // namespace handpose

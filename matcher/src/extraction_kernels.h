@@ -66,14 +66,17 @@ inline bool OnOutline(const cv::Mat& mask, cv::Point p) {
 // order, into `out`. Pixels round `box` are read where the image has them.
 void OutlinePixels(const cv::Mat& mask, const cv::Rect& box, std::vector<cv::Point>* out);
 
-// Sums of a, a * a and a * b over the square windows of the pixels of `area`,
+// Sums of a, a * a and a * b over the 5x5 windows of the pixels of `area`,
 // row after row, for float images a and b of the same size. The sums slide
-// down the rows (two rows a step, whatever the window). Rows and columns past
-// `bounds` (which holds `area`) repeat its edge; a and b are read inside it.
+// down the rows (two rows a step). Rows and columns past `bounds` (which holds
+// `area`) repeat its edge; a and b are read inside it.
 class WindowSums {
  public:
-  WindowSums(const cv::Mat& a, const cv::Mat& b, int radius, const cv::Rect& area,
-             const cv::Rect& bounds);
+  // The window's half side. A constant, so that the row's sums across the
+  // window compile to one vector pass.
+  static constexpr int kRadius = 2;
+
+  WindowSums(const cv::Mat& a, const cv::Mat& b, const cv::Rect& area, const cv::Rect& bounds);
   // The next row's sums for area's columns, from area.y on; each array area.width long.
   void NextRow(float* sum_a, float* sum_aa, float* sum_ab);
 
@@ -83,10 +86,9 @@ class WindowSums {
   void SlideRows(int in, std::optional<int> out);
 
   const cv::Mat &a_, &b_;
-  int radius_;
   cv::Rect area_, bounds_;
   int y_;  // the row NextRow gives next
-  // Per column from area_.x - radius_ to area_.br().x + radius_: the sums over
+  // Per column from area_.x - kRadius to area_.br().x + kRadius: the sums over
   // the window's rows of a, aa and ab.
   std::array<std::vector<float>, 3> columns_;
 };

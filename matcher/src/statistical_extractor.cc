@@ -99,9 +99,9 @@ class StatisticalExtractor : public HandExtractor {
   // four times a webcam's noise): the tuning seed's clutter gains, pinch gaps
   // (whose background differs from the hand) stay.
   static constexpr double kHoleColourMatch = 12.0;
-  static constexpr int kTrimPasses = 3;      // TrimRim's
-  static constexpr int kAdaptRowStride = 4;  // Adapt updates every 4th row a frame
-  static constexpr int kTextureRadius = 2;   // the texture window is 5x5
+  static constexpr int kTrimPasses = 3;                       // TrimRim's
+  static constexpr int kAdaptRowStride = 4;                   // Adapt updates every 4th row a frame
+  static constexpr int kTextureRadius = WindowSums::kRadius;  // the texture window's
   // Gain's samples: a grid of about this many, whatever the frame's size (a
   // median of a few hundred is steady to a fraction of a grey level).
   static constexpr double kGainSamples = 300;
@@ -249,7 +249,7 @@ void StatisticalExtractor::TextureChanged() {
   const cv::Rect near =
       (last_box_.empty() ? region_ : Grown(last_box_, kTrackReach) & region_) & textured_box_;
   if (near.empty()) return;
-  WindowSums window(brightness_, bg_lum_, kTextureRadius, near, work_);
+  WindowSums window(brightness_, bg_lum_, near, work_);
   const float per_pixel = 1.0f / ((2 * kTextureRadius + 1) * (2 * kTextureRadius + 1));
   const float min_var = static_cast<float>(o_.texture_min_sd * o_.texture_min_sd);
   const float max_ncc2 =

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <array>
 #include <random>
+#include <vector>
 
 namespace handpose {
 namespace {
@@ -73,6 +76,43 @@ TEST(MedianOrSeed, IsTheMedianBlurOrTheSeed) {
       MedianOrSeed(weak, seeds, region, &out);
       const cv::Mat expected = median(region) | seeds(region);
       EXPECT_EQ(cv::countNonZero(out != expected), 0) << "seed " << seed << " region " << region;
+    }
+  }
+}
+
+TEST(WindowSums, AreTheBoxFiltersOfAAaAndAb) {
+  // The sums inside `area` of windows whose rows and columns past `bounds`
+  // repeat its edge: OpenCV's unnormalised box filter over `bounds` with
+  // BORDER_REPLICATE.
+  const cv::Size size(70, 50);
+  cv::RNG rng(7);
+  cv::Mat a(size, CV_32FC1), b(size, CV_32FC1);
+  rng.fill(a, cv::RNG::UNIFORM, 0, 255);
+  rng.fill(b, cv::RNG::UNIFORM, 0, 255);
+  const int side = 2 * WindowSums::kRadius + 1;
+  for (const cv::Rect& bounds : {cv::Rect({}, size), cv::Rect(5, 3, 60, 40)}) {
+    for (const cv::Rect& area : {bounds, cv::Rect(bounds.x, bounds.y + 7, 31, 20),
+                                 cv::Rect(bounds.x + 20, bounds.y + 10, 30, 25)}) {
+      std::array<cv::Mat, 3> expected;
+      const cv::Mat aa = a.mul(a), ab = a.mul(b);
+      const std::array<const cv::Mat*, 3> planes = {&a, &aa, &ab};
+      for (int k = 0; k < 3; ++k) {
+        cv::boxFilter((*planes[k])(bounds), expected[k], CV_32F, {side, side}, {-1, -1}, false,
+                      cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
+      }
+      WindowSums window(a, b, area, bounds);
+      std::array<std::vector<float>, 3> row;
+      for (auto& r : row) r.resize(area.width);
+      for (int y = area.y; y < area.br().y; ++y) {
+        window.NextRow(row[0].data(), row[1].data(), row[2].data());
+        for (int k = 0; k < 3; ++k) {
+          for (int x = 0; x < area.width; ++x) {
+            const float want = expected[k].at<float>(y - bounds.y, area.x + x - bounds.x);
+            ASSERT_NEAR(row[k][x], want, 1e-5f * std::max(1.0f, want))
+                << "sum " << k << " at " << cv::Point(area.x + x, y) << " area " << area;
+          }
+        }
+      }
     }
   }
 }
