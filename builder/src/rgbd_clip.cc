@@ -57,6 +57,9 @@ HandPose FlexPose(double s) {
   return p;
 }
 
+// How far the roll family moves the hand towards (and away from) the sensor.
+constexpr double kRollApproachM = 0.1;
+
 // Where the hand is at time s in [0, 1]: palm towards the sensor, fingers up,
 // turning about one axis while moving along another, round a start point
 // drawn from the seed.
@@ -66,8 +69,12 @@ struct Placement {
 };
 Placement PlaceHand(const RgbdClipOptions& o, double s, double side) {
   cv::RNG rng(o.seed * 7368787 + 5);
+  // The roll's approach (below) is added to the nearest start, so that the
+  // palm's centre comes no nearer than 0.85 m in any family: a thumb stands up
+  // to 8 cm out of it towards the sensor, which sees nothing nearer than 0.7 m.
+  const double approach = o.motion == RgbdMotion::kRoll ? kRollApproachM : 0.0;
   const Eigen::Vector3d start(rng.uniform(-0.12, 0.12) + side, rng.uniform(-0.06, 0.06),
-                              rng.uniform(0.85, 1.2));
+                              rng.uniform(0.85 + approach, 1.2));
   Eigen::Matrix3d facing;  // columns: the hand's X, Y, Z in the sensor frame
   facing << 1, 0, 0, 0, -1, 0, 0, 0, -1;
   const double wave = std::sin(2 * kPi * s * 1.5), drift = std::sin(2 * kPi * s);
@@ -84,7 +91,7 @@ Placement PlaceHand(const RgbdClipOptions& o, double s, double side) {
       break;
     case RgbdMotion::kRoll:
       turn = Eigen::AngleAxisd(40 * kDeg * wave, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      move = {0, 0, 0.1 * drift};
+      move = {0, 0, kRollApproachM * drift};
       break;
     case RgbdMotion::kFlex:
       move = {0.04 * drift, 0.02 * drift, 0};
@@ -114,9 +121,11 @@ nlohmann::ordered_json TruthPoint(const Eigen::Vector3d& p, const RgbdIntrinsics
           {"px", {k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy}}};
 }
 
-// Whether the sensor sees point p of the hand: the hand's nearest surface
-// round its pixel is p's (within 15 mm), not another finger in front of it.
+// Whether the sensor sees point p of the hand: inside its range, and the
+// hand's nearest surface round its pixel is p's (within 15 mm), not another
+// finger in front of it.
 bool Visible(const Eigen::Vector3d& p, const cv::Mat& hand_depth, const RgbdIntrinsics& k) {
+  if (p.z() < internal::kKinectNearM) return false;
   const int u = static_cast<int>(std::lround(k.fx * p.x() / p.z() + k.cx));
   const int v = static_cast<int>(std::lround(k.fy * p.y() / p.z() + k.cy));
   float nearest = 0;

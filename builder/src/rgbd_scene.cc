@@ -160,7 +160,6 @@ void KinectDepthModel(const cv::Mat& albedo, double fx, uint64_t seed, cv::Mat* 
   // Disparity in 1/8 pixel for a 7.5 cm baseline and a 580 px focal length:
   // z = K / d with K = 0.075 * 580 * 8 (metres x steps).
   constexpr double kDisparity = 0.075 * 580 * 8;
-  constexpr double kNear = 0.7, kFar = 6.0;
   constexpr double kMinAlbedo = 0.06;
   constexpr double kEdgeJump = 0.04;  // metres between neighbours
   const double max_slope = std::tan(80.0 * 3.14159265358979323846 / 180.0);
@@ -170,7 +169,7 @@ void KinectDepthModel(const cv::Mat& albedo, double fx, uint64_t seed, cv::Mat* 
     float* out = depth->ptr<float>(y);
     for (int x = 0; x < truth.cols; ++x) {
       const float z = truth.at<float>(y, x);
-      if (!(z >= kNear && z <= kFar) || albedo.at<float>(y, x) < kMinAlbedo) {
+      if (!(z >= kKinectNearM && z <= kKinectFarM) || albedo.at<float>(y, x) < kMinAlbedo) {
         out[x] = 0;
         continue;
       }

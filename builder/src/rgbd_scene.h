@@ -42,8 +42,11 @@ class RgbdScene {
   cv::Vec3f wall_rgb_{0.7f, 0.7f, 0.65f};
 };
 
+// The Kinect v1's working range (metres): no depth nearer or farther.
+constexpr double kKinectNearM = 0.7, kKinectFarM = 6.0;
+
 // The Kinect v1's depth from the true depth seen by its infrared camera:
-// nothing beyond 0.7-6 m, on dark (low albedo) and oblique surfaces, and at
+// nothing outside its range, on dark (low albedo) and oblique surfaces, and at
 // half the pixels of depth edges; disparity noise and quantisation (1/8 pixel
 // steps: 2.9 mm at 1 m, growing with the square of the distance). In place.
 void KinectDepthModel(const cv::Mat& albedo, double fx, uint64_t seed, cv::Mat* depth);

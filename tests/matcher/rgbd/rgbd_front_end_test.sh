@@ -16,6 +16,21 @@ source "$(dirname "$0")/../../test_lib.sh"
 "$handdb" rgbd-clip --out "$dir/clip" --frames 60 --motion yaw --seed 21 > /dev/null 2>&1
 [ "$(grep -vc '^#' "$dir/clip/associations.txt")" -eq 60 ] || fail "the clip has not 60 frames"
 
+# The roll family keeps the hand in the sensor's range (the test seed whose
+# clip brought the thumb to 0.67 m), and the truth never calls a fingertip
+# nearer than the sensor's 0.7 m visible: it has no depth there.
+"$handdb" rgbd-clip --out "$dir/roll" --frames 12 --motion roll --seed 2019 > /dev/null 2>&1
+python3 - "$dir/roll/ground_truth.jsonl" <<'PY' || fail "a roll clip's fingertips out of range"
+import json, sys
+for line in open(sys.argv[1]):
+    frame = json.loads(line)
+    for tip in frame["hands"][0]["fingertips"].values():
+        if tip["xyz"][2] < 0.7 and tip["visible"]:
+            sys.exit("frame %d: a tip at %.3f m marked visible" % (frame["frame"], tip["xyz"][2]))
+        if tip["xyz"][2] < 0.72:
+            sys.exit("frame %d: a tip at %.3f m" % (frame["frame"], tip["xyz"][2]))
+PY
+
 # Into the simulated hand.
 "$sim" --log "$dir/sim.jsonl" --exit-on-hangup > "$dir/pty" 2> "$dir/sim.err" &
 pids+=($!)
