@@ -42,6 +42,10 @@ constexpr double kSameTipM = 0.015;
 // A tip in front of the palm that ends this near a tip found is that finger,
 // bent forwards, not another finger curled.
 constexpr double kTipApartM = 0.025;
+// A tip is the mean of its finger's points whose reach from the palm is
+// within this of the farthest's: about a depth step of a Kinect at arm's
+// length (its disparity steps are 3-4 mm at 1-1.1 m).
+constexpr double kReachBandM = 0.004;
 // Of more than five candidates, the five a hand's fingers can be: round the
 // palm's centre in the image they span at most kMostFingerSpan (thumb to
 // little finger), and no gap between two but the wrist's is wider than
@@ -506,6 +510,28 @@ int HandSensor::Impl::HullVertices(const ClusterImage& im, double merge_m, Xyz x
   return n;
 }
 
+// The tip of the finger whose point farthest from the palm is `far`: the mean
+// of that finger's points (within kSameTipM) reaching nearly as far. The
+// farthest point alone is also the one whose depth noise put it farthest: a
+// thumb pointing at the sensor ended a depth step or two nearer than it is.
+template <typename Xyz>
+SensedPoint FarthestMean(int far, const Palm& palm, const ClusterImage& im, Xyz xyz) {
+  const Eigen::Vector3d p = xyz(far);
+  const double reach = (p - palm.xyz).norm();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Vector2d px_sum = Eigen::Vector2d::Zero();
+  int n = 0;
+  for (size_t j = 0; j < im.px.size(); ++j) {
+    const Eigen::Vector3d q = xyz(static_cast<int>(j));
+    if ((q - p).norm() < kSameTipM && (q - palm.xyz).norm() > reach - kReachBandM) {
+      sum += q;
+      px_sum += im.px[j];
+      ++n;
+    }
+  }
+  return {sum / n, px_sum / n};
+}
+
 template <typename Xyz>
 std::vector<HandSensor::Impl::Tip> HandSensor::Impl::Fingertips(const ClusterImage& im,
                                                                 const Palm& palm,
@@ -543,7 +569,7 @@ std::vector<HandSensor::Impl::Tip> HandSensor::Impl::Fingertips(const ClusterIma
                       0.5 * o.finger_width_m / palm.m_per_px);
       finger = finger && width > 0 && width <= o.finger_width_m;
     }
-    if (finger) tips.push_back({{p, im.px[nearest]}, false});
+    if (finger) tips.push_back({FarthestMean(nearest, palm, im, xyz), false});
   }
   // A finger curled towards the sensor ends inside the outline, in front of
   // the palm: its tip is a peak of the height above the palm's plane (the
@@ -576,7 +602,7 @@ std::vector<HandSensor::Impl::Tip> HandSensor::Impl::Fingertips(const ClusterIma
     const bool new_finger = std::none_of(tips.begin(), tips.end(), [&](const Tip& t) {
       return (t.at.xyz - xyz(tip)).norm() < kTipApartM;
     });
-    if (new_finger) tips.push_back({{xyz(tip), im.px[tip]}, true});
+    if (new_finger) tips.push_back({FarthestMean(tip, palm, im, xyz), true});
   }
   // Farthest first: a tip near a farther one is that finger again (a curled
   // finger's tip moved out to its end, both sides of a thin finger's outline),
