@@ -24,8 +24,10 @@ enum class SkinMode {
   // The paper: (5) or (6), and (7) until the hand's thresholds are learned,
   // (9)-(10) after. Skin too dark for (5) and (6) is never found.
   kPaper,
-  // (7) alone proposes candidates until a hand is confirmed by its shape, then
-  // (9)-(10) learned from it, with a brightness band, whatever the skin tone.
+  // Any of (5), (6) and (7) proposes candidates until a hand is confirmed by
+  // its shape ((7) finds dark skin, which (5) and (6) miss; (5) and (6) find a
+  // palm's pale highlight, which (7) misses), then (9)-(10) learned from it,
+  // with a brightness band, whatever the skin tone.
   kAdaptive,
 };
 
