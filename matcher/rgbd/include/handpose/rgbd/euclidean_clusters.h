@@ -3,7 +3,9 @@
 // tolerance, which is what pcl::EuclideanClusterExtraction finds by a k-d tree
 // radius search from every point. Here the points go into a hash grid of cells
 // one tolerance wide, so a point's neighbours are in its own cell or the 26
-// round it and each point is compared with a few dozen others: the same
+// round it, and each cell into its eight octants, whose points are all within
+// the tolerance of each other: an octant is one piece, and two octants need
+// one pair of points within the tolerance, not every pair compared. The same
 // clusters at a fraction of the cost (a radius search of PCL's k-d tree costs
 // 3-6 us a point on the sensor's 3 mm voxels, and a whole frame has 20,000 skin
 // points). PCL's implementation is this one's test oracle.
