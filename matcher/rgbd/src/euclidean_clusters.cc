@@ -48,7 +48,6 @@ class CellTable {
     }
     return -1;
   }
-  int count() const { return count_; }
 
  private:
   // Fibonacci hashing: the product's top bits, which every bit of the key

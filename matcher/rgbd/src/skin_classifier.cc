@@ -46,13 +46,15 @@ bool ArtificialRule(uint8_t r, uint8_t g, uint8_t b) {
 bool HueRule(const Hsv& c) { return (c.h < 33 || c.h > 310) && c.s > 0.19f && c.s < 0.81f; }
 
 bool SkinClassifier::IsSkin(uint8_t r, uint8_t g, uint8_t b) const {
-  if (mode_ == SkinMode::kPaper && !SunlightRule(r, g, b) && !ArtificialRule(r, g, b)) return false;
-  const Hsv c = ToHsv(r, g, b);
+  const auto rgb_rule = [&] { return SunlightRule(r, g, b) || ArtificialRule(r, g, b); };
   if (!learned_) {
-    return mode_ == SkinMode::kPaper
-               ? HueRule(c)
-               : (HueRule(c) && c.v > 0.12f) || ArtificialRule(r, g, b) || SunlightRule(r, g, b);
+    if (mode_ == SkinMode::kPaper) return rgb_rule() && HueRule(ToHsv(r, g, b));
+    if (rgb_rule()) return true;  // adaptive: any rule proposes, the shape confirms
+    const Hsv c = ToHsv(r, g, b);
+    return HueRule(c) && c.v > 0.12f;
   }
+  if (mode_ == SkinMode::kPaper && !rgb_rule()) return false;
+  const Hsv c = ToHsv(r, g, b);
   const bool hue =
       (c.h >= t_.low_min && c.h <= t_.low_max) || (c.h >= t_.high_min && c.h <= t_.high_max);
   const bool saturation = c.s > t_.s_min && c.s < t_.s_max;
