@@ -19,7 +19,10 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 # (-fno-semantic-interposition), and the tools find their libraries relative to
 # themselves once installed.
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
-add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-semantic-interposition>)
+# No multiply-add fused where the target has FMA (the AVX-512 clones of
+# handpose/core/vector_clones.h): one rounding or two would make a database
+# depend on the machine that built it.
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-semantic-interposition> -ffp-contract=off)
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 

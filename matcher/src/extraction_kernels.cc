@@ -10,16 +10,18 @@ namespace handpose {
 HANDPOSE_VECTOR_CLONES
 void ClassifyRow(int n, const uint8_t* __restrict bgr, const cv::Vec3f& gain,
                  const float* __restrict mb, const float* __restrict mg, const float* __restrict mr,
-                 const float* __restrict inv_mm, const float* __restrict noise2,
-                 const float* __restrict bright_margin, const ColourTest& test,
-                 uint8_t* __restrict strong, uint8_t* __restrict weak, float* __restrict distance,
-                 float* __restrict brightness) {
+                 const float* __restrict noise2, const float* __restrict bright_margin,
+                 const ColourTest& test, uint8_t* __restrict strong, uint8_t* __restrict weak,
+                 float* __restrict distance, float* __restrict brightness) {
   const float g0 = gain[0], g1 = gain[1], g2 = gain[2];
   const float shadow = test.shadow, brighter = test.brighter, strong2 = test.strong2,
               weak2 = test.weak2, dark3 = test.dark3;
   for (int i = 0; i < n; ++i) {
     const float b = bgr[3 * i] * g0, g = bgr[3 * i + 1] * g1, r = bgr[3 * i + 2] * g2;
-    const float raw = (b * mb[i] + g * mg[i] + r * mr[i]) * inv_mm[i];
+    // 1 / (mu . mu + 1) here rather than a stored array: the loop waits on
+    // memory more than on a division.
+    const float inv_mm = 1.0f / (mb[i] * mb[i] + mg[i] * mg[i] + mr[i] * mr[i] + 1.0f);
+    const float raw = (b * mb[i] + g * mg[i] + r * mr[i]) * inv_mm;
     const float alpha = mb[i] + mg[i] + mr[i] < dark3 ? 1.0f : raw;
     const float db = b - alpha * mb[i], dg = g - alpha * mg[i], dr = r - alpha * mr[i];
     const float cd2 = db * db + dg * dg + dr * dr;
@@ -52,14 +54,12 @@ void TextureHiddenRow(int n, const float* __restrict sa, const float* __restrict
 
 HANDPOSE_VECTOR_CLONES
 void BlendTowards(int n, const uint8_t* __restrict bgr, const cv::Vec3f& gain, float rate,
-                  float* __restrict mb, float* __restrict mg, float* __restrict mr,
-                  float* __restrict inv_mm) {
+                  float* __restrict mb, float* __restrict mg, float* __restrict mr) {
   const float g0 = gain[0], g1 = gain[1], g2 = gain[2];
   for (int x = 0; x < n; ++x) {
     mb[x] += rate * (bgr[3 * x] * g0 - mb[x]);
     mg[x] += rate * (bgr[3 * x + 1] * g1 - mg[x]);
     mr[x] += rate * (bgr[3 * x + 2] * g2 - mr[x]);
-    inv_mm[x] = 1.0f / (mb[x] * mb[x] + mg[x] * mg[x] + mr[x] * mr[x] + 1.0f);
   }
 }
 
@@ -175,6 +175,50 @@ void WindowSums::NextRow(float* sum_a, float* sum_aa, float* sum_ab) {
   ++y_;
   float* out[3] = {sum_a, sum_aa, sum_ab};
   for (int k = 0; k < 3; ++k) AddTaps(area_.width, columns_[k].data(), out[k]);
+}
+
+namespace {
+
+// A box row's four planes (CoreWindowSums) from the core's row and the frame's.
+HANDPOSE_VECTOR_CLONES
+void CorePlanesRow(int n, const uint8_t* __restrict bgr, const uint8_t* __restrict core,
+                   uint8_t* __restrict planes) {
+  for (int x = 0; x < n; ++x) {
+    const uint8_t in = core[x] >> 7;  // 255 -> 1
+    planes[x] = in;
+    planes[n + x] = static_cast<uint8_t>(in * bgr[3 * x]);
+    planes[2 * n + x] = static_cast<uint8_t>(in * bgr[3 * x + 1]);
+    planes[3 * n + x] = static_cast<uint8_t>(in * bgr[3 * x + 2]);
+  }
+}
+
+// out = the sum of `rows` rows of n bytes, `stride` apart from `first`.
+HANDPOSE_VECTOR_CLONES
+void SumRows(int n, const uint8_t* __restrict first, int stride, int rows,
+             uint16_t* __restrict out) {
+  for (int x = 0; x < n; ++x) out[x] = first[x];
+  for (int r = 1; r < rows; ++r) {
+    const uint8_t* row = first + static_cast<ptrdiff_t>(r) * stride;
+    for (int x = 0; x < n; ++x) out[x] = static_cast<uint16_t>(out[x] + row[x]);
+  }
+}
+
+}  // namespace
+
+void CoreWindowSums::Compute(const cv::Mat& bgr, const cv::Mat& core, const cv::Rect& box) {
+  box_ = box;
+  const int row = 4 * box.width;  // a box row's four planes
+  const size_t size = static_cast<size_t>(box.height) * row;
+  if (planes_.size() < size) planes_.resize(size), columns_.resize(size);
+  for (int y = 0; y < box.height; ++y) {
+    CorePlanesRow(box.width, bgr.ptr<uint8_t>(box.y + y) + 3 * box.x, core.ptr<uint8_t>(y),
+                  &planes_[static_cast<size_t>(y) * row]);
+  }
+  for (int y = 0; y < box.height; ++y) {
+    const int from = std::max(y - kRadius, 0), to = std::min(y + kRadius + 1, box.height);
+    SumRows(row, &planes_[static_cast<size_t>(from) * row], row, to - from,
+            &columns_[static_cast<size_t>(y) * row]);
+  }
 }
 
 }  // namespace handpose

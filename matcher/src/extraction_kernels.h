@@ -1,11 +1,13 @@
 // Pixel loops of the statistical extractor (statistical_extractor.cc): the
 // colour and texture tests, the background's update, a binary median, the
-// outline, window sums. Internal to the matcher library.
+// outline, window sums of the frame's brightness and of the hand's core. Internal to the matcher
+// library.
 //
 // Written as plain loops that GCC vectorises, each compiled for AVX2 and the
 // baseline (handpose/core/vector_clones.h): every machine gives the same bits.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -25,13 +27,13 @@ struct ColourTest {
 };
 
 // One row of n pixels: `bgr` the frame's bytes, `gain` per channel; the
-// background's mean channels mb, mg, mr, 1 / (mu . mu + 1), noise variance and
-// brightness margin per pixel. Out: strong and weak (0 or 255), the squared
+// background's mean channels mb, mg, mr, noise variance and brightness margin
+// per pixel. Out: strong and weak (0 or 255), the squared
 // colour distance to the mean and the brightness, per pixel.
 void ClassifyRow(int n, const uint8_t* bgr, const cv::Vec3f& gain, const float* mb, const float* mg,
-                 const float* mr, const float* inv_mm, const float* noise2,
-                 const float* bright_margin, const ColourTest& test, uint8_t* strong, uint8_t* weak,
-                 float* distance, float* brightness);
+                 const float* mr, const float* noise2, const float* bright_margin,
+                 const ColourTest& test, uint8_t* strong, uint8_t* weak, float* distance,
+                 float* brightness);
 
 // One row of n pixels of the texture test: from the frame's brightness window
 // sums (sa, saa, and sab with the background's brightness), the background's
@@ -42,10 +44,10 @@ void TextureHiddenRow(int n, const float* sa, const float* saa, const float* sab
                       const float* vb, float per_pixel, float min_var, float max_ncc2,
                       uint8_t* weak);
 
-// n pixels of the background's mean (channels mb, mg, mr, and 1 / (mu . mu +
-// 1)) moved towards the frame's (`bgr`, times `gain`) by `rate`.
+// n pixels of the background's mean (channels mb, mg, mr) moved towards the
+// frame's (`bgr`, times `gain`) by `rate`.
 void BlendTowards(int n, const uint8_t* bgr, const cv::Vec3f& gain, float rate, float* mb,
-                  float* mg, float* mr, float* inv_mm);
+                  float* mg, float* mr);
 
 // Over `region` of the frame-sized binary images `weak` and `strong` (0 or
 // 255): 255 where `weak`'s 3x3 median is (5 of the 9 set, the frame's edge
@@ -91,6 +93,39 @@ class WindowSums {
   // Per column from area_.x - kRadius to area_.br().x + kRadius: the sums over
   // the window's rows of a, aa and ab.
   std::array<std::vector<float>, 3> columns_;
+};
+
+// The core's pixels (0 or 255 in `core`, box-sized) and their colours in
+// `bgr` (the frame) over the 5x5 windows round pixels of `box`, inside it:
+// TrimRim asks a window round each of about a thousand outline pixels a
+// frame, whose sums pixel by pixel cost more than the whole box's column sums
+// once (the 5 rows round each pixel, per plane), after which a window is 5
+// columns' sums. Integer sums: the same as pixel by pixel, bit for bit.
+class CoreWindowSums {
+ public:
+  static constexpr int kRadius = 2;  // the window's half side
+
+  void Compute(const cv::Mat& bgr, const cv::Mat& core, const cv::Rect& box);
+  // The core's pixels in the window round p (frame coordinates, inside the
+  // box), and the sums of their blue, green and red.
+  cv::Vec4i Window(cv::Point p) const {
+    const int w = box_.width, x = p.x - box_.x;
+    const int from = std::max(x - kRadius, 0), to = std::min(x + kRadius + 1, w);
+    const uint16_t* planes = &columns_[static_cast<size_t>(p.y - box_.y) * 4 * w];
+    cv::Vec4i sums(0, 0, 0, 0);
+    for (int k = 0; k < 4; ++k) {
+      for (int c = from; c < to; ++c) sums[k] += planes[k * w + c];
+    }
+    return sums;
+  }
+
+ private:
+  cv::Rect box_;
+  // Per row of the box, four planes of box_.width: the core's pixels (1) and
+  // their blue, green and red (0 elsewhere); then their sums over the rows
+  // round it (column sums), in the same layout.
+  std::vector<uint8_t> planes_;
+  std::vector<uint16_t> columns_;
 };
 
 }  // namespace handpose

@@ -83,10 +83,9 @@ class StatisticalExtractor : public HandExtractor {
   void TrimRim(const cv::Mat& bgr, const cv::Vec3f& inverse_gain,
                cv::Mat* mask);  // edge pixels less than half hand
   // The share of p's colour that is the hand's (0: its background's, 1: the
-  // colour of the core nearby); NaN when nothing tells (no core nearby, or the
-  // hand's colour there is its background's). `core` is the core over `box`.
-  float HandShare(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, const cv::Mat& core,
-                  const cv::Rect& box, cv::Point p) const;
+  // colour of the core within 2 pixels, core_sums_); NaN when nothing tells
+  // (no core nearby, or the hand's colour there is its background's).
+  float HandShare(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, cv::Point p) const;
   bool ReachesEdge() const;  // the hand comes near an inner edge of region_
   void Adapt(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // away from last_box_
   int GainColumns() const { return (size_.width + gain_stride_ / 2 - 1) / gain_stride_; }
@@ -113,9 +112,9 @@ class StatisticalExtractor : public HandExtractor {
   ExtractorOptions o_;
   cv::Size size_;
   int gain_stride_;  // pixels between Gain's samples, both ways
-  // Per pixel, planar for the inner loop: the background mean's channels and
-  // 1 / (mu . mu + 1) (they adapt); the noise variance; the brightness margin.
-  std::vector<float> mb_, mg_, mr_, inv_mm_, noise2_, bright_margin_;
+  // Per pixel, planar for the inner loop: the background mean's channels
+  // (they adapt); the noise variance; the brightness margin.
+  std::vector<float> mb_, mg_, mr_, noise2_, bright_margin_;
   // The mean at Gain's samples (kept with mb_.. by Adapt): a few kilobytes
   // rather than a cache line per sample of the arrays above.
   std::vector<cv::Vec3f> gain_grid_;
@@ -132,6 +131,7 @@ class StatisticalExtractor : public HandExtractor {
   // TrimRim's, at their top left: the largest distance_ of each pixel's
   // window; the mask two pixels in from its outline (the core).
   cv::Mat nearby_, core_;
+  CoreWindowSums core_sums_;                     // TrimRim's: of core_
   std::vector<cv::Point> candidates_, trimmed_;  // TrimRim's, reused
   // The background's brightness, its window mean and variance; where it is textured.
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
@@ -169,7 +169,7 @@ void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread
   bg_lum_var_ -= bg_lum_mean_.mul(bg_lum_mean_);
   textured_box_ = cv::boundingRect(bg_lum_var_ >= o_.texture_min_sd * o_.texture_min_sd);
   const size_t n = static_cast<size_t>(size_.area());
-  for (auto* v : {&mb_, &mg_, &mr_, &inv_mm_, &noise2_, &bright_margin_}) v->resize(n);
+  for (auto* v : {&mb_, &mg_, &mr_, &noise2_, &bright_margin_}) v->resize(n);
   for (int y = 0; y < size_.height; ++y) {
     const cv::Vec3f* m = mean.ptr<cv::Vec3f>(y);
     const float* sd = spread.ptr<float>(y);
@@ -180,7 +180,6 @@ void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread
       mr_[i] = m[x][2];
       const float mm = m[x].dot(m[x]);
       const float noise = std::max(sd[x], static_cast<float>(o_.noise_floor));
-      inv_mm_[i] = 1.0f / (mm + 1.0f);
       noise2_[i] = noise * noise;
       // alpha - 1 above this is a brightening beyond the noise (weak evidence).
       bright_margin_[i] = static_cast<float>(o_.weak_sigmas) * noise / std::sqrt(mm / 3 + 1.0f);
@@ -233,9 +232,9 @@ void StatisticalExtractor::Classify(const cv::Mat& bgr, const cv::Vec3f& ig) {
   for (int y = work_.y; y < work_.br().y; ++y) {
     const size_t at = static_cast<size_t>(y) * size_.width + work_.x;
     ClassifyRow(work_.width, bgr.ptr<uint8_t>(y) + 3 * work_.x, ig, &mb_[at], &mg_[at], &mr_[at],
-                &inv_mm_[at], &noise2_[at], &bright_margin_[at], test,
-                strong_.ptr<uint8_t>(y) + work_.x, weak_.ptr<uint8_t>(y) + work_.x,
-                distance_.ptr<float>(y) + work_.x, brightness_.ptr<float>(y) + work_.x);
+                &noise2_[at], &bright_margin_[at], test, strong_.ptr<uint8_t>(y) + work_.x,
+                weak_.ptr<uint8_t>(y) + work_.x, distance_.ptr<float>(y) + work_.x,
+                brightness_.ptr<float>(y) + work_.x);
   }
   TextureChanged();
 }
@@ -418,6 +417,7 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
              {-1, -1}, 1, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
   cv::Mat core = Head(core_, box.size());
   cv::erode((*mask)(box), core, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+  core_sums_.Compute(bgr, core, box);
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
     trimmed_.clear();
     for (const cv::Point& p : candidates_) {
@@ -426,7 +426,7 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
       const bool faint =
           nearby.at<float>(p - around.tl()) > distance_.at<float>(p) / (kRimShare * kRimShare);
       if (!faint) continue;
-      const float share = HandShare(bgr, ig, core, box, p);
+      const float share = HandShare(bgr, ig, p);
       const bool trim = std::isnan(share) || share < kMinHandShare;
       if (trim) trimmed_.push_back(p);
     }
@@ -441,28 +441,15 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   }
 }
 
-float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, const cv::Mat& core,
-                                      const cv::Rect& box, cv::Point p) const {
-  // The core's pixels of the 5x5 window round p, inside box: their number and
-  // colour. Summed here rather than from integral images over the box: only
-  // the faint outline pixels ask, a few percent of the box's.
-  const cv::Rect w = cv::Rect(p.x - 2, p.y - 2, 5, 5) & box;
-  int n = 0;
-  cv::Vec3i sum(0, 0, 0);
-  for (int y = w.y; y < w.br().y; ++y) {
-    const uint8_t* c = core.ptr<uint8_t>(y - box.y) + (w.x - box.x);
-    const uint8_t* f = bgr.ptr<uint8_t>(y) + 3 * w.x;
-    for (int x = 0; x < w.width; ++x) {  // branch-free: the core's edge is in most windows
-      const int in = c[x] >> 7;
-      n += in;
-      for (int k = 0; k < 3; ++k) sum[k] += in * f[3 * x + k];
-    }
-  }
+float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, cv::Point p) const {
+  const cv::Vec4i core = core_sums_.Window(p);  // the core's pixels round p, their colour's sums
+  const int n = core[0];
   if (n == 0) return NAN;
   const size_t i = static_cast<size_t>(p.y) * size_.width + p.x;
   const cv::Vec3f background(mb_[i], mg_[i], mr_[i]);
   const cv::Vec3b& v = bgr.at<cv::Vec3b>(p);
-  const cv::Vec3f hand = cv::Vec3f(sum[0] * ig[0], sum[1] * ig[1], sum[2] * ig[2]) / n - background;
+  const cv::Vec3f hand =
+      cv::Vec3f(core[1] * ig[0], core[2] * ig[1], core[3] * ig[2]) / n - background;
   const cv::Vec3f pixel = cv::Vec3f(v[0] * ig[0], v[1] * ig[1], v[2] * ig[2]) - background;
   const float contrast = hand.dot(hand);
   // The hand looks like its background here: no share to tell.
@@ -484,10 +471,10 @@ void StatisticalExtractor::Adapt(const cv::Mat& bgr, const cv::Vec3f& ig) {
     const int skip_to = row_has_hand ? std::clamp(hand.x + hand.width, 0, width) : width;
     const size_t row = static_cast<size_t>(y) * width;
     const uint8_t* frame = bgr.ptr<uint8_t>(y);
-    float *mb = &mb_[row], *mg = &mg_[row], *mr = &mr_[row], *inv_mm = &inv_mm_[row];
-    BlendTowards(skip_from, frame, ig, a, mb, mg, mr, inv_mm);
+    float *mb = &mb_[row], *mg = &mg_[row], *mr = &mr_[row];
+    BlendTowards(skip_from, frame, ig, a, mb, mg, mr);
     BlendTowards(width - skip_to, frame + 3 * skip_to, ig, a, mb + skip_to, mg + skip_to,
-                 mr + skip_to, inv_mm + skip_to);
+                 mr + skip_to);
     if (y % gain_stride_ != gain_stride_ / 2) continue;
     cv::Vec3f* grid = &gain_grid_[static_cast<size_t>(y / gain_stride_) * GainColumns()];
     for (int x = gain_stride_ / 2; x < width; x += gain_stride_) *grid++ = {mb[x], mg[x], mr[x]};

@@ -117,5 +117,36 @@ TEST(WindowSums, AreTheBoxFiltersOfAAaAndAb) {
   }
 }
 
+TEST(CoreWindowSums, AreTheWindowsPixelByPixel) {
+  // The core's pixels and colours in the 5x5 window round each pixel of the
+  // box, inside it, summed pixel by pixel (what TrimRim did before).
+  const cv::Size size(64, 48);
+  cv::Mat bgr(size, CV_8UC3);
+  cv::RNG(11).fill(bgr, cv::RNG::UNIFORM, 0, 256);
+  CoreWindowSums sums;
+  for (uint32_t seed = 0; seed < 10; ++seed) {
+    const cv::Mat mask = RandomMask(seed, size);
+    for (const cv::Rect& box :
+         {cv::Rect({}, size), cv::Rect(5, 7, 33, 20), cv::Rect(60, 0, 4, 3)}) {
+      const cv::Mat core = mask(box).clone();
+      sums.Compute(bgr, core, box);
+      for (int y = box.y; y < box.br().y; ++y) {
+        for (int x = box.x; x < box.br().x; ++x) {
+          const cv::Rect window = cv::Rect(x - 2, y - 2, 5, 5) & box;
+          cv::Vec4i want(0, 0, 0, 0);
+          for (int v = window.y; v < window.br().y; ++v) {
+            for (int u = window.x; u < window.br().x; ++u) {
+              if (!mask.at<uint8_t>(v, u)) continue;
+              const cv::Vec3b& c = bgr.at<cv::Vec3b>(v, u);
+              want += cv::Vec4i(1, c[0], c[1], c[2]);
+            }
+          }
+          ASSERT_EQ(sums.Window({x, y}), want) << "seed " << seed << " at " << cv::Point(x, y);
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace handpose
