@@ -17,10 +17,11 @@
 //     dropped, small holes filled;
 //  4. the outline trimmed to where the hand covers half a pixel;
 //  5. the background follows slow change outside the hand's box.
-// Once a hand is found, steps 2-4 work in its box grown by kTrackReach: a hand
-// and forearm fill about a third of the frame, so this is three times less
-// work. When the hand reaches the region's edge (it moved fast, or something
-// joined it) or nothing is found, the frame is done again whole, and every
+// Once a hand is found, steps 2-4 work in its box grown by a reach (Reach():
+// the hand's last move twice over, between kMinReach and kMaxReach pixels): a
+// hand and forearm fill about a third of the frame, so this is three to five
+// times less work. When the hand reaches the region's edge (it moved fast, or
+// something joined it) or nothing is found, the frame is done again whole, and every
 // kFullFrameEvery frames it is done whole anyway, so that the hand is found
 // again wherever it went. A last hand whose box touches no border of the frame
 // has lost its forearm (a gap at the wrist, a sleeve of the background's
@@ -33,6 +34,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -46,6 +48,14 @@ namespace {
 
 cv::Rect Grown(const cv::Rect& r, int by) {
   return r + cv::Size(2 * by, 2 * by) - cv::Point(by, by);
+}
+
+// The largest move of a side from box `from` to box `to`; large when either is
+// empty (nothing to go by).
+int Move(const cv::Rect& from, const cv::Rect& to) {
+  if (from.empty() || to.empty()) return std::numeric_limits<int>::max() / 4;
+  return std::max({std::abs(to.x - from.x), std::abs(to.y - from.y),
+                   std::abs(to.br().x - from.br().x), std::abs(to.br().y - from.br().y)});
 }
 
 // The top-left `size` of a frame-sized buffer: the regions worked on change
@@ -87,6 +97,9 @@ class StatisticalExtractor : public HandExtractor {
   // (no core nearby, or the hand's colour there is its background's).
   float HandShare(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, cv::Point p) const;
   bool ReachesEdge() const;  // the hand comes near an inner edge of region_
+  // The margin round last_box_ worked on: twice the largest move of a side of
+  // the hand's box between the last two frames, within [kMinReach, kMaxReach].
+  int Reach() const { return std::clamp(2 * last_move_ + kMinReach, kMinReach, kMaxReach); }
   void Adapt(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // away from last_box_
   int GainColumns() const { return (size_.width + gain_stride_ / 2 - 1) / gain_stride_; }
 
@@ -104,7 +117,10 @@ class StatisticalExtractor : public HandExtractor {
   // Gain's samples: a grid of about this many, whatever the frame's size (a
   // median of a few hundred is steady to a fraction of a grey level).
   static constexpr double kGainSamples = 300;
-  static constexpr int kTrackReach = 24;      // pixels round the last hand worked on
+  // Pixels round the last hand worked on: a hand at rest needs only the
+  // texture window and the trim's reach round it; the most a hand moving fast
+  // needs before a frame is done again whole (ReachesEdge).
+  static constexpr int kMinReach = 8, kMaxReach = 24;
   static constexpr int kEdgeClearance = 4;    // the hand keeps this far from the region's edge
   static constexpr int kFullFrameEvery = 15;  // frames
   static constexpr int kBridgeGap = 6;        // BridgeToForearm's: half the widest gap closed
@@ -143,6 +159,7 @@ class StatisticalExtractor : public HandExtractor {
   std::vector<uint8_t> seeded_;   // per piece: holds a strong pixel (then: kept, 255)
   cv::Rect hand_box_, kept_box_;  // the largest kept piece's box; that of all kept
   cv::Rect last_box_;             // hand_box_ of the last frame (empty: none)
+  int last_move_ = kMaxReach;     // pixels a side of the hand's box moved last (Reach())
   int phase_ = 0;                 // the first row Adapt updates next
   int frames_since_full_ = 0;     // frames since one was segmented whole
 };
@@ -246,7 +263,7 @@ void StatisticalExtractor::TextureChanged() {
   // over a light surface of its own hue). Near the last hand only (its
   // shadow is there too), and over the whole region while there is none.
   const cv::Rect near =
-      (last_box_.empty() ? region_ : Grown(last_box_, kTrackReach) & region_) & textured_box_;
+      (last_box_.empty() ? region_ : Grown(last_box_, Reach()) & region_) & textured_box_;
   if (near.empty()) return;
   WindowSums window(brightness_, bg_lum_, near, work_);
   const float per_pixel = 1.0f / ((2 * kTextureRadius + 1) * (2 * kTextureRadius + 1));
@@ -496,13 +513,14 @@ ExtractionStats StatisticalExtractor::Extract(const cv::Mat& bgr, cv::Mat* mask)
   const cv::Rect frame({}, size_);
   const bool track =
       !last_box_.empty() && OnFrameBorder(last_box_) && ++frames_since_full_ < kFullFrameEvery;
-  Segment(bgr, inverse, track ? Grown(last_box_, kTrackReach) & frame : frame, mask);
+  Segment(bgr, inverse, track ? Grown(last_box_, Reach()) & frame : frame, mask);
   if (track && (hand_box_.empty() || ReachesEdge())) {
     Segment(bgr, inverse, frame, mask);
   }
   if (region_ == frame) frames_since_full_ = 0;
   TrimRim(bgr, inverse, mask);
   BridgeToForearm(mask);
+  last_move_ = Move(last_box_, hand_box_);
   last_box_ = hand_box_;
   Adapt(bgr, inverse);
   ExtractionStats stats;
