@@ -1,6 +1,7 @@
 #include "extraction_kernels.h"
 
 #include <algorithm>
+#include <limits>
 #include <optional>
 
 #include "handpose/core/vector_clones.h"
@@ -129,13 +130,14 @@ void SlideColumns(int n, const float* __restrict a_in, const float* __restrict b
   }
 }
 
-// out[x] = c[x] + c[x + 1] + ... + c[x + 2 * kRadius], added left to right.
+// out[x] = c[x] + c[x + 1] + ... + c[x + 2 * kRadius], added left to right
+// (the taps written out: as a loop over them GCC vectorises it for SSE2 only).
+static_assert(WindowSums::kRadius == 2, "AddTaps adds 5 taps");
 HANDPOSE_VECTOR_CLONES
 void AddTaps(int n, const float* __restrict c, float* __restrict out) {
   for (int x = 0; x < n; ++x) {
-    float sum = c[x];
-    for (int d = 1; d <= 2 * WindowSums::kRadius; ++d) sum += c[x + d];
-    out[x] = sum;
+    const float* p = c + x;
+    out[x] = (((p[0] + p[1]) + p[2]) + p[3]) + p[4];
   }
 }
 
@@ -179,46 +181,173 @@ void WindowSums::NextRow(float* sum_a, float* sum_aa, float* sum_ab) {
 
 namespace {
 
-// A box row's four planes (CoreWindowSums) from the core's row and the frame's.
+// The passes of WindowMax7x7 and CoreWindowSums, each over n elements of rows
+// laid end to end `stride` apart: along the rows (over a padded copy), then
+// down the columns (`in` at the window's first row).
 HANDPOSE_VECTOR_CLONES
-void CorePlanesRow(int n, const uint8_t* __restrict bgr, const uint8_t* __restrict core,
-                   uint8_t* __restrict planes) {
-  for (int x = 0; x < n; ++x) {
-    const uint8_t in = core[x] >> 7;  // 255 -> 1
-    planes[x] = in;
-    planes[n + x] = static_cast<uint8_t>(in * bgr[3 * x]);
-    planes[2 * n + x] = static_cast<uint8_t>(in * bgr[3 * x + 1]);
-    planes[3 * n + x] = static_cast<uint8_t>(in * bgr[3 * x + 2]);
+void AlongRowsMax7(int n, const float* __restrict padded, float* __restrict out) {
+  // The taps written out: as a loop over them GCC vectorises none of this.
+  for (int i = 0; i < n; ++i) {
+    const float* p = padded + i;
+    out[i] = std::max(std::max(std::max(p[0], p[1]), std::max(p[2], p[3])),
+                      std::max(std::max(p[4], p[5]), p[6]));
   }
 }
 
-// out = the sum of `rows` rows of n bytes, `stride` apart from `first`.
 HANDPOSE_VECTOR_CLONES
-void SumRows(int n, const uint8_t* __restrict first, int stride, int rows,
-             uint16_t* __restrict out) {
-  for (int x = 0; x < n; ++x) out[x] = first[x];
-  for (int r = 1; r < rows; ++r) {
-    const uint8_t* row = first + static_cast<ptrdiff_t>(r) * stride;
-    for (int x = 0; x < n; ++x) out[x] = static_cast<uint16_t>(out[x] + row[x]);
+void DownColumnsMax7(int n, const float* __restrict in, int stride, float* __restrict out) {
+  for (int i = 0; i < n; ++i) {
+    float m = in[i];
+    for (int d = 1; d < 7; ++d) m = std::max(m, in[i + d * stride]);
+    out[i] = m;
   }
+}
+
+HANDPOSE_VECTOR_CLONES
+void AlongRowsMin5(int n, const uint8_t* __restrict padded, uint8_t* __restrict out) {
+  for (int i = 0; i < n; ++i) {
+    const uint8_t* p = padded + i;
+    out[i] = std::min(std::min(std::min(p[0], p[1]), std::min(p[2], p[3])), p[4]);
+  }
+}
+
+HANDPOSE_VECTOR_CLONES
+void DownColumnsMin5(int n, const uint8_t* __restrict in, int stride, uint8_t* __restrict out) {
+  for (int i = 0; i < n; ++i) {
+    uint8_t m = in[i];
+    for (int d = 1; d < 5; ++d) m = std::min(m, in[i + d * stride]);
+    out[i] = m;
+  }
+}
+
+HANDPOSE_VECTOR_CLONES
+void DownColumnsSum5(int n, const uint8_t* __restrict in, int stride, uint16_t* __restrict out) {
+  for (int i = 0; i < n; ++i) {
+    int sum = in[i];
+    for (int d = 1; d < 5; ++d) sum += in[i + d * stride];
+    out[i] = static_cast<uint16_t>(sum);
+  }
+}
+
+// A box row's four planes (CoreWindowSums) from the core's row and the
+// frame's; the planes `plane` apart.
+HANDPOSE_VECTOR_CLONES
+void CorePlanesRow(int n, const uint8_t* __restrict bgr, const uint8_t* __restrict core,
+                   size_t plane, uint8_t* __restrict planes) {
+  for (int x = 0; x < n; ++x) {
+    const uint8_t in = core[x] >> 7;  // 255 -> 1
+    planes[x] = in;
+    planes[plane + x] = static_cast<uint8_t>(in * bgr[3 * x]);
+    planes[2 * plane + x] = static_cast<uint8_t>(in * bgr[3 * x + 1]);
+    planes[3 * plane + x] = static_cast<uint8_t>(in * bgr[3 * x + 2]);
+  }
+}
+
+// A column pass over h rows with a window of 2 radius + 1 rows: the rows whose
+// window's rows all exist in one call, inner(first row, rows), and the rest,
+// whose window is cut to the rows, one at a time, edge(row).
+template <typename Inner, typename Edge>
+void ByRows(int h, int radius, const Inner& inner, const Edge& edge) {
+  const int first = std::min(radius, h), last = std::max(h - radius, first);
+  for (int y = 0; y < first; ++y) edge(y);
+  if (last > first) inner(first, last - first);
+  for (int y = last; y < h; ++y) edge(y);
 }
 
 }  // namespace
 
-void CoreWindowSums::Compute(const cv::Mat& bgr, const cv::Mat& core, const cv::Rect& box) {
+void WindowMax7x7::Compute(const cv::Mat& src, const cv::Rect& area) {
+  area_ = area;
+  const int w = area.width, h = area.height, r = kRadius;
+  stride_ = w + 2 * r;
+  const size_t n = static_cast<size_t>(h) * stride_;
+  padded_.assign(n, -std::numeric_limits<float>::infinity());
+  rows_.resize(n);
+  out_.resize(n);
+  for (int y = 0; y < h; ++y) {
+    std::copy_n(src.ptr<float>(area.y + y) + area.x, w, &padded_[y * stride_ + r]);
+  }
+  // A row's last 2r elements are its padding: their maxima are never read.
+  AlongRowsMax7(static_cast<int>(n) - 2 * r, padded_.data(), rows_.data());
+  ByRows(
+      h, r,
+      [&](int y, int rows) {
+        DownColumnsMax7(rows * stride_, &rows_[(y - r) * stride_], stride_, &out_[y * stride_]);
+      },
+      [&](int y) {
+        float* o = &out_[y * stride_];
+        const int from = std::max(y - r, 0), to = std::min(y + r + 1, h);
+        std::copy_n(&rows_[from * stride_], w, o);
+        for (int k = from + 1; k < to; ++k) {
+          const float* row = &rows_[k * stride_];
+          for (int x = 0; x < w; ++x) o[x] = std::max(o[x], row[x]);
+        }
+      });
+}
+
+void CoreWindowSums::Compute(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& box) {
   box_ = box;
-  const int row = 4 * box.width;  // a box row's four planes
-  const size_t size = static_cast<size_t>(box.height) * row;
-  if (planes_.size() < size) planes_.resize(size), columns_.resize(size);
-  for (int y = 0; y < box.height; ++y) {
-    CorePlanesRow(box.width, bgr.ptr<uint8_t>(box.y + y) + 3 * box.x, core.ptr<uint8_t>(y),
-                  &planes_[static_cast<size_t>(y) * row]);
+  Erode(mask);
+  const int w = box.width, h = box.height, r = kRadius;
+  const size_t plane = static_cast<size_t>(box.area());
+  planes_.resize(4 * plane);
+  columns_.resize(4 * plane);
+  for (int y = 0; y < h; ++y) {
+    CorePlanesRow(w, bgr.ptr<uint8_t>(box.y + y) + 3 * box.x, &core_[y * stride_], plane,
+                  &planes_[y * w]);
   }
-  for (int y = 0; y < box.height; ++y) {
-    const int from = std::max(y - kRadius, 0), to = std::min(y + kRadius + 1, box.height);
-    SumRows(row, &planes_[static_cast<size_t>(from) * row], row, to - from,
-            &columns_[static_cast<size_t>(y) * row]);
+  for (int k = 0; k < 4; ++k) {
+    const uint8_t* in = &planes_[k * plane];
+    uint16_t* out = &columns_[k * plane];
+    ByRows(
+        h, r, [&](int y, int rows) { DownColumnsSum5(rows * w, &in[(y - r) * w], w, &out[y * w]); },
+        [&](int y) {
+          const int from = std::max(y - r, 0), to = std::min(y + r + 1, h);
+          for (int x = 0; x < w; ++x) {
+            int sum = 0;
+            for (int k2 = from; k2 < to; ++k2) sum += in[k2 * w + x];
+            out[y * w + x] = static_cast<uint16_t>(sum);
+          }
+        });
   }
+}
+
+void CoreWindowSums::Erode(const cv::Mat& mask) {
+  const cv::Rect& box = box_;
+  const int w = box.width, r = kRadius;
+  stride_ = w + 2 * r;
+  // The mask's rows from 2 above the box to 2 below, inside the image: past
+  // its edge counts as set, and a window cut there is the same minimum.
+  const int y0 = std::max(box.y - r, 0), y1 = std::min(box.br().y + r, mask.rows);
+  const int x0 = std::max(box.x - r, 0), x1 = std::min(box.br().x + r, mask.cols);
+  const size_t n = static_cast<size_t>(y1 - y0) * stride_;
+  padded_.assign(n, 255);
+  rows_.resize(n);
+  core_.resize(static_cast<size_t>(box.height) * stride_);
+  for (int y = y0; y < y1; ++y) {
+    std::copy(mask.ptr<uint8_t>(y) + x0, mask.ptr<uint8_t>(y) + x1,
+              &padded_[(y - y0) * stride_ + (x0 - (box.x - r))]);
+  }
+  AlongRowsMin5(static_cast<int>(n) - 2 * r, padded_.data(), rows_.data());
+  // Box row y's window: rows y - 2 .. y + 2 of those, where they exist.
+  const int top = box.y - y0;  // the row of rows_ that is the box's first
+  const int inner_from = std::min(std::max(r - top, 0), box.height);
+  const int inner_to = std::max(std::min(box.height, y1 - y0 - r - top), inner_from);
+  const auto edge = [&](int y) {
+    uint8_t* o = &core_[y * stride_];
+    const int from = std::max(y + top - r, 0), to = std::min(y + top + r + 1, y1 - y0);
+    std::copy_n(&rows_[from * stride_], w, o);
+    for (int k = from + 1; k < to; ++k) {
+      const uint8_t* row = &rows_[k * stride_];
+      for (int x = 0; x < w; ++x) o[x] = std::min(o[x], row[x]);
+    }
+  };
+  for (int y = 0; y < inner_from; ++y) edge(y);
+  if (inner_to > inner_from) {
+    DownColumnsMin5((inner_to - inner_from) * stride_, &rows_[(inner_from + top - r) * stride_],
+                    stride_, &core_[inner_from * stride_]);
+  }
+  for (int y = inner_to; y < box.height; ++y) edge(y);
 }
 
 }  // namespace handpose

@@ -1,6 +1,7 @@
 // Pixel loops of the statistical extractor (statistical_extractor.cc): the
 // colour and texture tests, the background's update, a binary median, the
-// outline, window sums of the frame's brightness and of the hand's core. Internal to the matcher
+// outline, window sums of the frame's brightness, a window's maximum, the
+// hand's core and its window sums. Internal to the matcher
 // library.
 //
 // Written as plain loops that GCC vectorises, each compiled for AVX2 and the
@@ -95,35 +96,75 @@ class WindowSums {
   std::array<std::vector<float>, 3> columns_;
 };
 
-// The core's pixels (0 or 255 in `core`, box-sized) and their colours in
-// `bgr` (the frame) over the 5x5 windows round pixels of `box`, inside it:
-// TrimRim asks a window round each of about a thousand outline pixels a
-// frame, whose sums pixel by pixel cost more than the whole box's column sums
-// once (the 5 rows round each pixel, per plane), after which a window is 5
-// columns' sums. Integer sums: the same as pixel by pixel, bit for bit.
+// The filters below run their passes over the rows of their area laid end to
+// end in one array, each pass one long loop: the areas are a hundred pixels
+// wide, and a loop that short spends most of its time on its tail (nor
+// OpenCV's filter engine, which costs more to set up than such an area takes
+// to filter).
+
+// The largest value of a float image in the 7x7 window round each pixel of an
+// area, the window cut to the area: cv::dilate of src(area) by a 7x7
+// rectangle with BORDER_CONSTANT | BORDER_ISOLATED, bit for bit.
+class WindowMax7x7 {
+ public:
+  void Compute(const cv::Mat& src, const cv::Rect& area);
+  // At p (frame coordinates, inside the area).
+  float At(cv::Point p) const {
+    return out_[static_cast<size_t>(p.y - area_.y) * stride_ + (p.x - area_.x)];
+  }
+
+ private:
+  static constexpr int kRadius = 3;
+  cv::Rect area_;
+  int stride_ = 0;  // a row of the arrays: the area's width and the window's padding
+  // The area's rows padded with -inf; their maxima along the rows; then down
+  // the columns.
+  std::vector<float> padded_, rows_, out_;
+};
+
+// The hand's core and, round pixels of a box, its pixels and their colours.
+// The core is the mask's pixels whose 5x5 window is all set: cv::erode of
+// mask(box) by a 5x5 rectangle, which reads the pixels round the box (past
+// the image's edge counts as set), bit for bit. TrimRim asks the core's
+// pixels and colour sums in the 5x5 window round each of about a thousand
+// outline pixels a frame, inside the box; the box's column sums once (the 5
+// rows round each pixel, per plane) make a window 5 columns' sums. Integer
+// sums: the same as pixel by pixel, bit for bit.
 class CoreWindowSums {
  public:
   static constexpr int kRadius = 2;  // the window's half side
 
-  void Compute(const cv::Mat& bgr, const cv::Mat& core, const cv::Rect& box);
+  // `mask` is the frame's (0 or 255), `bgr` the frame.
+  void Compute(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& box);
+  // Whether p (frame coordinates, inside the box) is in the core.
+  bool InCore(cv::Point p) const {
+    return core_[static_cast<size_t>(p.y - box_.y) * stride_ + (p.x - box_.x)] != 0;
+  }
   // The core's pixels in the window round p (frame coordinates, inside the
   // box), and the sums of their blue, green and red.
   cv::Vec4i Window(cv::Point p) const {
     const int w = box_.width, x = p.x - box_.x;
     const int from = std::max(x - kRadius, 0), to = std::min(x + kRadius + 1, w);
-    const uint16_t* planes = &columns_[static_cast<size_t>(p.y - box_.y) * 4 * w];
+    const size_t plane = static_cast<size_t>(box_.area());
+    const uint16_t* row = &columns_[static_cast<size_t>(p.y - box_.y) * w];
     cv::Vec4i sums(0, 0, 0, 0);
     for (int k = 0; k < 4; ++k) {
-      for (int c = from; c < to; ++c) sums[k] += planes[k * w + c];
+      for (int c = from; c < to; ++c) sums[k] += row[k * plane + c];
     }
     return sums;
   }
 
  private:
+  void Erode(const cv::Mat& mask);  // into core_
+
   cv::Rect box_;
-  // Per row of the box, four planes of box_.width: the core's pixels (1) and
-  // their blue, green and red (0 elsewhere); then their sums over the rows
-  // round it (column sums), in the same layout.
+  int stride_ = 0;  // a row of the erosion's arrays: the box's width and the window's padding
+  // The mask's rows round the box, padded (past the image's edge: set), their
+  // minima along the rows; then down the columns (the core over the box).
+  std::vector<uint8_t> padded_, rows_, core_;
+  // Four planes of the box, one after the other, a row box_.width: the core's
+  // pixels (1) and their blue, green and red (0 elsewhere); then their sums
+  // over the window's rows (column sums), in the same layout.
   std::vector<uint8_t> planes_;
   std::vector<uint16_t> columns_;
 };

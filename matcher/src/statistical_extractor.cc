@@ -104,7 +104,6 @@ class StatisticalExtractor : public HandExtractor {
   int GainColumns() const { return (size_.width + gain_stride_ / 2 - 1) / gain_stride_; }
 
   static constexpr float kRimShare = 0.45f;     // TrimRim's: of the window's largest distance
-  static constexpr int kNearbyRadius = 3;       // TrimRim's window is 7x7
   static constexpr float kMinHandShare = 0.5f;  // TrimRim's: of the core's colour
   static constexpr float kMinContrast = 8.0f;   // HandShare's: core - background, in noise sd
   // HandColouredHole's largest difference of mean colours (8-bit units, about
@@ -144,10 +143,10 @@ class StatisticalExtractor : public HandExtractor {
   // top left): strong and weak evidence, the squared colour distance to the
   // background, the frame's brightness.
   cv::Mat strong_, weak_, distance_, brightness_, majority_;
-  // TrimRim's, at their top left: the largest distance_ of each pixel's
-  // window; the mask two pixels in from its outline (the core).
-  cv::Mat nearby_, core_;
-  CoreWindowSums core_sums_;                     // TrimRim's: of core_
+  // TrimRim's: the largest distance_ of each pixel's 7x7 window; the mask two
+  // pixels in from its outline (the core) and its sums round each pixel.
+  WindowMax7x7 nearby_;
+  CoreWindowSums core_sums_;
   std::vector<cv::Point> candidates_, trimmed_;  // TrimRim's, reused
   // The background's brightness, its window mean and variance; where it is textured.
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
@@ -172,8 +171,8 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
           std::max(1, static_cast<int>(std::lround(std::sqrt(size_.area() / kGainSamples))))) {
   Precompute(background.Mean(), background.Spread());
   for (auto& sums : sums_) sums.resize(size_.width);
-  for (cv::Mat* m : {&distance_, &brightness_, &nearby_}) m->create(size_, CV_32FC1);
-  for (cv::Mat* m : {&strong_, &weak_, &majority_, &core_}) m->create(size_, CV_8UC1);
+  for (cv::Mat* m : {&distance_, &brightness_}) m->create(size_, CV_32FC1);
+  for (cv::Mat* m : {&strong_, &weak_, &majority_}) m->create(size_, CV_8UC1);
 }
 
 void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread) {
@@ -427,21 +426,14 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   OutlinePixels(*mask, box, &candidates_);
   // "Nearby" once for all passes: the window's maximum filter over the box and
   // two pixels round it, inside work_ (distance_ is this frame's there only).
-  const cv::Rect around = Grown(box, 2) & work_;
-  cv::Mat nearby = Head(nearby_, around.size());
-  const int side = 2 * kNearbyRadius + 1;
-  cv::dilate(distance_(around), nearby, cv::getStructuringElement(cv::MORPH_RECT, {side, side}),
-             {-1, -1}, 1, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
-  cv::Mat core = Head(core_, box.size());
-  cv::erode((*mask)(box), core, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
-  core_sums_.Compute(bgr, core, box);
+  nearby_.Compute(distance_, Grown(box, 2) & work_);
+  core_sums_.Compute(bgr, *mask, box);
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
     trimmed_.clear();
     for (const cv::Point& p : candidates_) {
       if (!OnOutline(*mask, p)) continue;
       // d < share^2 x the window's maximum (squared distances, so the share squared).
-      const bool faint =
-          nearby.at<float>(p - around.tl()) > distance_.at<float>(p) / (kRimShare * kRimShare);
+      const bool faint = nearby_.At(p) > distance_.at<float>(p) / (kRimShare * kRimShare);
       if (!faint) continue;
       const float share = HandShare(bgr, ig, p);
       const bool trim = std::isnan(share) || share < kMinHandShare;

@@ -117,31 +117,56 @@ TEST(WindowSums, AreTheBoxFiltersOfAAaAndAb) {
   }
 }
 
-TEST(CoreWindowSums, AreTheWindowsPixelByPixel) {
-  // The core's pixels and colours in the 5x5 window round each pixel of the
-  // box, inside it, summed pixel by pixel (what TrimRim did before).
+TEST(WindowMax7x7, IsTheIsolatedDilation) {
+  const cv::Size size(70, 50);
+  cv::Mat src(size, CV_32FC1);
+  cv::RNG(5).fill(src, cv::RNG::UNIFORM, 0, 1000);
+  WindowMax7x7 window;
+  for (const cv::Rect& area : {cv::Rect({}, size), cv::Rect(0, 0, 9, 50), cv::Rect(13, 4, 40, 30),
+                               cv::Rect(60, 45, 10, 5), cv::Rect(20, 20, 1, 1)}) {
+    cv::Mat want;
+    cv::dilate(src(area), want, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}), {-1, -1}, 1,
+               cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
+    window.Compute(src, area);
+    for (int y = 0; y < area.height; ++y) {
+      for (int x = 0; x < area.width; ++x) {
+        ASSERT_EQ(window.At(area.tl() + cv::Point(x, y)), want.at<float>(y, x))
+            << "area " << area << " at " << cv::Point(x, y);
+      }
+    }
+  }
+}
+
+TEST(CoreWindowSums, AreTheErodedMasksWindowsPixelByPixel) {
+  // The core: OpenCV's erosion of the box, which reads the mask round it.
+  // The windows: the core's pixels and colours in the 5x5 window round each
+  // pixel of the box, inside it, summed pixel by pixel (what TrimRim did
+  // before).
   const cv::Size size(64, 48);
   cv::Mat bgr(size, CV_8UC3);
   cv::RNG(11).fill(bgr, cv::RNG::UNIFORM, 0, 256);
   CoreWindowSums sums;
   for (uint32_t seed = 0; seed < 10; ++seed) {
     const cv::Mat mask = RandomMask(seed, size);
-    for (const cv::Rect& box :
-         {cv::Rect({}, size), cv::Rect(5, 7, 33, 20), cv::Rect(60, 0, 4, 3)}) {
-      const cv::Mat core = mask(box).clone();
-      sums.Compute(bgr, core, box);
-      for (int y = box.y; y < box.br().y; ++y) {
-        for (int x = box.x; x < box.br().x; ++x) {
-          const cv::Rect window = cv::Rect(x - 2, y - 2, 5, 5) & box;
+    for (const cv::Rect& box : {cv::Rect({}, size), cv::Rect(5, 7, 33, 20), cv::Rect(60, 0, 4, 3),
+                                cv::Rect(0, 1, 64, 4), cv::Rect(30, 2, 1, 45)}) {
+      cv::Mat core;
+      cv::erode(mask(box), core, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+      sums.Compute(bgr, mask, box);
+      for (int y = 0; y < box.height; ++y) {
+        for (int x = 0; x < box.width; ++x) {
+          const cv::Point p = box.tl() + cv::Point(x, y);
+          ASSERT_EQ(sums.InCore(p), core.at<uint8_t>(y, x) != 0) << "seed " << seed << " at " << p;
+          const cv::Rect window = cv::Rect(x - 2, y - 2, 5, 5) & cv::Rect({}, box.size());
           cv::Vec4i want(0, 0, 0, 0);
           for (int v = window.y; v < window.br().y; ++v) {
             for (int u = window.x; u < window.br().x; ++u) {
-              if (!mask.at<uint8_t>(v, u)) continue;
-              const cv::Vec3b& c = bgr.at<cv::Vec3b>(v, u);
+              if (!core.at<uint8_t>(v, u)) continue;
+              const cv::Vec3b& c = bgr.at<cv::Vec3b>(box.tl() + cv::Point(u, v));
               want += cv::Vec4i(1, c[0], c[1], c[2]);
             }
           }
-          ASSERT_EQ(sums.Window({x, y}), want) << "seed " << seed << " at " << cv::Point(x, y);
+          ASSERT_EQ(sums.Window(p), want) << "seed " << seed << " box " << box << " at " << p;
         }
       }
     }
