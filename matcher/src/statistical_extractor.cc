@@ -58,6 +58,18 @@ int Move(const cv::Rect& from, const cv::Rect& to) {
                    std::abs(to.br().x - from.br().x), std::abs(to.br().y - from.br().y)});
 }
 
+// OnOutline (extraction_kernels.h) without a branch.
+bool OnOutlineNoBranch(const cv::Mat& mask, cv::Point p) {
+  const int left = std::max(p.x - 1, 0), right = std::min(p.x + 1, mask.cols - 1);
+  const int up = std::max(p.y - 1, 0), down = std::min(p.y + 1, mask.rows - 1);
+  const uint8_t* row = mask.ptr<uint8_t>(p.y);
+  // Past the image's edge counts as set: the clamped neighbour is p itself.
+  const bool unset_neighbour = (row[left] == 0) | (row[right] == 0) |
+                               (mask.at<uint8_t>(up, p.x) == 0) |
+                               (mask.at<uint8_t>(down, p.x) == 0);
+  return (row[p.x] != 0) & unset_neighbour;
+}
+
 // The top-left `size` of a frame-sized buffer: the regions worked on change
 // size every frame, and reallocating costs more than the work (page faults).
 cv::Mat Head(const cv::Mat& buffer, cv::Size size) { return buffer(cv::Rect({}, size)); }
@@ -428,42 +440,54 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   // two pixels round it, inside work_ (distance_ is this frame's there only).
   nearby_.Compute(distance_, Grown(box, 2) & work_);
   core_sums_.Compute(bgr, *mask, box);
+  // The passes without a branch on a pixel's tests: about half the
+  // candidates are trimmed, and a guess at which costs more than the tests.
+  // Every candidate takes a slot of trimmed_, and keeps it when trimmed.
+  const float faint_factor = 1 / (kRimShare * kRimShare);
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
-    trimmed_.clear();
+    trimmed_.resize(candidates_.size());
+    size_t trimmed = 0;
     for (const cv::Point& p : candidates_) {
-      if (!OnOutline(*mask, p)) continue;
       // d < share^2 x the window's maximum (squared distances, so the share squared).
-      const bool faint = nearby_.At(p) > distance_.at<float>(p) / (kRimShare * kRimShare);
-      if (!faint) continue;
-      const float share = HandShare(bgr, ig, p);
-      const bool trim = std::isnan(share) || share < kMinHandShare;
-      if (trim) trimmed_.push_back(p);
+      const bool faint = nearby_.At(p) > distance_.at<float>(p) * faint_factor;
+      // Not at least half hand, or nothing to tell (NaN).
+      const bool background = !(HandShare(bgr, ig, p) >= kMinHandShare);
+      trimmed_[trimmed] = p;
+      trimmed += OnOutlineNoBranch(*mask, p) & faint & background;
     }
+    trimmed_.resize(trimmed);
     for (const cv::Point& p : trimmed_) mask->at<uint8_t>(p) = 0;
-    candidates_.clear();
+    candidates_.resize(4 * trimmed_.size());
+    size_t next = 0;
     for (const cv::Point& p : trimmed_) {
       for (const cv::Point& q :
            {p + cv::Point(1, 0), p - cv::Point(1, 0), p + cv::Point(0, 1), p - cv::Point(0, 1)}) {
-        if (box.contains(q) && mask->at<uint8_t>(q)) candidates_.push_back(q);
+        // Read inside the box whatever q is; kept when q is in it and set.
+        const cv::Point in(std::clamp(q.x, box.x, box.br().x - 1),
+                           std::clamp(q.y, box.y, box.br().y - 1));
+        candidates_[next] = q;
+        next += (q == in) & (mask->at<uint8_t>(in) != 0);
       }
     }
+    candidates_.resize(next);
   }
 }
 
 float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, cv::Point p) const {
+  // Every value computed and NaN chosen at the end, without a branch.
   const cv::Vec4i core = core_sums_.Window(p);  // the core's pixels round p, their colour's sums
   const int n = core[0];
-  if (n == 0) return NAN;
   const size_t i = static_cast<size_t>(p.y) * size_.width + p.x;
   const cv::Vec3f background(mb_[i], mg_[i], mr_[i]);
   const cv::Vec3b& v = bgr.at<cv::Vec3b>(p);
   const cv::Vec3f hand =
-      cv::Vec3f(core[1] * ig[0], core[2] * ig[1], core[3] * ig[2]) / n - background;
+      cv::Vec3f(core[1] * ig[0], core[2] * ig[1], core[3] * ig[2]) / std::max(n, 1) - background;
   const cv::Vec3f pixel = cv::Vec3f(v[0] * ig[0], v[1] * ig[1], v[2] * ig[2]) - background;
   const float contrast = hand.dot(hand);
-  // The hand looks like its background here: no share to tell.
-  if (contrast < kMinContrast * kMinContrast * noise2_[i]) return NAN;
-  return pixel.dot(hand) / contrast;
+  const float share = pixel.dot(hand) / contrast;
+  // No core nearby, or the hand looks like its background here: no share to tell.
+  const bool untold = (n == 0) | (contrast < kMinContrast * kMinContrast * noise2_[i]);
+  return untold ? NAN : share;
 }
 
 void StatisticalExtractor::Adapt(const cv::Mat& bgr, const cv::Vec3f& ig) {
