@@ -123,7 +123,7 @@ class StatisticalExtractor : public HandExtractor {
   // (whose background differs from the hand) stay.
   static constexpr double kHoleColourMatch = 12.0;
   static constexpr int kTrimPasses = 3;                       // TrimRim's
-  static constexpr int kAdaptRowStride = 4;                   // Adapt updates every 4th row a frame
+  static constexpr int kAdaptRowStride = 8;                   // Adapt updates every 8th row a frame
   static constexpr int kTextureRadius = WindowSums::kRadius;  // the texture window's
   // Gain's samples: a grid of about this many, whatever the frame's size (a
   // median of a few hundred is steady to a fraction of a grey level).
@@ -492,8 +492,8 @@ float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, c
 
 void StatisticalExtractor::Adapt(const cv::Mat& bgr, const cv::Vec3f& ig) {
   if (o_.adapt_rate <= 0) return;
-  // A quarter of the rows a frame, in turn: the background changes slowly, and
-  // this is the extractor's costliest loop when done whole.
+  // An eighth of the rows a frame, in turn: the background changes slowly,
+  // and this is the extractor's costliest loop when done whole.
   phase_ = (phase_ + 1) % kAdaptRowStride;
   const cv::Rect hand = last_box_.empty() ? cv::Rect() : Grown(last_box_, 4);
   const float a = static_cast<float>(o_.adapt_rate);

@@ -30,9 +30,11 @@ struct ExtractorOptions {
   double dark_background = 40;  // background darker than this: a plain difference
   double texture_min_sd = 6;    // background brightness sd over 5x5 that counts as texture
   double texture_max_correlation = 0.7;  // below this the texture is hidden: weak hand
-  double adapt_rate = 0.02;              // the background follows slow change away from the hand
-  int fill_holes = 20;                   // holes in the mask up to this many pixels are filled
-  int min_area = 40;                     // smaller pieces are dropped
+  // The background follows slow change away from the hand: a row takes this
+  // share of the frame each time it is updated (every 8th frame).
+  double adapt_rate = 0.04;
+  int fill_holes = 20;  // holes in the mask up to this many pixels are filled
+  int min_area = 40;    // smaller pieces are dropped
 
   // kHsv: a pixel is hand when it differs from the background in any of these ways.
   int hue_threshold = 12;         // hue difference (OpenCV hue, 0..179, circular) ...
