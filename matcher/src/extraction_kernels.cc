@@ -1,6 +1,7 @@
 #include "extraction_kernels.h"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <optional>
 
@@ -89,10 +90,24 @@ void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& re
   }
 }
 
+namespace {
+
+// e[x] = m[x] unless all four neighbours are set too (rows up and down, the
+// row's x - 1 and x + 1); n columns from m's second.
+HANDPOSE_VECTOR_CLONES
+void OutlineRow(int n, const uint8_t* __restrict up, const uint8_t* __restrict m,
+                const uint8_t* __restrict down, uint8_t* __restrict e) {
+  for (int x = 1; x <= n; ++x) {
+    e[x] = static_cast<uint8_t>(m[x] & ~(up[x] & down[x] & m[x - 1] & m[x + 1]));
+  }
+}
+
+}  // namespace
+
 void OutlinePixels(const cv::Mat& mask, const cv::Rect& box, std::vector<cv::Point>* out) {
   out->clear();
   const int width = mask.cols;
-  std::vector<uint8_t> edge(box.width);
+  std::vector<uint8_t> edge(box.width + 8, 0);  // 8 past the end: read 8 at a time
   for (int y = box.y; y < box.br().y; ++y) {
     // The inner columns branch-free, so that they vectorise (a row past the
     // image's edge stands in as the pixel's own: where it is set, "set");
@@ -100,15 +115,24 @@ void OutlinePixels(const cv::Mat& mask, const cv::Rect& box, std::vector<cv::Poi
     const uint8_t* m = mask.ptr<uint8_t>(y);
     const uint8_t* up = y > 0 ? mask.ptr<uint8_t>(y - 1) : m;
     const uint8_t* down = y + 1 < mask.rows ? mask.ptr<uint8_t>(y + 1) : m;
-    uint8_t* __restrict e = edge.data() - box.x;
+    uint8_t* e = edge.data() - box.x;
     const int from = std::max(box.x, 1), to = std::min(box.br().x, width - 1);
     for (int x = box.x; x < from; ++x) e[x] = OnOutline(mask, {x, y});
-    for (int x = from; x < to; ++x) {
-      e[x] = static_cast<uint8_t>(m[x] & ~(up[x] & down[x] & m[x - 1] & m[x + 1]));
+    if (to > from) {
+      OutlineRow(to - from, up + from - 1, m + from - 1, down + from - 1, e + from - 1);
     }
     for (int x = std::max(to, box.x); x < box.br().x; ++x) e[x] = OnOutline(mask, {x, y});
-    for (int x = box.x; x < box.br().x; ++x) {
-      if (e[x]) out->emplace_back(x, y);
+    // Most of a row is no outline: eight bytes at a time past it.
+    for (int x = box.x; x < box.br().x;) {
+      uint64_t word;
+      std::memcpy(&word, e + x, sizeof word);
+      if (word == 0) {
+        x += 8;
+        continue;
+      }
+      for (const int end = std::min(x + 8, box.br().x); x < end; ++x) {
+        if (e[x]) out->emplace_back(x, y);
+      }
     }
   }
 }
