@@ -1,5 +1,6 @@
 #include "handpose/features/run_pieces.h"
 
+#include <bit>
 #include <cstdint>
 #include <cstring>
 
@@ -10,6 +11,7 @@ namespace {
 
 constexpr uint64_t kOnes = 0x0101010101010101ull;
 constexpr uint64_t kHighs = 0x8080808080808080ull;
+constexpr uint64_t kLows = 0x7f7f7f7f7f7f7f7full;
 
 uint64_t Load8(const uint8_t* p) {
   uint64_t v;
@@ -17,20 +19,33 @@ uint64_t Load8(const uint8_t* p) {
   return v;
 }
 
-// Some byte of v is zero (the classic test, exact for "is any byte zero").
-bool HasZeroByte(uint64_t v) { return ((v - kOnes) & ~v & kHighs) != 0; }
+// The high bit of each byte of v that is zero, up to and including the first
+// such byte (above it, the classic test may mark more): its lowest set bit
+// finds the first zero byte (little-endian).
+uint64_t ZeroBytes(uint64_t v) { return (v - kOnes) & ~v & kHighs; }
+
+// The high bit of each byte of v that is not zero, exactly.
+uint64_t NonZeroBytes(uint64_t v) { return (((v & kLows) + kLows) | v) & kHighs; }
+
+// The first byte at or after x (before `width`) that is set (set = true) or
+// unset; `width` if none. Eight bytes a step, the step's first match by its
+// bit position.
+int FindByte(const uint8_t* p, int x, int width, bool set) {
+  for (; x + 8 <= width; x += 8) {
+    const uint64_t v = Load8(p + x);
+    const uint64_t hits = set ? NonZeroBytes(v) : ZeroBytes(v);
+    if (hits != 0) return x + std::countr_zero(hits) / 8;
+  }
+  while (x < width && (p[x] != 0) != set) ++x;
+  return x;
+}
 
 // Appends row y's runs; eight pixels a step through stretches of one value,
 // which is most of a mask.
 void AppendRowRuns(const uint8_t* p, int width, int y, std::vector<PixelRun>* runs) {
-  int x = 0;
-  while (x < width) {
-    while (x + 8 <= width && Load8(p + x) == 0) x += 8;
-    while (x < width && p[x] == 0) ++x;
-    if (x == width) return;
+  for (int x = FindByte(p, 0, width, true); x < width; x = FindByte(p, x, width, true)) {
     const int from = x;
-    while (x + 8 <= width && !HasZeroByte(Load8(p + x))) x += 8;
-    while (x < width && p[x] != 0) ++x;
+    x = FindByte(p, x, width, false);
     runs->push_back({y, from, x, 0});
   }
 }
