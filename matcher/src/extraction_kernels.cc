@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 
+#include "handpose/core/union_find.h"
 #include "handpose/core/vector_clones.h"
 
 namespace handpose {
@@ -88,6 +89,50 @@ void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& re
       o[x] = static_cast<uint8_t>(-set);
     }
   }
+}
+
+bool EnclosesBackground(const std::vector<PixelRun>& runs, const cv::Rect& area) {
+  // The unset runs of each row (between the set ones and the area's edges),
+  // joined down the rows where they overlap (4-connected); a piece is open
+  // when one of its runs is on the area's edge.
+  struct Gap {
+    int from, to;
+    bool open;
+  };
+  std::vector<Gap> gaps;
+  std::vector<int> parent;
+  size_t next = 0, above = 0;  // the next set run; the first gap of the row above
+  for (int y = area.y; y < area.br().y; ++y) {
+    const size_t row = gaps.size();
+    const bool edge_row = y == area.y || y == area.br().y - 1;
+    int x = area.x;
+    const auto add_gap = [&](int to) {
+      if (to <= x) return;
+      gaps.push_back({x, to, edge_row || x == area.x || to == area.br().x});
+      parent.push_back(static_cast<int>(parent.size()));
+    };
+    for (; next < runs.size() && runs[next].y == y; ++next) {
+      add_gap(runs[next].from);
+      x = runs[next].to;
+    }
+    add_gap(area.br().x);
+    size_t j = above;
+    for (size_t i = row; i < gaps.size(); ++i) {
+      while (j < row && gaps[j].to <= gaps[i].from) ++j;
+      for (size_t k = j; k < row && gaps[k].from < gaps[i].to; ++k) {
+        UnionFindJoin(parent, static_cast<int>(i), static_cast<int>(k));
+      }
+    }
+    above = row;
+  }
+  std::vector<uint8_t> open(gaps.size(), 0);
+  for (size_t i = 0; i < gaps.size(); ++i) {
+    open[UnionFindRoot(parent, static_cast<int>(i))] |= gaps[i].open;
+  }
+  for (size_t i = 0; i < gaps.size(); ++i) {
+    if (parent[i] == static_cast<int>(i) && !open[i]) return true;
+  }
+  return false;
 }
 
 namespace {

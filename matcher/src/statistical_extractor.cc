@@ -167,6 +167,7 @@ class StatisticalExtractor : public HandExtractor {
 
   std::vector<std::vector<cv::Point>> small_holes_;  // Connect's, reused
   RunPieces pieces_;                                 // Connect's: the pieces of weak evidence
+  std::vector<PixelRun> kept_runs_;                  // Connect's: those kept, frame coordinates
   std::vector<uint8_t> seeded_;   // per piece: holds a strong pixel (then: kept, 255)
   cv::Rect hand_box_, kept_box_;  // the largest kept piece's box; that of all kept
   cv::Rect last_box_;             // hand_box_ of the last frame (empty: none)
@@ -311,6 +312,7 @@ void StatisticalExtractor::Connect(const cv::Mat& bgr, cv::Mat* mask) {
   mask->create(size_, CV_8UC1);
   mask->setTo(0);
   hand_box_ = kept_box_ = {};
+  kept_runs_.clear();
   for (const PixelRun& run : pieces_.runs) {
     if (!seeded_[run.piece]) continue;
     const cv::Rect r(region_.x + run.from, region_.y + run.y, run.to - run.from, 1);
@@ -318,8 +320,11 @@ void StatisticalExtractor::Connect(const cv::Mat& bgr, cv::Mat* mask) {
     std::fill(row + r.x, row + r.br().x, 255);
     kept_box_ |= r;
     if (run.piece == hand) hand_box_ |= r;
+    kept_runs_.push_back({r.y, r.x, r.br().x, run.piece});
   }
-  if (o_.fill_holes <= 0 || kept_box_.empty()) return;
+  // Most frames' masks have no hole, and then findContours's pass over the
+  // box is not needed.
+  if (o_.fill_holes <= 0 || !EnclosesBackground(kept_runs_, kept_box_)) return;
   // Holes: background pieces enclosed by the mask, filled when small (a finger
   // crossing a background of its own colour) or when the frame inside has the
   // colour of the hand round them (a palm over a patch of its own colour),

@@ -173,5 +173,34 @@ TEST(CoreWindowSums, AreTheErodedMasksWindowsPixelByPixel) {
   }
 }
 
+TEST(EnclosesBackground, IsWhetherFindContoursFindsAHole) {
+  // Random masks, and rings (a hole for certain) and the same ring opened.
+  const cv::Size size(60, 44);
+  int with_holes = 0, without = 0;
+  for (uint32_t seed = 0; seed < 300; ++seed) {
+    cv::Mat mask = RandomMask(seed, size);
+    if (seed % 3 == 1) {
+      mask.setTo(0);
+      cv::circle(mask, {30, 22}, 12, 255, 3);
+      if (seed % 2) cv::line(mask, {30, 22}, {30, 0}, 0, 2);  // opened to the top
+      mask.at<uint8_t>(seed % size.height, (5 * seed) % size.width) ^= 255;
+    }
+    const cv::Rect box = cv::boundingRect(mask);
+    if (box.empty()) continue;
+    RunPieces pieces;
+    FindRunPieces(mask, &pieces);
+    std::vector<std::vector<cv::Point>> contours;
+    std::vector<cv::Vec4i> hierarchy;
+    cv::findContours(mask(box).clone(), contours, hierarchy, cv::RETR_CCOMP,
+                     cv::CHAIN_APPROX_SIMPLE);
+    const bool hole = std::any_of(hierarchy.begin(), hierarchy.end(),
+                                  [](const cv::Vec4i& h) { return h[3] >= 0; });
+    (hole ? with_holes : without)++;
+    EXPECT_EQ(EnclosesBackground(pieces.runs, box), hole) << "seed " << seed;
+  }
+  EXPECT_GT(with_holes, 30);  // both answers are tried
+  EXPECT_GT(without, 30);
+}
+
 }  // namespace
 }  // namespace handpose
