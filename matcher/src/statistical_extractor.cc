@@ -159,7 +159,7 @@ class StatisticalExtractor : public HandExtractor {
   // pixels in from its outline (the core) and its sums round each pixel.
   WindowMax7x7 nearby_;
   CoreWindowSums core_sums_;
-  std::vector<cv::Point> candidates_, trimmed_;  // TrimRim's, reused
+  std::vector<cv::Point> candidates_, faint_, trimmed_;  // TrimRim's, reused
   // The background's brightness, its window mean and variance; where it is textured.
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
   cv::Rect textured_box_;
@@ -447,18 +447,25 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   core_sums_.Compute(bgr, *mask, box);
   // The passes without a branch on a pixel's tests: about half the
   // candidates are trimmed, and a guess at which costs more than the tests.
-  // Every candidate takes a slot of trimmed_, and keeps it when trimmed.
+  // Those on the outline and faint are gathered first, then those of them
+  // whose colour is not half hand's (HandShare, the costlier test): each list
+  // takes a slot for every pixel tested and keeps it when it passes.
   const float faint_factor = 1 / (kRimShare * kRimShare);
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
-    trimmed_.resize(candidates_.size());
-    size_t trimmed = 0;
+    faint_.resize(candidates_.size());
+    size_t faint = 0;
     for (const cv::Point& p : candidates_) {
       // d < share^2 x the window's maximum (squared distances, so the share squared).
-      const bool faint = nearby_.At(p) > distance_.at<float>(p) * faint_factor;
+      faint_[faint] = p;
+      faint +=
+          OnOutlineNoBranch(*mask, p) & (nearby_.At(p) > distance_.at<float>(p) * faint_factor);
+    }
+    trimmed_.resize(faint);
+    size_t trimmed = 0;
+    for (size_t i = 0; i < faint; ++i) {
       // Not at least half hand, or nothing to tell (NaN).
-      const bool background = !(HandShare(bgr, ig, p) >= kMinHandShare);
-      trimmed_[trimmed] = p;
-      trimmed += OnOutlineNoBranch(*mask, p) & faint & background;
+      trimmed_[trimmed] = faint_[i];
+      trimmed += !(HandShare(bgr, ig, faint_[i]) >= kMinHandShare);
     }
     trimmed_.resize(trimmed);
     for (const cv::Point& p : trimmed_) mask->at<uint8_t>(p) = 0;
