@@ -39,15 +39,24 @@ void ClassifyRow(int n, const uint8_t* __restrict bgr, const cv::Vec3f& gain,
   }
 }
 
+// The sum of a window row's 5 columns' sums from c, added left to right.
+static_assert(WindowSums::kRadius == 2, "Taps5 adds 5 columns");
+inline float Taps5(const float* c) { return (((c[0] + c[1]) + c[2]) + c[3]) + c[4]; }
+
 HANDPOSE_VECTOR_CLONES
-void TextureHiddenRow(int n, const float* __restrict sa, const float* __restrict saa,
-                      const float* __restrict sab, const float* __restrict mb,
+void TextureHiddenRow(int n, const WindowSums::Columns& columns, const float* __restrict mb,
                       const float* __restrict vb, float per_pixel, float min_var, float max_ncc2,
                       uint8_t* __restrict weak) {
+  const float* __restrict ca = columns.a;
+  const float* __restrict caa = columns.aa;
+  const float* __restrict cab = columns.ab;
   for (int x = 0; x < n; ++x) {
-    const float mi = sa[x] * per_pixel;
-    const float vi = std::max(saa[x] * per_pixel - mi * mi, 0.0f);
-    const float cov = sab[x] * per_pixel - mi * mb[x];
+    // The window sums from the column sums here, not from a row of them
+    // stored first (the taps written out: as a loop over them GCC vectorises
+    // none of it for AVX2 or AVX-512).
+    const float mi = Taps5(ca + x) * per_pixel;
+    const float vi = std::max(Taps5(caa + x) * per_pixel - mi * mi, 0.0f);
+    const float cov = Taps5(cab + x) * per_pixel - mi * mb[x];
     // ncc < max_ncc, without a root or a division: cov < max * sqrt(vi * vb);
     // over a textured background only (a plain one tells nothing).
     const int hidden = (vb[x] >= min_var) & ((cov <= 0) | (cov * cov < max_ncc2 * vi * vb[x]));
@@ -199,17 +208,6 @@ void SlideColumns(int n, const float* __restrict a_in, const float* __restrict b
   }
 }
 
-// out[x] = c[x] + c[x + 1] + ... + c[x + 2 * kRadius], added left to right
-// (the taps written out: as a loop over them GCC vectorises it for SSE2 only).
-static_assert(WindowSums::kRadius == 2, "AddTaps adds 5 taps");
-HANDPOSE_VECTOR_CLONES
-void AddTaps(int n, const float* __restrict c, float* __restrict out) {
-  for (int x = 0; x < n; ++x) {
-    const float* p = c + x;
-    out[x] = (((p[0] + p[1]) + p[2]) + p[3]) + p[4];
-  }
-}
-
 }  // namespace
 
 WindowSums::WindowSums(const cv::Mat& a, const cv::Mat& b, const cv::Rect& area,
@@ -241,11 +239,10 @@ void WindowSums::SlideRows(int in, std::optional<int> out) {
   }
 }
 
-void WindowSums::NextRow(float* sum_a, float* sum_aa, float* sum_ab) {
+WindowSums::Columns WindowSums::NextColumns() {
   if (y_ > area_.y) SlideRows(y_ + kRadius, y_ - kRadius - 1);
   ++y_;
-  float* out[3] = {sum_a, sum_aa, sum_ab};
-  for (int k = 0; k < 3; ++k) AddTaps(area_.width, columns_[k].data(), out[k]);
+  return {columns_[0].data(), columns_[1].data(), columns_[2].data()};
 }
 
 namespace {

@@ -38,15 +38,6 @@ void ClassifyRow(int n, const uint8_t* bgr, const cv::Vec3f& gain, const float* 
                  const ColourTest& test, uint8_t* strong, uint8_t* weak, float* distance,
                  float* brightness);
 
-// One row of n pixels of the texture test: from the frame's brightness window
-// sums (sa, saa, and sab with the background's brightness), the background's
-// window mean mb and variance vb, `per_pixel` 1 / the window's pixels: where
-// the background is textured (vb >= min_var) and the frame's normalised
-// correlation with it is under sqrt(max_ncc2), `weak` is set (255).
-void TextureHiddenRow(int n, const float* sa, const float* saa, const float* sab, const float* mb,
-                      const float* vb, float per_pixel, float min_var, float max_ncc2,
-                      uint8_t* weak);
-
 // n pixels of the background's mean (channels mb, mg, mr) moved towards the
 // frame's (`bgr`, times `gain`) by `rate`.
 void BlendTowards(int n, const uint8_t* bgr, const cv::Vec3f& gain, float rate, float* mb,
@@ -89,9 +80,16 @@ class WindowSums {
   // window compile to one vector pass.
   static constexpr int kRadius = 2;
 
+  // A row's sums over the window's rows of a, a * a and a * b, per column
+  // from area.x - kRadius to area.br().x + kRadius: a pixel's window sum is
+  // the sum of the 5 from its column - kRadius, added left to right.
+  struct Columns {
+    const float *a, *aa, *ab;
+  };
+
   WindowSums(const cv::Mat& a, const cv::Mat& b, const cv::Rect& area, const cv::Rect& bounds);
-  // The next row's sums for area's columns, from area.y on; each array area.width long.
-  void NextRow(float* sum_a, float* sum_aa, float* sum_ab);
+  // The next row's column sums, from area.y on; valid until the next call.
+  Columns NextColumns();
 
  private:
   // Row `in` into the column sums and row `out`, if any, out of them; rows
@@ -100,11 +98,20 @@ class WindowSums {
 
   const cv::Mat &a_, &b_;
   cv::Rect area_, bounds_;
-  int y_;  // the row NextRow gives next
+  int y_;  // the row NextColumns gives next
   // Per column from area_.x - kRadius to area_.br().x + kRadius: the sums over
   // the window's rows of a, aa and ab.
   std::array<std::vector<float>, 3> columns_;
 };
+
+// One row of n pixels of the texture test: from the frame's brightness window
+// sums (over `columns` of WindowSums with a the frame's brightness and b the
+// background's), the background's window mean mb and variance vb,
+// `per_pixel` 1 / the window's pixels: where the background is textured (vb
+// >= min_var) and the frame's normalised correlation with it is under
+// sqrt(max_ncc2), `weak` is set (255).
+void TextureHiddenRow(int n, const WindowSums::Columns& columns, const float* mb, const float* vb,
+                      float per_pixel, float min_var, float max_ncc2, uint8_t* weak);
 
 // The filters below run their passes over the rows of their area laid end to
 // end in one array, each pass one long loop: the areas are a hundred pixels

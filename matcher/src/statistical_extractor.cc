@@ -163,7 +163,6 @@ class StatisticalExtractor : public HandExtractor {
   // The background's brightness, its window mean and variance; where it is textured.
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
   cv::Rect textured_box_;
-  std::array<std::vector<float>, 3> sums_;  // TextureChanged's window sums of a row
 
   std::vector<std::vector<cv::Point>> small_holes_;  // Connect's, reused
   RunPieces pieces_;                                 // Connect's: the pieces of weak evidence
@@ -183,7 +182,6 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
       gain_stride_(
           std::max(1, static_cast<int>(std::lround(std::sqrt(size_.area() / kGainSamples))))) {
   Precompute(background.Mean(), background.Spread());
-  for (auto& sums : sums_) sums.resize(size_.width);
   for (cv::Mat* m : {&distance_, &brightness_}) m->create(size_, CV_32FC1);
   for (cv::Mat* m : {&strong_, &weak_, &majority_}) m->create(size_, CV_8UC1);
 }
@@ -283,12 +281,11 @@ void StatisticalExtractor::TextureChanged() {
   const float max_ncc2 =
       static_cast<float>(o_.texture_max_correlation * o_.texture_max_correlation);
   for (int y = near.y; y < near.br().y; ++y) {
-    window.NextRow(sums_[0].data(), sums_[1].data(), sums_[2].data());
-    const float *sa = sums_[0].data(), *saa = sums_[1].data(), *sab = sums_[2].data();
+    const WindowSums::Columns columns = window.NextColumns();
     const float* mb = bg_lum_mean_.ptr<float>(y) + near.x;
     const float* vb = bg_lum_var_.ptr<float>(y) + near.x;
     uint8_t* w = weak_.ptr<uint8_t>(y) + near.x;
-    TextureHiddenRow(near.width, sa, saa, sab, mb, vb, per_pixel, min_var, max_ncc2, w);
+    TextureHiddenRow(near.width, columns, mb, vb, per_pixel, min_var, max_ncc2, w);
   }
 }
 

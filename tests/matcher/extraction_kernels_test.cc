@@ -101,14 +101,15 @@ TEST(WindowSums, AreTheBoxFiltersOfAAaAndAb) {
                       cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
       }
       WindowSums window(a, b, area, bounds);
-      std::array<std::vector<float>, 3> row;
-      for (auto& r : row) r.resize(area.width);
       for (int y = area.y; y < area.br().y; ++y) {
-        window.NextRow(row[0].data(), row[1].data(), row[2].data());
+        const WindowSums::Columns columns = window.NextColumns();
+        const std::array<const float*, 3> column = {columns.a, columns.aa, columns.ab};
         for (int k = 0; k < 3; ++k) {
           for (int x = 0; x < area.width; ++x) {
+            float got = 0;
+            for (int d = 0; d < side; ++d) got += column[k][x + d];
             const float want = expected[k].at<float>(y - bounds.y, area.x + x - bounds.x);
-            ASSERT_NEAR(row[k][x], want, 1e-5f * std::max(1.0f, want))
+            ASSERT_NEAR(got, want, 1e-5f * std::max(1.0f, want))
                 << "sum " << k << " at " << cv::Point(area.x + x, y) << " area " << area;
           }
         }
