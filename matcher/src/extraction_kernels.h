@@ -1,11 +1,11 @@
 // Pixel loops of the statistical extractor (statistical_extractor.cc): the
-// colour and texture tests, the background's update, a binary median, the
-// outline, window sums of the frame's brightness, a window's maximum, the
-// hand's core and its window sums. Internal to the matcher
-// library.
+// colour and texture tests, the background's update, a binary median, holes,
+// the outline, window sums of the frame's brightness, a window's maximum, the
+// hand's core and its window sums. Internal to the matcher library.
 //
-// Written as plain loops that GCC vectorises, each compiled for AVX2 and the
-// baseline (handpose/core/vector_clones.h): every machine gives the same bits.
+// Written as plain loops that GCC vectorises, each compiled for AVX-512, AVX2
+// and the baseline (handpose/core/vector_clones.h): every machine gives the
+// same bits.
 #pragma once
 
 #include <algorithm>
@@ -31,8 +31,8 @@ struct ColourTest {
 
 // One row of n pixels: `bgr` the frame's bytes, `gain` per channel; the
 // background's mean channels mb, mg, mr, noise variance and brightness margin
-// per pixel. Out: strong and weak (0 or 255), the squared
-// colour distance to the mean and the brightness, per pixel.
+// per pixel. Out: strong and weak (0 or 255), the squared colour distance to
+// the mean and the brightness, per pixel.
 void ClassifyRow(int n, const uint8_t* bgr, const cv::Vec3f& gain, const float* mb, const float* mg,
                  const float* mr, const float* noise2, const float* bright_margin,
                  const ColourTest& test, uint8_t* strong, uint8_t* weak, float* distance,
