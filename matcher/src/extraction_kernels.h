@@ -58,12 +58,17 @@ void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& re
 bool EnclosesBackground(const std::vector<PixelRun>& runs, const cv::Rect& area);
 
 // Whether p is on the outline of the binary image `mask`: set, with a
-// 4-neighbour not set; past the image's edge counts as set.
+// 4-neighbour not set; past the image's edge counts as set. Without a branch
+// (TrimRim asks it of pixels about half of which are): a neighbour past the
+// edge is clamped to p itself.
 inline bool OnOutline(const cv::Mat& mask, cv::Point p) {
-  return mask.at<uint8_t>(p) && ((p.x > 0 && !mask.at<uint8_t>(p.y, p.x - 1)) ||
-                                 (p.x + 1 < mask.cols && !mask.at<uint8_t>(p.y, p.x + 1)) ||
-                                 (p.y > 0 && !mask.at<uint8_t>(p.y - 1, p.x)) ||
-                                 (p.y + 1 < mask.rows && !mask.at<uint8_t>(p.y + 1, p.x)));
+  const int left = std::max(p.x - 1, 0), right = std::min(p.x + 1, mask.cols - 1);
+  const int up = std::max(p.y - 1, 0), down = std::min(p.y + 1, mask.rows - 1);
+  const uint8_t* row = mask.ptr<uint8_t>(p.y);
+  const bool unset_neighbour = (row[left] == 0) | (row[right] == 0) |
+                               (mask.at<uint8_t>(up, p.x) == 0) |
+                               (mask.at<uint8_t>(down, p.x) == 0);
+  return (row[p.x] != 0) & unset_neighbour;
 }
 
 // The outline pixels (OnOutline) of `box` of `mask` (0 or 255), in raster

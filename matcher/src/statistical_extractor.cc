@@ -21,12 +21,12 @@
 // the hand's last move twice over, between kMinReach and kMaxReach pixels): a
 // hand and forearm fill about a third of the frame, so this is three to five
 // times less work. When the hand reaches the region's edge (it moved fast, or
-// something joined it) or nothing is found, the frame is done again whole, and every
-// kFullFrameEvery frames it is done whole anyway, so that the hand is found
-// again wherever it went. A last hand whose box touches no border of the frame
-// has lost its forearm (a gap at the wrist, a sleeve of the background's
-// colour): the region round it would never take the forearm back, so the next
-// frame is done whole too.
+// something joined it) or nothing is found, the frame is done again whole,
+// and every kFullFrameEvery frames it is done whole anyway, so that the hand
+// is found again wherever it went. A last hand whose box touches no border of
+// the frame has lost its forearm (a gap at the wrist, a sleeve of the
+// background's colour): the region round it would never take the forearm
+// back, so the next frame is done whole too.
 #include <opencv2/imgproc.hpp>
 
 #include <fmt/format.h>
@@ -56,18 +56,6 @@ int Move(const cv::Rect& from, const cv::Rect& to) {
   if (from.empty() || to.empty()) return std::numeric_limits<int>::max() / 4;
   return std::max({std::abs(to.x - from.x), std::abs(to.y - from.y),
                    std::abs(to.br().x - from.br().x), std::abs(to.br().y - from.br().y)});
-}
-
-// OnOutline (extraction_kernels.h) without a branch.
-bool OnOutlineNoBranch(const cv::Mat& mask, cv::Point p) {
-  const int left = std::max(p.x - 1, 0), right = std::min(p.x + 1, mask.cols - 1);
-  const int up = std::max(p.y - 1, 0), down = std::min(p.y + 1, mask.rows - 1);
-  const uint8_t* row = mask.ptr<uint8_t>(p.y);
-  // Past the image's edge counts as set: the clamped neighbour is p itself.
-  const bool unset_neighbour = (row[left] == 0) | (row[right] == 0) |
-                               (mask.at<uint8_t>(up, p.x) == 0) |
-                               (mask.at<uint8_t>(down, p.x) == 0);
-  return (row[p.x] != 0) & unset_neighbour;
 }
 
 // The top-left `size` of a frame-sized buffer: the regions worked on change
@@ -454,8 +442,7 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
     for (const cv::Point& p : candidates_) {
       // d < share^2 x the window's maximum (squared distances, so the share squared).
       faint_[faint] = p;
-      faint +=
-          OnOutlineNoBranch(*mask, p) & (nearby_.At(p) > distance_.at<float>(p) * faint_factor);
+      faint += OnOutline(*mask, p) & (nearby_.At(p) > distance_.at<float>(p) * faint_factor);
     }
     trimmed_.resize(faint);
     size_t trimmed = 0;
