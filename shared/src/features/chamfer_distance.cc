@@ -36,7 +36,7 @@ void AcrossRows(int width, const uint32_t* __restrict near, const uint32_t* __re
 
 }  // namespace
 
-void ChamferDistance::Compute(const cv::Mat& mask, cv::Mat* distance) {
+float ChamferDistance::Compute(const cv::Mat& mask, cv::Mat* distance) {
   HANDPOSE_CHECK(mask.type() == CV_8UC1);
   const int w = mask.cols, h = mask.rows, stride = w + 2 * kBorder;
   steps_.assign(static_cast<size_t>(stride) * (h + 2 * kBorder), kFar);
@@ -55,6 +55,7 @@ void ChamferDistance::Compute(const cv::Mat& mask, cv::Mat* distance) {
   // Backward: from the right and the rows below. The moves are symmetric, so
   // a row below is reached as a row above is, mirrored.
   distance->create(h, w, CV_32FC1);
+  uint32_t largest = 0;
   for (int y = h - 1; y >= 0; --y) {
     uint32_t* t = row(y);
     AcrossRows(w, row(y + 1), row(y + 2), across_.data());
@@ -62,9 +63,13 @@ void ChamferDistance::Compute(const cv::Mat& mask, cv::Mat* distance) {
     for (int x = w - 1; x >= 0; --x) {
       const int i = x + kBorder;
       if (t[i] > kStraight) t[i] = std::min({t[i], across_[x], t[i + 1] + kStraight});
-      d[x] = static_cast<float>(std::min(t[i], kFar)) * kPerStep;
+      const uint32_t steps = std::min(t[i], kFar);
+      largest = std::max(largest, steps);
+      d[x] = static_cast<float>(steps) * kPerStep;
     }
   }
+  // The conversion is monotonic: the largest of the distances.
+  return static_cast<float>(largest) * kPerStep;
 }
 
 }  // namespace handpose

@@ -8,6 +8,7 @@
 #include "handpose/core/error.h"
 #include "handpose/features/hand_region.h"
 #include "handpose/features/reference_point.h"
+#include "handpose/features/run_pieces.h"
 
 namespace handpose {
 
@@ -93,7 +94,7 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out
   } else if (forearm.found) {
     // Crop to what is left (with the 1-pixel background border): the distance
     // transform then works on the hand alone, half the pixels.
-    const cv::Rect kept = cv::boundingRect(hand.mask);
+    const cv::Rect kept = SetPixelsBox(hand.mask);
     const cv::Rect padded(kept.x - 1, kept.y - 1, kept.width + 2, kept.height + 2);
     hand.mask = hand.mask(padded & cv::Rect(0, 0, hand.mask.cols, hand.mask.rows));
     hand.offset += padded.tl();
@@ -129,13 +130,13 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out
   }
 
   // The cutout: top, left and right ends of the hand; bottom N below the reference point.
-  const cv::Rect full = cv::boundingRect(upright);
+  const cv::Rect full = SetPixelsBox(upright);
   if (full.empty()) return f;
   const int top = full.y;
   const int bottom =
       std::min(full.y + full.height - 1, static_cast<int>(std::floor(r.y + ref.radius)));
   if (bottom < top) return f;
-  const cv::Rect band = cv::boundingRect(upright.rowRange(top, bottom + 1));
+  const cv::Rect band = SetPixelsBox(upright.rowRange(top, bottom + 1));
   const cv::Rect cutout(band.x, top, band.width, bottom - top + 1);
   f.cutout_size = cutout.size();
   if (cutout.width < options_.min_cutout_size || cutout.height < options_.min_cutout_size) {

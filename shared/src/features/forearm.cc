@@ -49,6 +49,22 @@ size_t FindEdgeEnd(const std::vector<cv::Point>& seq, const ForearmOptions& o) {
   }
 }
 
+// The first x in [0, n) where `test` holds, n when none: `test` must be false
+// and then true along x.
+template <typename Test>
+int FirstOf(int n, const Test& test) {
+  int low = 0, high = n;  // test(x) is false below low and true from high
+  while (low < high) {
+    const int mid = low + (high - low) / 2;
+    if (test(mid)) {
+      high = mid;
+    } else {
+      low = mid + 1;
+    }
+  }
+  return low;
+}
+
 cv::Point2d Unit(cv::Point2d v) {
   const double n = std::hypot(v.x, v.y);
   return n > 0 ? v / n : cv::Point2d(0, 0);
@@ -188,17 +204,24 @@ void RemoveForearm(const ForearmInclination& forearm, HandRegion* region) {
   if (!forearm.found) return;
   const cv::Point2d d = forearm.direction;
   const cv::Point2d w = forearm.wrist_point - cv::Point2d(region->offset);
+  const int cols = region->mask.cols;
   int removed = 0;
   for (int y = 0; y < region->mask.rows; ++y) {
-    uint8_t* row = region->mask.ptr<uint8_t>(y);
-    // (x - w.x) * d.x + (y - w.y) * d.y < 0  <=>  forearm side.
+    // (x - w.x) * d.x + (y - w.y) * d.y < 0  <=>  forearm side. Along a row
+    // the test changes once at most (x * d.x is monotonic in x, and so is its
+    // rounding), so the side is a run from one end, found by bisection with
+    // the same test.
     const double base = (y - w.y) * d.y - w.x * d.x;
-    for (int x = 0; x < region->mask.cols; ++x) {
-      if (row[x] != 0 && base + x * d.x < 0) {
-        row[x] = 0;
-        ++removed;
-      }
+    const auto forearm_side = [&](int x) { return base + x * d.x < 0; };
+    int from = 0, to = cols;  // the run [from, to)
+    if (d.x >= 0) {
+      to = FirstOf(cols, [&](int x) { return !forearm_side(x); });
+    } else {
+      from = FirstOf(cols, forearm_side);
     }
+    uint8_t* row = region->mask.ptr<uint8_t>(y);
+    for (int x = from; x < to; ++x) removed += row[x] != 0;
+    std::fill(row + from, row + to, 0);
   }
   region->area -= removed;
 }

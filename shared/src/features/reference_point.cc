@@ -1,7 +1,5 @@
 #include "handpose/features/reference_point.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <vector>
 
 #include "handpose/features/chamfer_distance.h"
@@ -12,17 +10,21 @@ ReferencePoint FindReferencePoint(const cv::Mat& mask) {
   // Kept between calls: the matcher calls this per frame.
   thread_local ChamferDistance chamfer;
   thread_local cv::Mat dist;
-  chamfer.Compute(mask, &dist);
-  double max_value = 0;
-  cv::minMaxLoc(dist, nullptr, &max_value);
+  thread_local std::vector<cv::Point> ridge;
+  const double max_value = chamfer.Compute(mask, &dist);
   // The maximum is often a ridge (a palm is longer than wide): every pixel within
   // half a pixel of it counts, and the one nearest their centroid is the point.
   // Unlike "the first maximum in raster order", this does not move along the
-  // ridge when the image is rotated.
-  cv::Mat near_max;
-  cv::compare(dist, max_value - kReferenceRidgeTolerance, near_max, cv::CMP_GE);
-  std::vector<cv::Point> ridge;
-  cv::findNonZero(near_max, ridge);
+  // ridge when the image is rotated. (The bound is rounded to a float as
+  // cv::compare rounds it, which this replaced: the same points.)
+  const float bound = static_cast<float>(max_value - kReferenceRidgeTolerance);
+  ridge.clear();
+  for (int y = 0; y < dist.rows; ++y) {
+    const float* d = dist.ptr<float>(y);
+    for (int x = 0; x < dist.cols; ++x) {
+      if (d[x] >= bound) ridge.emplace_back(x, y);
+    }
+  }
   cv::Point2d centroid(0, 0);
   for (const cv::Point& p : ridge) centroid += cv::Point2d(p);
   centroid /= static_cast<double>(ridge.size());

@@ -1,5 +1,6 @@
 #include "handpose/features/run_pieces.h"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -29,8 +30,14 @@ uint64_t NonZeroBytes(uint64_t v) { return (((v & kLows) + kLows) | v) & kHighs;
 
 // The first byte at or after x (before `width`) that is set (set = true) or
 // unset; `width` if none. Eight bytes a step, the step's first match by its
-// bit position.
+// bit position; a search for a set byte first skips 32 unset bytes a step,
+// since most of a frame's mask is background.
 int FindByte(const uint8_t* p, int x, int width, bool set) {
+  if (set) {
+    for (; x + 32 <= width; x += 32) {
+      if ((Load8(p + x) | Load8(p + x + 8) | Load8(p + x + 16) | Load8(p + x + 24)) != 0) break;
+    }
+  }
   for (; x + 8 <= width; x += 8) {
     const uint64_t v = Load8(p + x);
     const uint64_t hits = set ? NonZeroBytes(v) : ZeroBytes(v);
@@ -38,6 +45,17 @@ int FindByte(const uint8_t* p, int x, int width, bool set) {
   }
   while (x < width && (p[x] != 0) != set) ++x;
   return x;
+}
+
+// The last set byte before x (at or after 0); -1 if none. Eight bytes a step
+// from the right, the step's last match by its bit position.
+int FindLastSetByte(const uint8_t* p, int x) {
+  for (; x >= 8; x -= 8) {
+    const uint64_t hits = NonZeroBytes(Load8(p + x - 8));
+    if (hits != 0) return x - 8 + (63 - std::countl_zero(hits)) / 8;
+  }
+  while (x > 0 && p[x - 1] == 0) --x;
+  return x - 1;
 }
 
 // Appends row y's runs; eight pixels a step through stretches of one value,
@@ -58,6 +76,22 @@ int RunPieces::Largest() const {
     if (best < 0 || area[i] > area[best]) best = i;
   }
   return best;
+}
+
+cv::Rect SetPixelsBox(const cv::Mat& binary) {
+  CV_Assert(binary.type() == CV_8UC1);
+  int top = -1, bottom = -1, left = binary.cols, right = -1;
+  for (int y = 0; y < binary.rows; ++y) {
+    const uint8_t* p = binary.ptr<uint8_t>(y);
+    const int first = FindByte(p, 0, binary.cols, true);
+    if (first == binary.cols) continue;
+    if (top < 0) top = y;
+    bottom = y;
+    left = std::min(left, first);
+    right = std::max(right, FindLastSetByte(p, binary.cols));
+  }
+  if (top < 0) return {};
+  return {left, top, right - left + 1, bottom - top + 1};
 }
 
 void FindRunPieces(const cv::Mat& binary, RunPieces* out) {

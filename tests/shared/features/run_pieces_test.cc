@@ -36,8 +36,10 @@ TEST(RunPieces, SamePiecesAsPixelLabelling) {
   std::mt19937 rng(7);
   RunPieces pieces;  // reused across images, as the callers do
   for (int trial = 0; trial < 60; ++trial) {
-    const cv::Size size(1 + static_cast<int>(rng() % 70), 1 + static_cast<int>(rng() % 40));
-    const cv::Mat mask = RandomMask(&rng, size, 0.1 + 0.8 * (trial % 10) / 9.0);
+    // Wide and sparse ones too: the search skips 32 unset pixels a step.
+    const cv::Size size(1 + static_cast<int>(rng() % 200), 1 + static_cast<int>(rng() % 40));
+    const double density = trial % 5 == 0 ? 0.005 : 0.1 + 0.8 * (trial % 10) / 9.0;
+    const cv::Mat mask = RandomMask(&rng, size, density);
     cv::Mat labels;
     const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
     FindRunPieces(mask, &pieces);
@@ -75,6 +77,20 @@ TEST(RunPieces, CornerTouchJoinsAndLargestTiesGoFirst) {
   EXPECT_EQ(pieces.Largest(), 0);
   FindRunPieces(cv::Mat::zeros(3, 3, CV_8UC1), &pieces);
   EXPECT_EQ(pieces.Largest(), -1);
+}
+
+TEST(SetPixelsBox, IsOpenCvsBoundingRect) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 80; ++trial) {
+    const cv::Size size(1 + static_cast<int>(rng() % 200), 1 + static_cast<int>(rng() % 40));
+    const cv::Mat mask = RandomMask(&rng, size, trial % 4 == 0 ? 0.002 : 0.05);
+    EXPECT_EQ(SetPixelsBox(mask), cv::boundingRect(mask)) << "trial " << trial;
+    // A view of some of the rows and columns, as the feature cutout passes.
+    const cv::Rect part(size.width / 3, size.height / 4, size.width - size.width / 3,
+                        size.height - size.height / 4);
+    EXPECT_EQ(SetPixelsBox(mask(part)), cv::boundingRect(mask(part))) << "trial " << trial;
+  }
+  EXPECT_TRUE(SetPixelsBox(cv::Mat::zeros(5, 70, CV_8UC1)).empty());
 }
 
 }  // namespace

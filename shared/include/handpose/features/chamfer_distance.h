@@ -19,8 +19,9 @@ namespace handpose {
 
 class ChamferDistance {
  public:
-  // `mask` CV_8UC1 (non-zero: set) into `distance` (CV_32FC1, the mask's size; 0 where unset).
-  void Compute(const cv::Mat& mask, cv::Mat* distance);
+  // `mask` CV_8UC1 (non-zero: set) into `distance` (CV_32FC1, the mask's
+  // size; 0 where unset). Returns the largest distance (0 for an empty mask).
+  float Compute(const cv::Mat& mask, cv::Mat* distance);
 
  private:
   // The distances in 1/65536 pixel, with a border of two pixels round the

@@ -36,4 +36,8 @@ struct RunPieces {
 // as finger tips touching at a corner are. `out`'s storage is reused.
 void FindRunPieces(const cv::Mat& binary, RunPieces* out);
 
+// The bounding box of the set pixels of a CV_8UC1 image, as cv::boundingRect
+// gives it (empty when none is set), eight pixels a step.
+cv::Rect SetPixelsBox(const cv::Mat& binary);
+
 }  // namespace handpose
