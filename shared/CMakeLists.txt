@@ -39,6 +39,7 @@ handpose_library(NAME render INCLUDE ${inc}
 # The silhouette features: one code path for renders and camera frames.
 handpose_library(NAME features INCLUDE ${inc}
   SOURCES src/features/hand_region.cc src/features/run_pieces.cc src/features/forearm.cc src/features/reference_point.cc
+          src/features/outer_border.cc
           src/features/chamfer_distance.cc
           src/features/feature_extractor.cc src/features/fine_cells.cc
   PUBLIC handpose_core

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "handpose/core/error.h"
+#include "handpose/features/outer_border.h"
 
 namespace handpose {
 namespace {
@@ -20,21 +21,29 @@ size_t FindEdgeEnd(const std::vector<cv::Point>& seq, const ForearmOptions& o) {
   const int k = o.slope_step, w = o.slope_window;
   const int n = static_cast<int>(seq.size());
   if (n < 2 * (k + w) + 2) return n > 0 ? n - 1 : 0;
-  // Unwrapped chord directions: theta[i] belongs to point i, for k <= i < n - k.
-  std::vector<double> theta(n, 0.0);
-  double previous = 0;
-  for (int i = k; i < n - k; ++i) {
-    const cv::Point d = seq[i + k] - seq[i - k];
-    double a = std::atan2(static_cast<double>(d.y), static_cast<double>(d.x));
-    if (i > k) {
-      while (a - previous > kPi) a -= 2 * kPi;
-      while (a - previous < -kPi) a += 2 * kPi;
+  // Unwrapped chord directions: theta[i] belongs to point i, for k <= i < n - k,
+  // each unwrapped against the one before; computed as the window reaches
+  // them, since the edge usually ends long before the sequence does.
+  thread_local std::vector<double> theta;
+  theta.resize(n);
+  int computed = k;  // theta[k, computed) are known
+  const auto upto = [&](int last) {
+    for (; computed <= last; ++computed) {
+      const int i = computed;
+      const cv::Point d = seq[i + k] - seq[i - k];
+      double a = std::atan2(static_cast<double>(d.y), static_cast<double>(d.x));
+      if (i > k) {
+        const double previous = theta[i - 1];
+        while (a - previous > kPi) a -= 2 * kPi;
+        while (a - previous < -kPi) a += 2 * kPi;
+      }
+      theta[i] = a;
     }
-    theta[i] = previous = a;
-  }
+  };
   const double threshold = o.slope_std_threshold_deg * kPi / 180.0;
   const double count = 2 * w + 1;
   double sum = 0, sum2 = 0;
+  upto(k + 2 * w);
   for (int i = k; i < k + 2 * w + 1; ++i) {
     sum += theta[i];
     sum2 += theta[i] * theta[i];
@@ -44,6 +53,7 @@ size_t FindEdgeEnd(const std::vector<cv::Point>& seq, const ForearmOptions& o) {
     const double var = std::max(0.0, sum2 / count - mean * mean);
     if (std::sqrt(var) > threshold) return i;
     if (i + w + 1 >= n - k) return i;
+    upto(i + w + 1);
     sum += theta[i + w + 1] - theta[i - w];
     sum2 += theta[i + w + 1] * theta[i + w + 1] - theta[i - w] * theta[i - w];
   }
@@ -84,14 +94,9 @@ ForearmInclination EstimateForearmInclination(const HandRegion& region,
                                               const ForearmOptions& options) {
   ForearmInclination out;
   if (region.empty()) return out;
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(region.mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, region.offset);
-  if (contours.empty()) return out;
-  size_t longest = 0;
-  for (size_t i = 1; i < contours.size(); ++i) {
-    if (contours[i].size() > contours[longest].size()) longest = i;
-  }
-  const std::vector<cv::Point>& p = contours[longest];
+  thread_local std::vector<cv::Point> p;  // the outline, kept between calls
+  TraceOuterBorder(region.mask, region.offset, &p);
+  if (p.empty()) return out;
   const int n = static_cast<int>(p.size());
 
   // The longest cyclic run of contour points on the image border: the forearm's cut.

@@ -42,6 +42,7 @@ struct ForearmInclination {
   cv::Point2d wrist_point;
 };
 
+// `region` is one piece with its background border (LargestComponent's).
 ForearmInclination EstimateForearmInclination(const HandRegion& region,
                                               const ForearmOptions& options);
 
