@@ -1,6 +1,8 @@
 #include "handpose/matcher/skin_colour.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 
 namespace handpose {
 
@@ -20,15 +22,26 @@ bool IsSkinColour(const cv::Vec3b& bgr) {
 }
 
 double SkinFraction(const cv::Mat& bgr, const cv::Mat& mask) {
+  // Every other pixel of every other row; eight mask bytes a step where none
+  // of their four sampled ones is set (most of a frame is background).
+  constexpr uint64_t kSampledBytes = 0x00ff00ff00ff00ffull;  // even columns, little-endian
   int pixels = 0, skin = 0;
+  const auto sample = [&](const uint8_t* m, const cv::Vec3b* p, int x) {
+    if (m[x] == 0) return;
+    ++pixels;
+    skin += IsSkinColour(p[x]);
+  };
   for (int y = 0; y < mask.rows; y += 2) {
     const uint8_t* m = mask.ptr<uint8_t>(y);
     const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
-    for (int x = 0; x < mask.cols; x += 2) {
-      if (m[x] == 0) continue;
-      ++pixels;
-      skin += IsSkinColour(p[x]);
+    int x = 0;
+    for (; x + 8 <= mask.cols; x += 8) {
+      uint64_t bytes;
+      std::memcpy(&bytes, m + x, sizeof bytes);
+      if ((bytes & kSampledBytes) == 0) continue;
+      for (int i = x; i < x + 8; i += 2) sample(m, p, i);
     }
+    for (; x < mask.cols; x += 2) sample(m, p, x);
   }
   return pixels > 0 ? static_cast<double>(skin) / pixels : 0.0;
 }

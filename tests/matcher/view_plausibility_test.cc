@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <random>
+
 #include "handpose/features/feature_extractor.h"
 #include "handpose/matcher/skin_colour.h"
 #include "synthetic_masks.h"
@@ -68,6 +70,28 @@ TEST(SkinColour, SkinOfEveryToneIsSkinAndObjectColoursAreNot) {
   frame.setTo(cv::Scalar(95, 130, 180), mask);
   EXPECT_EQ(SkinFraction(frame, mask), 1.0);
   EXPECT_EQ(SkinFraction(frame, cv::Mat::zeros(240, 320, CV_8UC1)), 0.0);
+}
+
+TEST(ViewPlausibility, SkinFractionSamplesEveryOtherPixelOfEveryOtherRow) {
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 20; ++trial) {
+    // Odd sizes too: the mask is read eight bytes a step, then to its end.
+    const cv::Size size(1 + static_cast<int>(rng() % 90), 1 + static_cast<int>(rng() % 40));
+    cv::Mat frame(size, CV_8UC3), mask(size, CV_8UC1);
+    cv::randu(frame, 0, 256);
+    cv::randu(mask, 0, 256);
+    cv::threshold(mask, mask, trial % 2 == 0 ? 250 : 100, 255, cv::THRESH_BINARY);
+    int pixels = 0, skin = 0;
+    for (int y = 0; y < size.height; y += 2) {
+      for (int x = 0; x < size.width; x += 2) {
+        if (mask.at<uint8_t>(y, x) == 0) continue;
+        ++pixels;
+        skin += IsSkinColour(frame.at<cv::Vec3b>(y, x));
+      }
+    }
+    EXPECT_EQ(SkinFraction(frame, mask), pixels > 0 ? static_cast<double>(skin) / pixels : 0.0)
+        << "trial " << trial;
+  }
 }
 
 TEST(ViewPlausibility, DisabledGatesPassAnyComponent) {

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <array>
 #include <cmath>
 
 #include "handpose/core/error.h"
@@ -149,17 +150,27 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out
 
   // Cells: row i spans [top + floor(i H / 8), top + floor((i + 1) H / 8)), and alike
   // for columns, so every pixel of the cutout is in exactly one cell.
+  // Counted a row at a time: 64 calls of cv::countNonZero on views cost more
+  // than the few thousand pixels they count.
   f.hand_area = 0;
+  std::array<int, kCellGrid + 1> column_edges;
+  for (int j = 0; j <= kCellGrid; ++j) column_edges[j] = cutout.x + (j * cutout.width) / kCellGrid;
   for (int i = 0; i < kCellGrid; ++i) {
     const int y0 = cutout.y + (i * cutout.height) / kCellGrid;
     const int y1 = cutout.y + ((i + 1) * cutout.height) / kCellGrid;
+    std::array<int, kCellGrid> counts{};
+    for (int y = y0; y < y1; ++y) {
+      const uint8_t* row = upright.ptr<uint8_t>(y);
+      for (int j = 0; j < kCellGrid; ++j) {
+        int n = 0;
+        for (int x = column_edges[j]; x < column_edges[j + 1]; ++x) n += row[x] != 0;
+        counts[j] += n;
+      }
+    }
     for (int j = 0; j < kCellGrid; ++j) {
-      const int x0 = cutout.x + (j * cutout.width) / kCellGrid;
-      const int x1 = cutout.x + ((j + 1) * cutout.width) / kCellGrid;
-      const cv::Rect cell(x0, y0, x1 - x0, y1 - y0);
-      const int count = cv::countNonZero(upright(cell));
-      f.cells[i * kCellGrid + j] = static_cast<float>(count) / static_cast<float>(cell.area());
-      f.hand_area += count;
+      const int area = (column_edges[j + 1] - column_edges[j]) * (y1 - y0);
+      f.cells[i * kCellGrid + j] = static_cast<float>(counts[j]) / static_cast<float>(area);
+      f.hand_area += counts[j];
     }
   }
   f.status = FeatureStatus::kOk;

@@ -28,22 +28,23 @@ uint64_t ZeroBytes(uint64_t v) { return (v - kOnes) & ~v & kHighs; }
 // The high bit of each byte of v that is not zero, exactly.
 uint64_t NonZeroBytes(uint64_t v) { return (((v & kLows) + kLows) | v) & kHighs; }
 
-// The first byte at or after x (before `width`) that is set (set = true) or
-// unset; `width` if none. Eight bytes a step, the step's first match by its
-// bit position; a search for a set byte first skips 32 unset bytes a step,
-// since most of a frame's mask is background.
-int FindByte(const uint8_t* p, int x, int width, bool set) {
-  if (set) {
+// The first byte at or after x (before `width`) that is set (kSet) or unset;
+// `width` if none. Eight bytes a step, the step's first match by its bit
+// position; a search for a set byte first skips 32 unset bytes a step, since
+// most of a frame's mask is background.
+template <bool kSet>
+int FindByte(const uint8_t* p, int x, int width) {
+  if constexpr (kSet) {
     for (; x + 32 <= width; x += 32) {
       if ((Load8(p + x) | Load8(p + x + 8) | Load8(p + x + 16) | Load8(p + x + 24)) != 0) break;
     }
   }
   for (; x + 8 <= width; x += 8) {
     const uint64_t v = Load8(p + x);
-    const uint64_t hits = set ? NonZeroBytes(v) : ZeroBytes(v);
+    const uint64_t hits = kSet ? NonZeroBytes(v) : ZeroBytes(v);
     if (hits != 0) return x + std::countr_zero(hits) / 8;
   }
-  while (x < width && (p[x] != 0) != set) ++x;
+  while (x < width && (p[x] != 0) != kSet) ++x;
   return x;
 }
 
@@ -61,9 +62,9 @@ int FindLastSetByte(const uint8_t* p, int x) {
 // Appends row y's runs; eight pixels a step through stretches of one value,
 // which is most of a mask.
 void AppendRowRuns(const uint8_t* p, int width, int y, std::vector<PixelRun>* runs) {
-  for (int x = FindByte(p, 0, width, true); x < width; x = FindByte(p, x, width, true)) {
+  for (int x = FindByte<true>(p, 0, width); x < width; x = FindByte<true>(p, x, width)) {
     const int from = x;
-    x = FindByte(p, x, width, false);
+    x = FindByte<false>(p, x, width);
     runs->push_back({y, from, x, 0});
   }
 }
@@ -83,7 +84,7 @@ cv::Rect SetPixelsBox(const cv::Mat& binary) {
   int top = -1, bottom = -1, left = binary.cols, right = -1;
   for (int y = 0; y < binary.rows; ++y) {
     const uint8_t* p = binary.ptr<uint8_t>(y);
-    const int first = FindByte(p, 0, binary.cols, true);
+    const int first = FindByte<true>(p, 0, binary.cols);
     if (first == binary.cols) continue;
     if (top < 0) top = y;
     bottom = y;
