@@ -13,8 +13,11 @@ void ExpectAsOpenCv(const cv::Mat& mask, const std::string& what) {
   cv::Mat expected, got;
   cv::distanceTransform(mask, expected, cv::DIST_L2, cv::DIST_MASK_5, CV_32F);
   ChamferDistance chamfer;
-  chamfer.Compute(mask, &got);
+  const float largest = chamfer.Compute(mask, &got);
   ASSERT_EQ(got.size(), mask.size());
+  double expected_largest = 0;
+  cv::minMaxLoc(expected, nullptr, &expected_largest);
+  EXPECT_EQ(largest, expected_largest) << what;
   ASSERT_EQ(got.type(), CV_32FC1);
   // Bit for bit: the database's reference points must not move.
   EXPECT_EQ(cv::countNonZero(got != expected), 0) << what;

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -19,15 +21,17 @@ ReferencePoint Oracle(const cv::Mat& mask) {
   cv::compare(dist, max_value - kReferenceRidgeTolerance, near_max, cv::CMP_GE);
   std::vector<cv::Point> ridge;
   cv::findNonZero(near_max, ridge);
-  cv::Point2d centroid(0, 0);
-  for (const cv::Point& p : ridge) centroid += cv::Point2d(p);
-  centroid /= static_cast<double>(ridge.size());
-  cv::Point best = ridge.front();
-  double best_d2 = 1e300;
-  for (const cv::Point& p : ridge) {
-    const double d2 = (cv::Point2d(p) - centroid).dot(cv::Point2d(p) - centroid);
-    if (d2 < best_d2) best_d2 = d2, best = p;
-  }
+  // The centroid from integer sums (exact, as the double sums are), and the
+  // first ridge pixel nearest it.
+  const cv::Point sum = std::accumulate(ridge.begin(), ridge.end(), cv::Point(0, 0));
+  const cv::Point2d centroid = cv::Point2d(sum) / static_cast<double>(ridge.size());
+  const auto d2 = [&](const cv::Point& p) {
+    const cv::Point2d d = cv::Point2d(p) - centroid;
+    return d.dot(d);
+  };
+  const cv::Point best =
+      *std::min_element(ridge.begin(), ridge.end(),
+                        [&](const cv::Point& a, const cv::Point& b) { return d2(a) < d2(b); });
   return {best, max_value};
 }
 
