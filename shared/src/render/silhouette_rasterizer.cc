@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "handpose/core/vector_clones.h"
+
 namespace handpose {
 namespace {
 
@@ -12,14 +14,14 @@ constexpr float kNear = 0.05f;
 // Twice the signed area of (a, b, c) in image coordinates (y down): negative
 // for a triangle counter-clockwise in OpenGL's window coordinates (y up), its
 // front faces.
-float Cross(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
+inline float Cross(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
 }
 
 // Fills the pixel centres inside a front face (negative area), a row span at
 // a time: on each row every edge bounds x on one side.
-void FillTriangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
-                  cv::Mat* mask) {
+inline void FillTriangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                         const Eigen::Vector3f& c, cv::Mat* mask) {
   const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({a.y(), b.y(), c.y()}))));
   const int y1 =
       std::min(mask->rows - 1, static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}))));
@@ -48,6 +50,22 @@ void FillTriangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eige
   }
 }
 
+// Every front face of `indices` over `projected`. Compiled for AVX2 and
+// AVX-512 too (vector_clones.h): their rounding instructions take the
+// ceilings and floors that the baseline builds from several, and the results
+// are the same bits.
+HANDPOSE_VECTOR_CLONES
+void FillFrontFaces(const std::vector<uint32_t>& indices,
+                    const std::vector<Eigen::Vector3f>& projected, cv::Mat* mask) {
+  for (size_t i = 0; i + 2 < indices.size(); i += 3) {
+    const Eigen::Vector3f &a = projected[indices[i]], &b = projected[indices[i + 1]],
+                          &c = projected[indices[i + 2]];
+    if (a.z() < 0 || b.z() < 0 || c.z() < 0) continue;  // crosses the near plane: not drawn
+    if (Cross(a, b, c) >= 0) continue;                  // a back face (or edge-on)
+    FillTriangle(a, b, c, mask);
+  }
+}
+
 }  // namespace
 
 void SilhouetteRasterizer::Render(const PosedMesh& mesh, const PinholeCamera& camera,
@@ -65,13 +83,7 @@ void SilhouetteRasterizer::Render(const PosedMesh& mesh, const PinholeCamera& ca
                         ? Eigen::Vector3f(fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy, p.z())
                         : Eigen::Vector3f(0, 0, -1);
   }
-  for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
-    const Eigen::Vector3f &a = projected_[mesh.indices[i]], &b = projected_[mesh.indices[i + 1]],
-                          &c = projected_[mesh.indices[i + 2]];
-    if (a.z() < 0 || b.z() < 0 || c.z() < 0) continue;  // crosses the near plane: not drawn
-    if (Cross(a, b, c) >= 0) continue;                  // a back face (or edge-on)
-    FillTriangle(a, b, c, mask);
-  }
+  FillFrontFaces(mesh.indices, projected_, mask);
 }
 
 }  // namespace handpose
