@@ -101,18 +101,22 @@ cv::Mat Histogram(const std::string& title, const std::vector<double>& values, d
 cv::Mat TradeOffPlot(const std::string& title, const std::string& x_label,
                      const std::string& y_label, const std::vector<LabelledPoint>& points,
                      double x_target, double y_target, cv::Size size) {
-  cv::Mat img(size, CV_8UC3, kPaper);
+  // Below the plot, a line a point: what it is and its values.
+  const int list = 16 * static_cast<int>(points.size()) + 8;
+  cv::Mat img(size.height + list, size.width, CV_8UC3, kPaper);
   const int left = 60, right = 30, top = 40, bottom = 50;
   const cv::Rect area(left, top, size.width - left - right, size.height - top - bottom);
-  // The x axis over whole decades round the points and the target.
+  // The x axis over whole decades round the points and the target; the y axis
+  // from 0 in whole steps of 1, 2 or 5.
   double x_lo = std::isnan(x_target) ? 1e300 : x_target, x_hi = std::isnan(x_target) ? 0 : x_target;
-  double y_hi = std::isnan(y_target) ? 1 : y_target;
+  double y_top = std::isnan(y_target) ? 1 : y_target;
   for (const LabelledPoint& p : points) {
-    x_lo = std::min(x_lo, p.x), x_hi = std::max(x_hi, p.x), y_hi = std::max(y_hi, p.y);
+    x_lo = std::min(x_lo, p.x), x_hi = std::max(x_hi, p.x), y_top = std::max(y_top, p.y);
   }
   const double d_lo = std::floor(std::log10(std::max(x_lo, 1e-3)));
   const double d_hi = std::max(d_lo + 1, std::ceil(std::log10(std::max(x_hi, 1e-3))));
-  y_hi = std::ceil(y_hi * 1.1);
+  const double y_step = y_top * 1.1 / 5 <= 1 ? 1 : (y_top * 1.1 / 5 <= 2 ? 2 : 5);
+  const double y_hi = y_step * std::ceil(y_top * 1.1 / y_step);
   const auto x_of = [&](double x) {
     return area.x + static_cast<int>(area.width * (std::log10(x) - d_lo) / (d_hi - d_lo));
   };
@@ -124,10 +128,9 @@ cv::Mat TradeOffPlot(const std::string& title, const std::string& x_label,
     cv::line(img, {x, area.y}, {x, area.y + area.height}, kGrid, 1);
     Text(img, fmt::format("{:g}", std::pow(10, d)), {x - 10, area.y + area.height + 16});
   }
-  for (int k = 0; k <= 5; ++k) {
-    const double y = y_hi * k / 5;
+  for (double y = 0; y <= y_hi + 1e-9; y += y_step) {
     cv::line(img, {area.x, y_of(y)}, {area.x + area.width, y_of(y)}, kGrid, 1);
-    Text(img, fmt::format("{:.1f}", y), {10, y_of(y) + 4});
+    Text(img, fmt::format("{:g}", y), {20, y_of(y) + 4});
   }
   const auto dashed = [&](cv::Point a, cv::Point b) {
     cv::LineIterator it(img, a, b);
@@ -142,15 +145,14 @@ cv::Mat TradeOffPlot(const std::string& title, const std::string& x_label,
     dashed({area.x, y_of(y_target)}, {area.x + area.width, y_of(y_target)});
   }
   cv::rectangle(img, area, kInk, 1);
-  // Labels above and below their points in turn, so that neighbours' do not overlap.
+  // Numbered points: neighbours' names would overlap.
   for (size_t i = 0; i < points.size(); ++i) {
-    const cv::Point at(x_of(points[i].x), y_of(points[i].y));
+    const LabelledPoint& p = points[i];
+    const cv::Point at(x_of(p.x), y_of(p.y));
     cv::circle(img, at, 5, {180, 110, 40}, cv::FILLED, cv::LINE_AA);
-    // Left of the point when it would run past the plot's right edge.
-    const int width =
-        cv::getTextSize(points[i].label, cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, nullptr).width;
-    const int dx = at.x + 8 + width > area.x + area.width ? -8 - width : 8;
-    Text(img, points[i].label, at + cv::Point(dx, i % 2 == 0 ? -8 : 16));
+    Text(img, std::to_string(i + 1), at + cv::Point(-3, -9));
+    Text(img, fmt::format("{}  {}: {:.2f}, {:.{}f}", i + 1, p.label, p.y, p.x, p.x < 100 ? 1 : 0),
+         {left, size.height + 16 * static_cast<int>(i) + 8});
   }
   Text(img, title, {left, 16}, 0.5);
   Text(img, y_label, {10, top - 6});

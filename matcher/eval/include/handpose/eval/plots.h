@@ -29,7 +29,8 @@ struct LabelledPoint {
 
 // Points on a logarithmic x axis (x > 0) and a linear y axis from 0, with
 // dashed lines at the targets `x_target` and `y_target` (NaN: none); the
-// corner beyond both (x above, y below) is where a setting meets both.
+// corner beyond both (x above, y below) is where a setting meets both. The
+// points are numbered and listed below the plot with their values (y, then x).
 cv::Mat TradeOffPlot(const std::string& title, const std::string& x_label,
                      const std::string& y_label, const std::vector<LabelledPoint>& points,
                      double x_target, double y_target, cv::Size size = {720, 480});
