@@ -292,6 +292,10 @@ void GraphSearch::Search(const QueryViews& q, SearchResult* r) const {
     const Ranked next = frontier_.back();
     frontier_.pop_back();
     if (nearest_.size() == ef && next > nearest_.back()) break;
+    // The likely next one's neighbour list, read while this one's are measured.
+    if (!frontier_.empty()) {
+      __builtin_prefetch(index.neighbors + size_t{frontier_.front().second} * kGraphDegree);
+    }
     Measure(query.data(), index.neighbors + size_t{next.second} * kGraphDegree, kGraphDegree, r);
   }
   IntoNeighbors(nearest_, options_.k, &r->neighbors);
