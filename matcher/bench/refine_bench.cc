@@ -4,7 +4,8 @@
 // natural motion out of the database's prior) and frame pairs per second. A
 // row each, and a PNG of the trade-off with the targets (5 degrees,
 // 60 frame pairs/s on one thread).
-//   build/bin/handdb testset --out TS --seed 2 --sets synergy --frames 20 --conditions nominal clutter
+// A small test set (the test seed, 2, by default) keeps it to a minute or two:
+//   build/bin/handdb testset --out TS --sets synergy --frames 20 --conditions nominal clutter
 //   build/bin/bench_refine --db DB.h5 --testset TS --png refine_tradeoff.png
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
