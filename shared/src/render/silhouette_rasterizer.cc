@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "handpose/core/vector_clones.h"
 
@@ -16,6 +18,25 @@ constexpr float kNear = 0.05f;
 // front faces.
 inline float Cross(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+// Sets n > 0 bytes from p to 255. Most spans are a few pixels (a hand mesh
+// has thousands of small triangles): two overlapping stores of 8 or 4 bytes
+// cost less than a call of memset.
+inline void SetSpan(uint8_t* p, int n) {
+  constexpr uint64_t kSet8 = ~uint64_t{0};
+  constexpr uint32_t kSet4 = ~uint32_t{0};
+  if (n >= 8 && n <= 16) {
+    std::memcpy(p, &kSet8, 8);
+    std::memcpy(p + n - 8, &kSet8, 8);
+  } else if (n >= 4 && n < 8) {
+    std::memcpy(p, &kSet4, 4);
+    std::memcpy(p + n - 4, &kSet4, 4);
+  } else if (n < 4) {
+    p[0] = p[n / 2] = p[n - 1] = 255;
+  } else {
+    std::memset(p, 255, static_cast<size_t>(n));
+  }
 }
 
 // Fills the pixel centres inside a front face (negative area), a row span at
@@ -46,7 +67,7 @@ inline void FillTriangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
     }
     const int x0 = std::max(0, static_cast<int>(std::ceil(lo)));
     const int x1 = std::min(mask->cols - 1, static_cast<int>(std::floor(hi)));
-    if (x0 <= x1) std::fill(mask->ptr<uint8_t>(y) + x0, mask->ptr<uint8_t>(y) + x1 + 1, 255);
+    if (x0 <= x1) SetSpan(mask->ptr<uint8_t>(y) + x0, x1 - x0 + 1);
   }
 }
 
