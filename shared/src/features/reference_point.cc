@@ -15,8 +15,9 @@ ReferencePoint FindReferencePoint(const cv::Mat& mask) {
   // The maximum is often a ridge (a palm is longer than wide): every pixel within
   // half a pixel of it counts, and the one nearest their centroid is the point.
   // Unlike "the first maximum in raster order", this does not move along the
-  // ridge when the image is rotated. (The bound is rounded to a float as
-  // cv::compare rounds it, which this replaced: the same points.)
+  // ridge when the image is rotated. (The bound is rounded to a float, as
+  // cv::compare rounds its scalar for a float image: the test holds the ridge
+  // to OpenCV's.)
   const float bound = static_cast<float>(max_value - kReferenceRidgeTolerance);
   ridge.clear();
   for (int y = 0; y < dist.rows; ++y) {
