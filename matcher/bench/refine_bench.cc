@@ -11,7 +11,6 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <CLI/CLI.hpp>
-#include <cmath>
 #include <cstdio>
 #include <vector>
 

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <ranges>
 #include <vector>
 
 #include "handpose/core/error.h"
@@ -57,22 +59,6 @@ size_t FindEdgeEnd(const std::vector<cv::Point>& seq, const ForearmOptions& o) {
     sum += theta[i + w + 1] - theta[i - w];
     sum2 += theta[i + w + 1] * theta[i + w + 1] - theta[i - w] * theta[i - w];
   }
-}
-
-// The first x in [0, n) where `test` holds, n when none: `test` must be false
-// and then true along x.
-template <typename Test>
-int FirstOf(int n, const Test& test) {
-  int low = 0, high = n;  // test(x) is false below low and true from high
-  while (low < high) {
-    const int mid = low + (high - low) / 2;
-    if (test(mid)) {
-      high = mid;
-    } else {
-      low = mid + 1;
-    }
-  }
-  return low;
 }
 
 cv::Point2d Unit(cv::Point2d v) {
@@ -218,11 +204,12 @@ void RemoveForearm(const ForearmInclination& forearm, HandRegion* region) {
     // the same test.
     const double base = (y - w.y) * d.y - w.x * d.x;
     const auto forearm_side = [&](int x) { return base + x * d.x < 0; };
+    const auto columns = std::views::iota(0, cols);
     int from = 0, to = cols;  // the run [from, to)
     if (d.x >= 0) {
-      to = FirstOf(cols, [&](int x) { return !forearm_side(x); });
+      to = *std::ranges::partition_point(columns, forearm_side);
     } else {
-      from = FirstOf(cols, forearm_side);
+      from = *std::ranges::partition_point(columns, std::not_fn(forearm_side));
     }
     uint8_t* row = region->mask.ptr<uint8_t>(y);
     for (int x = from; x < to; ++x) removed += row[x] != 0;
