@@ -26,6 +26,7 @@ handpose_gtest(shared_tests
           shared/features/forearm_test.cc shared/features/outer_border_test.cc
           shared/database/pose_database_test.cc
           shared/rig/camera_rig_test.cc shared/barrett/barrett_hand_test.cc
+          shared/core/vector_clones_test.cc
   LIBS handpose_database handpose_barrett hdf5::hdf5)
 handpose_gtest(rgbd_io_tests SOURCES shared/rgbd/rgbd_sequence_test.cc
                LIBS handpose_rgbd_io opencv_imgcodecs)

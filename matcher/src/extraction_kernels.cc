@@ -10,16 +10,18 @@
 
 namespace handpose {
 
-HANDPOSE_VECTOR_CLONES
-void ClassifyRow(int n, const uint8_t* __restrict bgr, const cv::Vec3f& gain,
-                 const float* __restrict mb, const float* __restrict mg, const float* __restrict mr,
-                 const float* __restrict noise2, const float* __restrict bright_margin,
-                 const ColourTest& test, uint8_t* __restrict strong, uint8_t* __restrict weak,
-                 float* __restrict distance, float* __restrict brightness) {
+namespace {
+
+// ClassifyRow's pixels from `at` to at + n.
+[[gnu::always_inline]] inline void ClassifyPixels(
+    int at, int n, const uint8_t* __restrict bgr, const cv::Vec3f& gain, const float* __restrict mb,
+    const float* __restrict mg, const float* __restrict mr, const float* __restrict noise2,
+    const float* __restrict bright_margin, const ColourTest& test, uint8_t* __restrict strong,
+    uint8_t* __restrict weak, float* __restrict distance, float* __restrict brightness) {
   const float g0 = gain[0], g1 = gain[1], g2 = gain[2];
   const float shadow = test.shadow, brighter = test.brighter, strong2 = test.strong2,
               weak2 = test.weak2, dark3 = test.dark3;
-  for (int i = 0; i < n; ++i) {
+  for (int i = at; i < at + n; ++i) {
     const float b = bgr[3 * i] * g0, g = bgr[3 * i + 1] * g1, r = bgr[3 * i + 2] * g2;
     // 1 / (mu . mu + 1) here rather than a stored array: the loop waits on
     // memory more than on a division.
@@ -39,18 +41,36 @@ void ClassifyRow(int n, const uint8_t* __restrict bgr, const cv::Vec3f& gain,
   }
 }
 
+}  // namespace
+
+HANDPOSE_VECTOR_CLONES
+void ClassifyRow(int n, const uint8_t* bgr, const cv::Vec3f& gain, const float* mb, const float* mg,
+                 const float* mr, const float* noise2, const float* bright_margin,
+                 const ColourTest& test, uint8_t* strong, uint8_t* weak, float* distance,
+                 float* brightness) {
+  InOverlappingBlocks(n, [&](int at, int count) {
+    ClassifyPixels(at, count, bgr, gain, mb, mg, mr, noise2, bright_margin, test, strong, weak,
+                   distance, brightness);
+  });
+}
+
 // The sum of a window row's 5 columns' sums from c, added left to right.
 static_assert(WindowSums::kRadius == 2, "Taps5 adds 5 columns");
 inline float Taps5(const float* c) { return (((c[0] + c[1]) + c[2]) + c[3]) + c[4]; }
 
-HANDPOSE_VECTOR_CLONES
-void TextureHiddenRow(int n, const WindowSums::Columns& columns, const float* __restrict mb,
-                      const float* __restrict vb, float per_pixel, float min_var, float max_ncc2,
-                      uint8_t* __restrict weak) {
+namespace {
+
+// TextureHiddenRow's pixels from `at` to at + n.
+[[gnu::always_inline]] inline void TextureHiddenPixels(int at, int n,
+                                                       const WindowSums::Columns& columns,
+                                                       const float* __restrict mb,
+                                                       const float* __restrict vb, float per_pixel,
+                                                       float min_var, float max_ncc2,
+                                                       uint8_t* __restrict weak) {
   const float* __restrict ca = columns.a;
   const float* __restrict caa = columns.aa;
   const float* __restrict cab = columns.ab;
-  for (int x = 0; x < n; ++x) {
+  for (int x = at; x < at + n; ++x) {
     // The window sums from the column sums here, not from a row of them
     // stored first (the taps written out: as a loop over them GCC vectorises
     // none of it for AVX2 or AVX-512).
@@ -64,6 +84,16 @@ void TextureHiddenRow(int n, const WindowSums::Columns& columns, const float* __
   }
 }
 
+}  // namespace
+
+HANDPOSE_VECTOR_CLONES
+void TextureHiddenRow(int n, const WindowSums::Columns& columns, const float* mb, const float* vb,
+                      float per_pixel, float min_var, float max_ncc2, uint8_t* weak) {
+  InOverlappingBlocks(n, [&](int at, int count) {
+    TextureHiddenPixels(at, count, columns, mb, vb, per_pixel, min_var, max_ncc2, weak);
+  });
+}
+
 HANDPOSE_VECTOR_CLONES
 void BlendTowards(int n, const uint8_t* __restrict bgr, const cv::Vec3f& gain, float rate,
                   float* __restrict mb, float* __restrict mg, float* __restrict mr) {
@@ -75,6 +105,30 @@ void BlendTowards(int n, const uint8_t* __restrict bgr, const cv::Vec3f& gain, f
   }
 }
 
+namespace {
+
+// MedianOrSeed's row: column sums from `at` to at + n of the three rows'
+// set pixels (up, m, down: 0 or 255) into c.
+[[gnu::always_inline]] inline void SumThreeRows(int at, int n, const uint8_t* __restrict up,
+                                                const uint8_t* __restrict m,
+                                                const uint8_t* __restrict down,
+                                                uint8_t* __restrict c) {
+  for (int x = at; x < at + n; ++x) c[x] = (up[x] >> 7) + (m[x] >> 7) + (down[x] >> 7);
+}
+
+// Then, from `at` to at + n: o set where the 3x3 window's columns (k from
+// x - 1) hold 5 or more, or s is set.
+[[gnu::always_inline]] inline void MajorityOrSeed(int at, int n, const uint8_t* __restrict k,
+                                                  const uint8_t* __restrict s,
+                                                  uint8_t* __restrict o) {
+  for (int x = at; x < at + n; ++x) {  // branch-free, so that it vectorises
+    const int set = (k[x] + k[x + 1] + k[x + 2] >= 5) | (s[x] >> 7);
+    o[x] = static_cast<uint8_t>(-set);
+  }
+}
+
+}  // namespace
+
 HANDPOSE_VECTOR_CLONES
 void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& region,
                   cv::Mat* out) {
@@ -83,20 +137,15 @@ void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& re
   const int x0 = std::max(region.x - 1, 0), x1 = std::min(region.br().x + 1, width);
   uint8_t* c = column.data() + (x0 - (region.x - 1));
   for (int y = region.y; y < region.br().y; ++y) {
-    std::fill(column.begin(), column.end(), 0);
-    for (int yy = y - 1; yy <= y + 1; ++yy) {
-      const uint8_t* p = weak.ptr<uint8_t>(std::clamp(yy, 0, height - 1)) + x0;
-      for (int x = 0; x < x1 - x0; ++x) c[x] += p[x] >> 7;  // 255 -> 1
-    }
+    const auto row = [&](int yy) { return weak.ptr<uint8_t>(std::clamp(yy, 0, height - 1)) + x0; };
+    const uint8_t *up = row(y - 1), *m = row(y), *down = row(y + 1);
+    InOverlappingBlocks(x1 - x0, [&](int at, int n) { SumThreeRows(at, n, up, m, down, c); });
     if (region.x == 0) column[0] = column[1];
     if (region.br().x == width) column[w + 1] = column[w];
     const uint8_t* k = column.data();
     const uint8_t* s = strong.ptr<uint8_t>(y) + region.x;
     uint8_t* o = out->ptr<uint8_t>(y - region.y);
-    for (int x = 0; x < w; ++x) {  // branch-free, so that it vectorises
-      const int set = (k[x] + k[x + 1] + k[x + 2] >= 5) | (s[x] >> 7);
-      o[x] = static_cast<uint8_t>(-set);
-    }
+    InOverlappingBlocks(w, [&](int at, int n) { MajorityOrSeed(at, n, k, s, o); });
   }
 }
 
@@ -148,12 +197,18 @@ namespace {
 
 // e[x] = m[x] unless all four neighbours are set too (rows up and down, the
 // row's x - 1 and x + 1); n columns from m's second.
-HANDPOSE_VECTOR_CLONES
-void OutlineRow(int n, const uint8_t* __restrict up, const uint8_t* __restrict m,
-                const uint8_t* __restrict down, uint8_t* __restrict e) {
-  for (int x = 1; x <= n; ++x) {
+[[gnu::always_inline]] inline void OutlinePixelsFrom(int at, int n, const uint8_t* __restrict up,
+                                                     const uint8_t* __restrict m,
+                                                     const uint8_t* __restrict down,
+                                                     uint8_t* __restrict e) {
+  for (int x = at + 1; x <= at + n; ++x) {
     e[x] = static_cast<uint8_t>(m[x] & ~(up[x] & down[x] & m[x - 1] & m[x + 1]));
   }
+}
+
+HANDPOSE_VECTOR_CLONES
+void OutlineRow(int n, const uint8_t* up, const uint8_t* m, const uint8_t* down, uint8_t* e) {
+  InOverlappingBlocks(n, [&](int at, int count) { OutlinePixelsFrom(at, count, up, m, down, e); });
 }
 
 }  // namespace
@@ -297,16 +352,22 @@ void DownColumnsSum5(int n, const uint8_t* __restrict in, int stride, uint16_t* 
 
 // A box row's four planes (CoreWindowSums) from the core's row and the
 // frame's; the planes `plane` apart.
-HANDPOSE_VECTOR_CLONES
-void CorePlanesRow(int n, const uint8_t* __restrict bgr, const uint8_t* __restrict core,
-                   size_t plane, uint8_t* __restrict planes) {
-  for (int x = 0; x < n; ++x) {
+[[gnu::always_inline]] inline void CorePlanesPixels(int at, int n, const uint8_t* __restrict bgr,
+                                                    const uint8_t* __restrict core, size_t plane,
+                                                    uint8_t* __restrict planes) {
+  for (int x = at; x < at + n; ++x) {
     const uint8_t in = core[x] >> 7;  // 255 -> 1
     planes[x] = in;
     planes[plane + x] = static_cast<uint8_t>(in * bgr[3 * x]);
     planes[2 * plane + x] = static_cast<uint8_t>(in * bgr[3 * x + 1]);
     planes[3 * plane + x] = static_cast<uint8_t>(in * bgr[3 * x + 2]);
   }
+}
+
+HANDPOSE_VECTOR_CLONES
+void CorePlanesRow(int n, const uint8_t* bgr, const uint8_t* core, size_t plane, uint8_t* planes) {
+  InOverlappingBlocks(
+      n, [&](int at, int count) { CorePlanesPixels(at, count, bgr, core, plane, planes); });
 }
 
 // A column pass over h rows with a window of 2 radius + 1 rows: the rows whose

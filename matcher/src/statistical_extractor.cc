@@ -62,6 +62,11 @@ int Move(const cv::Rect& from, const cv::Rect& to) {
 // size every frame, and reallocating costs more than the work (page faults).
 cv::Mat Head(const cv::Mat& buffer, cv::Size size) { return buffer(cv::Rect({}, size)); }
 
+// Asks for the cache lines of n bytes from p, ahead of their use.
+void Prefetch(const uint8_t* p, int n) {
+  for (int b = 0; b < n; b += 64) __builtin_prefetch(p + b);
+}
+
 class StatisticalExtractor : public HandExtractor {
  public:
   StatisticalExtractor(const ExtractorOptions& options, const BackgroundModel& background);
@@ -123,6 +128,10 @@ class StatisticalExtractor : public HandExtractor {
   static constexpr int kEdgeClearance = 4;    // the hand keeps this far from the region's edge
   static constexpr int kFullFrameEvery = 15;  // frames
   static constexpr int kBridgeGap = 6;        // BridgeToForearm's: half the widest gap closed
+  // Classify asks for the frame's row this far ahead of the one it tests: a
+  // frame fresh from the camera or the decoder is in memory, not in the cache,
+  // and the region's rows are too short for the hardware to see a stream.
+  static constexpr int kPrefetchRows = 4;
 
   ExtractorOptions o_;
   cv::Size size_;
@@ -213,6 +222,14 @@ cv::Vec3f StatisticalExtractor::Gain(const cv::Mat& bgr) {
   // object) covering less than half the image does not move it.
   const cv::Rect away = last_box_.empty() ? cv::Rect() : Grown(last_box_, 8);
   for (auto& r : ratios_) r.clear();
+  // The samples are a cache line each, and a frame fresh from the camera or
+  // the decoder is in memory, not in the cache: all asked for at once first.
+  for (int y = gain_stride_ / 2; y < size_.height; y += gain_stride_) {
+    const uint8_t* row = bgr.ptr<uint8_t>(y);
+    for (int x = gain_stride_ / 2; x < size_.width; x += gain_stride_) {
+      __builtin_prefetch(row + 3 * x);
+    }
+  }
   const cv::Vec3f* m = gain_grid_.data();
   for (int y = gain_stride_ / 2; y < size_.height; y += gain_stride_) {
     const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
@@ -246,6 +263,9 @@ void StatisticalExtractor::Classify(const cv::Mat& bgr, const cv::Vec3f& ig) {
   test.dark3 = static_cast<float>(3 * o_.dark_background);
   for (int y = work_.y; y < work_.br().y; ++y) {
     const size_t at = static_cast<size_t>(y) * size_.width + work_.x;
+    if (y + kPrefetchRows < work_.br().y) {
+      Prefetch(bgr.ptr<uint8_t>(y + kPrefetchRows) + 3 * work_.x, 3 * work_.width);
+    }
     ClassifyRow(work_.width, bgr.ptr<uint8_t>(y) + 3 * work_.x, ig, &mb_[at], &mg_[at], &mr_[at],
                 &noise2_[at], &bright_margin_[at], test, strong_.ptr<uint8_t>(y) + work_.x,
                 weak_.ptr<uint8_t>(y) + work_.x, distance_.ptr<float>(y) + work_.x,
@@ -500,6 +520,9 @@ void StatisticalExtractor::Adapt(const cv::Mat& bgr, const cv::Vec3f& ig) {
     const int skip_to = row_has_hand ? std::clamp(hand.x + hand.width, 0, width) : width;
     const size_t row = static_cast<size_t>(y) * width;
     const uint8_t* frame = bgr.ptr<uint8_t>(y);
+    if (y + kAdaptRowStride < size_.height) {  // the next row this frame updates
+      Prefetch(bgr.ptr<uint8_t>(y + kAdaptRowStride), 3 * width);
+    }
     float *mb = &mb_[row], *mg = &mg_[row], *mr = &mr_[row];
     BlendTowards(skip_from, frame, ig, a, mb, mg, mr);
     BlendTowards(width - skip_to, frame + 3 * skip_to, ig, a, mb + skip_to, mg + skip_to,

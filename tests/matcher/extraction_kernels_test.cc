@@ -39,11 +39,14 @@ std::vector<cv::Point> OutlineByErosion(const cv::Mat& mask, const cv::Rect& box
 }
 
 TEST(OutlinePixels, AreTheErosionsDifference) {
-  const cv::Size size(67, 45);
+  // Widths under 64 pixels, and over (InOverlappingBlocks's blocks, the last
+  // of 32 and of 64).
+  const cv::Size size(163, 45);
   for (uint32_t seed = 0; seed < 40; ++seed) {
     const cv::Mat mask = RandomMask(seed, size);
-    for (const cv::Rect& box : {cv::Rect({}, size), cv::Rect(0, 0, 20, 45), cv::Rect(7, 5, 30, 21),
-                                cv::Rect(50, 30, 17, 15), cv::Rect(3, 0, 1, 1)}) {
+    for (const cv::Rect& box :
+         {cv::Rect({}, size), cv::Rect(0, 0, 20, 45), cv::Rect(7, 5, 30, 21),
+          cv::Rect(50, 30, 113, 15), cv::Rect(3, 0, 1, 1), cv::Rect(9, 2, 90, 40)}) {
       std::vector<cv::Point> outline;
       OutlinePixels(mask, box, &outline);
       EXPECT_EQ(outline, OutlineByErosion(mask, box)) << "seed " << seed << " box " << box;
@@ -63,7 +66,7 @@ TEST(OutlinePixels, OfAFilledImageIsEmptyAndOfALonePixelThePixel) {
 }
 
 TEST(MedianOrSeed, IsTheMedianBlurOrTheSeed) {
-  const cv::Size size(61, 40);
+  const cv::Size size(161, 40);
   for (uint32_t seed = 0; seed < 20; ++seed) {
     const cv::Mat weak = RandomMask(seed, size);
     cv::Mat seeds = cv::Mat::zeros(size, CV_8UC1);
@@ -71,12 +74,77 @@ TEST(MedianOrSeed, IsTheMedianBlurOrTheSeed) {
     cv::Mat median;
     cv::medianBlur(weak, median, 3);
     for (const cv::Rect& region :
-         {cv::Rect({}, size), cv::Rect(1, 1, 30, 20), cv::Rect(20, 10, 41, 30)}) {
+         {cv::Rect({}, size), cv::Rect(1, 1, 30, 20), cv::Rect(20, 10, 141, 30),
+          cv::Rect(5, 3, 90, 25), cv::Rect(0, 0, 128, 40)}) {
       cv::Mat out(region.size(), CV_8UC1);
       MedianOrSeed(weak, seeds, region, &out);
       const cv::Mat expected = median(region) | seeds(region);
       EXPECT_EQ(cv::countNonZero(out != expected), 0) << "seed " << seed << " region " << region;
     }
+  }
+}
+
+// A row whatever its length, as GCC's vector loop and InOverlappingBlocks
+// split it, gives the bits its pixels give one at a time.
+TEST(ClassifyRow, GivesEachPixelWhatItGivesAlone) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> level(0, 255), spread(1, 400), margin(0, 0.3f);
+  ColourTest test;
+  test.shadow = 0.45f, test.brighter = 1.4f, test.strong2 = 36, test.weak2 = 9, test.dark3 = 60;
+  const cv::Vec3f gain(1.1f, 0.95f, 1.02f);
+  for (const int n : {1, 31, 63, 64, 65, 90, 97, 128, 150, 191, 320}) {
+    std::vector<uint8_t> bgr(3 * n);
+    std::vector<float> mb(n), mg(n), mr(n), noise2(n), bright_margin(n);
+    for (int i = 0; i < n; ++i) {
+      mb[i] = level(rng), mg[i] = level(rng), mr[i] = level(rng);
+      noise2[i] = spread(rng), bright_margin[i] = margin(rng);
+      // Near the background half the time, so that every test answers both ways.
+      for (int c = 0; c < 3; ++c) {
+        const float mean = c == 0 ? mb[i] : c == 1 ? mg[i] : mr[i];
+        bgr[3 * i + c] = static_cast<uint8_t>(i % 2 ? level(rng) : std::min(mean + 3, 255.0f));
+      }
+    }
+    std::vector<uint8_t> strong(n), weak(n), strong1(n), weak1(n);
+    std::vector<float> distance(n), brightness(n), distance1(n), brightness1(n);
+    ClassifyRow(n, bgr.data(), gain, mb.data(), mg.data(), mr.data(), noise2.data(),
+                bright_margin.data(), test, strong.data(), weak.data(), distance.data(),
+                brightness.data());
+    for (int i = 0; i < n; ++i) {
+      ClassifyRow(1, &bgr[3 * i], gain, &mb[i], &mg[i], &mr[i], &noise2[i], &bright_margin[i], test,
+                  &strong1[i], &weak1[i], &distance1[i], &brightness1[i]);
+    }
+    EXPECT_EQ(strong, strong1) << n << " pixels";
+    EXPECT_EQ(weak, weak1) << n << " pixels";
+    EXPECT_EQ(distance, distance1) << n << " pixels";  // bit for bit: the same operations
+    EXPECT_EQ(brightness, brightness1) << n << " pixels";
+    if (n > 1) {  // both answers
+      EXPECT_GT(std::count(weak.begin(), weak.end(), 255), 0) << n << " pixels";
+      EXPECT_LT(std::count(weak.begin(), weak.end(), 255), n) << n << " pixels";
+    }
+  }
+}
+
+TEST(TextureHiddenRow, GivesEachPixelWhatItGivesAlone) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> sum(0, 25 * 255.0f), mean(0, 255), variance(0, 400);
+  for (const int n : {1, 33, 64, 65, 90, 97, 150, 200}) {
+    // Column sums for the row's pixels and the window's 4 columns past them.
+    std::vector<float> a(n + 4), aa(n + 4), ab(n + 4), mb(n), vb(n);
+    for (int i = 0; i < n + 4; ++i) {
+      a[i] = sum(rng) / 5, aa[i] = a[i] * a[i] / 5 * (1 + variance(rng) / 400);
+      ab[i] = a[i] * mean(rng) / 5;
+    }
+    for (int i = 0; i < n; ++i) mb[i] = mean(rng), vb[i] = variance(rng);
+    std::vector<uint8_t> weak(n, 0), weak1(n, 0);
+    for (int i = 0; i < n; i += 7) weak[i] = weak1[i] = 255;  // set stays set
+    const float per_pixel = 1.0f / 25, min_var = 16, max_ncc2 = 0.25f;
+    TextureHiddenRow(n, {a.data(), aa.data(), ab.data()}, mb.data(), vb.data(), per_pixel, min_var,
+                     max_ncc2, weak.data());
+    for (int i = 0; i < n; ++i) {
+      TextureHiddenRow(1, {&a[i], &aa[i], &ab[i]}, &mb[i], &vb[i], per_pixel, min_var, max_ncc2,
+                       &weak1[i]);
+    }
+    EXPECT_EQ(weak, weak1) << n << " pixels";
   }
 }
 
@@ -143,14 +211,15 @@ TEST(CoreWindowSums, AreTheErodedMasksWindowsPixelByPixel) {
   // The windows: the core's pixels and colours in the 5x5 window round each
   // pixel of the box, inside it, summed pixel by pixel (what TrimRim did
   // before).
-  const cv::Size size(64, 48);
+  const cv::Size size(164, 48);
   cv::Mat bgr(size, CV_8UC3);
   cv::RNG(11).fill(bgr, cv::RNG::UNIFORM, 0, 256);
   CoreWindowSums sums;
   for (uint32_t seed = 0; seed < 10; ++seed) {
     const cv::Mat mask = RandomMask(seed, size);
-    for (const cv::Rect& box : {cv::Rect({}, size), cv::Rect(5, 7, 33, 20), cv::Rect(60, 0, 4, 3),
-                                cv::Rect(0, 1, 64, 4), cv::Rect(30, 2, 1, 45)}) {
+    for (const cv::Rect& box :
+         {cv::Rect({}, size), cv::Rect(5, 7, 33, 20), cv::Rect(60, 0, 4, 3), cv::Rect(0, 1, 64, 4),
+          cv::Rect(30, 2, 1, 45), cv::Rect(10, 5, 90, 30)}) {
       cv::Mat core;
       cv::erode(mask(box), core, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
       sums.Compute(bgr, mask, box);
