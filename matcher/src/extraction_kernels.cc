@@ -342,32 +342,31 @@ void DownColumnsMin5(int n, const uint8_t* __restrict in, int stride, uint8_t* _
 }
 
 HANDPOSE_VECTOR_CLONES
-void DownColumnsSum5(int n, const uint8_t* __restrict in, int stride, uint16_t* __restrict out) {
+void DownColumnsSum5(int n, const uint64_t* __restrict in, int stride, uint64_t* __restrict out) {
   for (int i = 0; i < n; ++i) {
-    int sum = in[i];
+    uint64_t sum = in[i];
     for (int d = 1; d < 5; ++d) sum += in[i + d * stride];
-    out[i] = static_cast<uint16_t>(sum);
+    out[i] = sum;
   }
 }
 
-// A box row's four planes (CoreWindowSums) from the core's row and the
-// frame's; the planes `plane` apart.
-[[gnu::always_inline]] inline void CorePlanesPixels(int at, int n, const uint8_t* __restrict bgr,
-                                                    const uint8_t* __restrict core, size_t plane,
-                                                    uint8_t* __restrict planes) {
+// A box row's pixels (CoreWindowSums) from the core's row and the frame's:
+// 1, blue, green and red in 16-bit lanes where the core is set, 0 elsewhere.
+[[gnu::always_inline]] inline void CorePixelsFrom(int at, int n, const uint8_t* __restrict bgr,
+                                                  const uint8_t* __restrict core,
+                                                  uint64_t* __restrict pixels) {
   for (int x = at; x < at + n; ++x) {
-    const uint8_t in = core[x] >> 7;  // 255 -> 1
-    planes[x] = in;
-    planes[plane + x] = static_cast<uint8_t>(in * bgr[3 * x]);
-    planes[2 * plane + x] = static_cast<uint8_t>(in * bgr[3 * x + 1]);
-    planes[3 * plane + x] = static_cast<uint8_t>(in * bgr[3 * x + 2]);
+    const uint64_t in = core[x] >> 7;  // 255 -> 1
+    const uint64_t word = 1 | static_cast<uint64_t>(bgr[3 * x]) << 16 |
+                          static_cast<uint64_t>(bgr[3 * x + 1]) << 32 |
+                          static_cast<uint64_t>(bgr[3 * x + 2]) << 48;
+    pixels[x] = word * in;
   }
 }
 
 HANDPOSE_VECTOR_CLONES
-void CorePlanesRow(int n, const uint8_t* bgr, const uint8_t* core, size_t plane, uint8_t* planes) {
-  InOverlappingBlocks(
-      n, [&](int at, int count) { CorePlanesPixels(at, count, bgr, core, plane, planes); });
+void CorePixelsRow(int n, const uint8_t* bgr, const uint8_t* core, uint64_t* pixels) {
+  InOverlappingBlocks(n, [&](int at, int count) { CorePixelsFrom(at, count, bgr, core, pixels); });
 }
 
 // A column pass over h rows with a window of 2 radius + 1 rows: the rows whose
@@ -415,28 +414,28 @@ void WindowMax7x7::Compute(const cv::Mat& src, const cv::Rect& area) {
 void CoreWindowSums::Compute(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& box) {
   box_ = box;
   Erode(mask);
-  const int w = box.width, h = box.height, r = kRadius;
-  const size_t plane = static_cast<size_t>(box.area());
-  planes_.resize(4 * plane);
-  columns_.resize(4 * plane);
+  const int w = box.width, h = box.height, r = kRadius, stride = stride_;
+  const size_t n = static_cast<size_t>(h) * stride;
+  pixels_.assign(n, 0);
+  columns_.resize(n);
   for (int y = 0; y < h; ++y) {
-    CorePlanesRow(w, bgr.ptr<uint8_t>(box.y + y) + 3 * box.x, &core_[y * stride_], plane,
-                  &planes_[y * w]);
+    CorePixelsRow(w, bgr.ptr<uint8_t>(box.y + y) + 3 * box.x, &core_[y * stride],
+                  &pixels_[y * stride + r]);
   }
-  for (int k = 0; k < 4; ++k) {
-    const uint8_t* in = &planes_[k * plane];
-    uint16_t* out = &columns_[k * plane];
-    ByRows(
-        h, r, [&](int y, int rows) { DownColumnsSum5(rows * w, &in[(y - r) * w], w, &out[y * w]); },
-        [&](int y) {
-          const int from = std::max(y - r, 0), to = std::min(y + r + 1, h);
-          for (int x = 0; x < w; ++x) {
-            int sum = 0;
-            for (int k2 = from; k2 < to; ++k2) sum += in[k2 * w + x];
-            out[y * w + x] = static_cast<uint16_t>(sum);
-          }
-        });
-  }
+  // Down the columns, the padding's zeros with them.
+  ByRows(
+      h, r,
+      [&](int y, int rows) {
+        DownColumnsSum5(rows * stride, &pixels_[(y - r) * stride], stride, &columns_[y * stride]);
+      },
+      [&](int y) {
+        const int from = std::max(y - r, 0), to = std::min(y + r + 1, h);
+        uint64_t* o = &columns_[y * stride];
+        std::fill_n(o, stride, 0);
+        for (int k = from; k < to; ++k) {
+          for (int x = 0; x < stride; ++x) o[x] += pixels_[k * stride + x];
+        }
+      });
 }
 
 void CoreWindowSums::Erode(const cv::Mat& mask) {

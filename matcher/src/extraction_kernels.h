@@ -150,7 +150,9 @@ class WindowMax7x7 {
 // the image's edge counts as set), bit for bit. TrimRim asks the core's
 // pixels and colour sums in the 5x5 window round each of about a thousand
 // outline pixels a frame, inside the box; the box's column sums once (the 5
-// rows round each pixel, per plane) make a window 5 columns' sums. Integer
+// rows round each pixel) make a window 5 columns' sums. The four sums of a
+// pixel are 16-bit lanes of one 64-bit word (a window holds at most 25 x 255,
+// so no lane carries into the next), and a window is 5 words added. Integer
 // sums: the same as pixel by pixel, bit for bit.
 class CoreWindowSums {
  public:
@@ -165,30 +167,29 @@ class CoreWindowSums {
   // The core's pixels in the window round p (frame coordinates, inside the
   // box), and the sums of their blue, green and red.
   cv::Vec4i Window(cv::Point p) const {
-    const int w = box_.width, x = p.x - box_.x;
-    const int from = std::max(x - kRadius, 0), to = std::min(x + kRadius + 1, w);
-    const size_t plane = static_cast<size_t>(box_.area());
-    const uint16_t* row = &columns_[static_cast<size_t>(p.y - box_.y) * w];
-    cv::Vec4i sums(0, 0, 0, 0);
-    for (int k = 0; k < 4; ++k) {
-      for (int c = from; c < to; ++c) sums[k] += row[k * plane + c];
-    }
-    return sums;
+    // The columns past the box's sides are zero: the window is cut there.
+    const uint64_t* c = &columns_[static_cast<size_t>(p.y - box_.y) * stride_ + (p.x - box_.x)];
+    const uint64_t sums = c[0] + c[1] + c[2] + c[3] + c[4];
+    return {static_cast<int>(sums & 0xffff), static_cast<int>((sums >> 16) & 0xffff),
+            static_cast<int>((sums >> 32) & 0xffff), static_cast<int>(sums >> 48)};
   }
 
  private:
   void Erode(const cv::Mat& mask);  // into core_
 
   cv::Rect box_;
-  int stride_ = 0;  // a row of the erosion's arrays: the box's width and the window's padding
+  // A row of the arrays below: the box's width and the window's padding
+  // (kRadius each side).
+  int stride_ = 0;
   // The mask's rows round the box, padded (past the image's edge: set), their
-  // minima along the rows; then down the columns (the core over the box).
+  // minima along the rows; then down the columns (the core over the box, from
+  // each row's first element).
   std::vector<uint8_t> padded_, rows_, core_;
-  // Four planes of the box, one after the other, a row box_.width: the core's
-  // pixels (1) and their blue, green and red (0 elsewhere); then their sums
-  // over the window's rows (column sums), in the same layout.
-  std::vector<uint8_t> planes_;
-  std::vector<uint16_t> columns_;
+  // Per pixel of the box, from each row's kRadius-th element (zero in the
+  // padding): 1 and its blue, green and red if in the core (0 otherwise), as
+  // the 16-bit lanes of a word from the lowest; then their sums over the
+  // window's rows (column sums), in the same layout.
+  std::vector<uint64_t> pixels_, columns_;
 };
 
 }  // namespace handpose
