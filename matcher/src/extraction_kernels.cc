@@ -159,6 +159,9 @@ bool EnclosesBackground(const std::vector<PixelRun>& runs, const cv::Rect& area)
   };
   std::vector<Gap> gaps;
   std::vector<int> parent;
+  // A row has one gap more than set runs at most: room once, not a growth a row.
+  gaps.reserve(runs.size() + area.height);
+  parent.reserve(runs.size() + area.height);
   size_t next = 0, above = 0;  // the next set run; the first gap of the row above
   for (int y = area.y; y < area.br().y; ++y) {
     const size_t row = gaps.size();
