@@ -115,8 +115,9 @@ class StatisticalExtractor : public HandExtractor {
   // four times a webcam's noise): the tuning seed's clutter gains, pinch gaps
   // (whose background differs from the hand) stay.
   static constexpr double kHoleColourMatch = 12.0;
-  static constexpr int kTrimPasses = 3;                       // TrimRim's
-  static constexpr int kAdaptRowStride = 8;                   // Adapt updates every 8th row a frame
+  static constexpr int kTrimPasses = 3;      // TrimRim's
+  static constexpr uint8_t kQueued = 254;    // TrimRim's mark of a queued candidate (set)
+  static constexpr int kAdaptRowStride = 8;  // Adapt updates every 8th row a frame
   static constexpr int kTextureRadius = WindowSums::kRadius;  // the texture window's
   // Gain's samples: a grid of about this many, whatever the frame's size (a
   // median of a few hundred is steady to a fraction of a grey level).
@@ -456,7 +457,14 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   // whose colour is not half hand's (HandShare, the costlier test): each list
   // takes a slot for every pixel tested and keeps it when it passes.
   const float faint_factor = 1 / (kRimShare * kRimShare);
+  // The next pass's candidates are marked in the mask as they are queued
+  // (kQueued, set for every test), so that a pixel beside two trimmed ones is
+  // tested once (a fifth of them were twice); set again before their pass.
+  const auto unmark = [&] {
+    for (const cv::Point& p : candidates_) mask->at<uint8_t>(p) = 255;
+  };
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
+    if (pass > 0) unmark();
     faint_.resize(candidates_.size());
     size_t faint = 0;
     for (const cv::Point& p : candidates_) {
@@ -478,15 +486,20 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
     for (const cv::Point& p : trimmed_) {
       for (const cv::Point& q :
            {p + cv::Point(1, 0), p - cv::Point(1, 0), p + cv::Point(0, 1), p - cv::Point(0, 1)}) {
-        // Read inside the box whatever q is; kept when q is in it and set.
+        // Read inside the box whatever q is; kept when q is in it, set and
+        // not queued yet.
         const cv::Point in(std::clamp(q.x, box.x, box.br().x - 1),
                            std::clamp(q.y, box.y, box.br().y - 1));
+        uint8_t& m = mask->at<uint8_t>(in);
+        const bool queue = (q == in) & (m == 255);
+        m -= queue * (255 - kQueued);
         candidates_[next] = q;
-        next += (q == in) & (mask->at<uint8_t>(in) != 0);
+        next += queue;
       }
     }
     candidates_.resize(next);
   }
+  unmark();  // those queued for a pass after the last
 }
 
 float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, cv::Point p) const {
