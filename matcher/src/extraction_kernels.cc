@@ -385,6 +385,11 @@ void ByRows(int h, int radius, const Inner& inner, const Edge& edge) {
 
 }  // namespace
 
+void WindowMax7x7::Reserve(cv::Size most) {
+  const size_t n = static_cast<size_t>(most.height) * (most.width + 2 * kRadius);
+  for (auto* v : {&padded_, &rows_, &out_}) v->resize(n);
+}
+
 void WindowMax7x7::Compute(const cv::Mat& src, const cv::Rect& area) {
   area_ = area;
   const int w = area.width, h = area.height, r = kRadius;
@@ -412,6 +417,12 @@ void WindowMax7x7::Compute(const cv::Mat& src, const cv::Rect& area) {
           for (int x = 0; x < w; ++x) o[x] = std::max(o[x], row[x]);
         }
       });
+}
+
+void CoreWindowSums::Reserve(cv::Size most) {
+  const size_t n = static_cast<size_t>(most.height + 2 * kRadius) * (most.width + 2 * kRadius);
+  for (auto* v : {&padded_, &rows_, &core_}) v->resize(n);
+  for (auto* v : {&pixels_, &columns_}) v->resize(n);
 }
 
 void CoreWindowSums::Compute(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& box) {

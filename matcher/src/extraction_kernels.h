@@ -129,6 +129,10 @@ void TextureHiddenRow(int n, const WindowSums::Columns& columns, const float* mb
 // rectangle with BORDER_CONSTANT | BORDER_ISOLATED, bit for bit.
 class WindowMax7x7 {
  public:
+  // Makes room for areas up to `most` (a frame) and touches it: Compute then
+  // allocates nothing and faults in no page (a frame-sized array is larger
+  // than the allocator keeps, and a new one costs a page fault every 4 KiB).
+  void Reserve(cv::Size most);
   void Compute(const cv::Mat& src, const cv::Rect& area);
   // At p (frame coordinates, inside the area).
   float At(cv::Point p) const {
@@ -158,6 +162,8 @@ class CoreWindowSums {
  public:
   static constexpr int kRadius = 2;  // the window's half side
 
+  // Room for boxes up to `most` (a frame), as WindowMax7x7::Reserve.
+  void Reserve(cv::Size most);
   // `mask` is the frame's (0 or 255), `bgr` the frame.
   void Compute(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& box);
   // Whether p (frame coordinates, inside the box) is in the core.

@@ -182,6 +182,11 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
   Precompute(background.Mean(), background.Spread());
   for (cv::Mat* m : {&distance_, &brightness_}) m->create(size_, CV_32FC1);
   for (cv::Mat* m : {&strong_, &weak_, &majority_}) m->create(size_, CV_8UC1);
+  // At their largest once here: grown as the hand's box grows, they would
+  // fault their pages in again each time (a sixth of a short clip's time
+  // with a large hand).
+  nearby_.Reserve(size_);
+  core_sums_.Reserve(size_);
 }
 
 void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread) {
