@@ -10,6 +10,41 @@
 
 namespace handpose {
 
+float KthSmallest(std::vector<float>* values, size_t k, std::vector<float>* spare) {
+  std::vector<float>& v = *values;
+  spare->resize(v.size());
+  size_t lo = 0, hi = v.size();  // k is in [lo, hi)
+  constexpr size_t kFew = 16;    // left to std::nth_element
+  while (hi - lo > kFew) {
+    // The median of three as the pivot; those below it to the front of the
+    // spare, those above it to its back, each element stored at both ends'
+    // next slot and the ends moved by the comparisons.
+    const float a = v[lo], b = v[lo + (hi - lo) / 2], c = v[hi - 1];
+    const float pivot = std::max(std::min(a, b), std::min(std::max(a, b), c));
+    float* out = spare->data() + lo;
+    size_t below = 0, above = 0;
+    const size_t n = hi - lo;
+    for (size_t i = lo; i < hi; ++i) {
+      const float x = v[i];
+      out[below] = x;
+      out[n - 1 - above] = x;
+      below += x < pivot;
+      above += x > pivot;
+    }
+    if (k < lo + below) {
+      std::copy_n(out, below, v.begin() + lo);
+      hi = lo + below;
+    } else if (k >= hi - above) {
+      std::copy_n(out + n - above, above, v.begin() + (hi - above));
+      lo = hi - above;
+    } else {
+      return pivot;  // among those equal to it
+    }
+  }
+  std::nth_element(v.begin() + lo, v.begin() + k, v.begin() + hi);
+  return v[k];
+}
+
 namespace {
 
 // ClassifyRow's pixels from `at` to at + n.

@@ -29,6 +29,13 @@ struct ColourTest {
   float dark3 = 0;     // a background whose channels sum to less: a plain difference
 };
 
+// The k-th smallest of `values` (k < its size), the value std::nth_element
+// puts at k; `values` is reordered and `spare` used. Its partitions do not
+// branch on the data: over a noisy frame the gain's ratios are random, and
+// std::nth_element's branches, mispredicted about every other element, cost
+// eight times what they do over a clean one.
+float KthSmallest(std::vector<float>* values, size_t k, std::vector<float>* spare);
+
 // One row of n pixels: `bgr` the frame's bytes, `gain` per channel; the
 // background's mean channels mb, mg, mr, noise variance and brightness margin
 // per pixel. Out: strong and weak (0 or 255), the squared colour distance to

@@ -144,6 +144,7 @@ class StatisticalExtractor : public HandExtractor {
   // rather than a cache line per sample of the arrays above.
   std::vector<cv::Vec3f> gain_grid_;
   std::array<std::vector<float>, 3> ratios_;  // Gain's samples, reused
+  std::vector<float> spare_;                  // Gain's median's
 
   RunPieces final_pieces_;             // BridgeToForearm's: the pieces of the trimmed mask
   std::vector<cv::Rect> piece_boxes_;  // and their boxes (frame coordinates)
@@ -252,8 +253,7 @@ cv::Vec3f StatisticalExtractor::Gain(const cv::Mat& bgr) {
   for (int c = 0; c < 3; ++c) {
     std::vector<float>& r = ratios_[c];
     if (r.size() < 50) continue;  // too little background seen: assume no change
-    std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
-    g[c] = std::clamp(r[r.size() / 2], 0.3f, 3.0f);
+    g[c] = std::clamp(KthSmallest(&r, r.size() / 2, &spare_), 0.3f, 3.0f);
   }
   return g;
 }

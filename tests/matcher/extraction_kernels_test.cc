@@ -84,6 +84,24 @@ TEST(MedianOrSeed, IsTheMedianBlurOrTheSeed) {
   }
 }
 
+TEST(KthSmallest, IsWhatNthElementPutsAtK) {
+  std::mt19937 rng(9);
+  std::vector<float> spare;
+  for (int trial = 0; trial < 400; ++trial) {
+    const size_t n = 1 + trial % 300;
+    // Distinct values, and few distinct values (ties round the pivots).
+    std::uniform_real_distribution<float> value(0.2f, 3.0f);
+    std::uniform_int_distribution<int> level(0, 4);
+    std::vector<float> v(n);
+    for (float& x : v) x = trial % 2 ? value(rng) : 0.5f * level(rng);
+    for (const size_t k : {size_t{0}, n / 2, n - 1}) {
+      std::vector<float> want = v, got = v;
+      std::nth_element(want.begin(), want.begin() + k, want.end());
+      ASSERT_EQ(KthSmallest(&got, k, &spare), want[k]) << n << " values, k " << k;
+    }
+  }
+}
+
 // A row whatever its length, as GCC's vector loop and InOverlappingBlocks
 // split it, gives the bits its pixels give one at a time.
 TEST(ClassifyRow, GivesEachPixelWhatItGivesAlone) {
