@@ -184,12 +184,12 @@ void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& re
   }
 }
 
-bool EnclosesBackground(const std::vector<PixelRun>& runs, const cv::Rect& area) {
+void FindHoles(const std::vector<PixelRun>& runs, const cv::Rect& area, Holes* holes) {
   // The unset runs of each row (between the set ones and the area's edges),
   // joined down the rows where they overlap (4-connected); a piece is open
   // when one of its runs is on the area's edge.
   struct Gap {
-    int from, to;
+    int y, from, to;
     bool open;
   };
   std::vector<Gap> gaps;
@@ -204,7 +204,7 @@ bool EnclosesBackground(const std::vector<PixelRun>& runs, const cv::Rect& area)
     int x = area.x;
     const auto add_gap = [&](int to) {
       if (to <= x) return;
-      gaps.push_back({x, to, edge_row || x == area.x || to == area.br().x});
+      gaps.push_back({y, x, to, edge_row || x == area.x || to == area.br().x});
       parent.push_back(static_cast<int>(parent.size()));
     };
     for (; next < runs.size() && runs[next].y == y; ++next) {
@@ -225,10 +225,21 @@ bool EnclosesBackground(const std::vector<PixelRun>& runs, const cv::Rect& area)
   for (size_t i = 0; i < gaps.size(); ++i) {
     open[UnionFindRoot(parent, static_cast<int>(i))] |= gaps[i].open;
   }
+  // The closed pieces, numbered in the order their first run comes.
+  holes->runs.clear();
+  holes->boxes.clear();
+  std::vector<int> hole_of(gaps.size(), -1);
   for (size_t i = 0; i < gaps.size(); ++i) {
-    if (parent[i] == static_cast<int>(i) && !open[i]) return true;
+    const int root = UnionFindRoot(parent, static_cast<int>(i));
+    if (open[root]) continue;
+    if (hole_of[root] < 0) {
+      hole_of[root] = static_cast<int>(holes->boxes.size());
+      holes->boxes.emplace_back();
+    }
+    const Gap& g = gaps[i];
+    holes->runs.push_back({g.y, g.from, g.to, hole_of[root]});
+    holes->boxes[hole_of[root]] |= cv::Rect(g.from, g.y, g.to - g.from, 1);
   }
-  return false;
 }
 
 namespace {

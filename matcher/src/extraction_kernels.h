@@ -56,13 +56,19 @@ void BlendTowards(int n, const uint8_t* bgr, const cv::Vec3f& gain, float rate, 
 // valid one pixel round `region` inside the frame. `out` is region-sized.
 void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& region, cv::Mat* out);
 
-// Whether the set pixels of `runs` (in raster order, inside `area`, their
-// bounding box) enclose background: a 4-connected piece of the area's unset
-// pixels that reaches none of its edges, what cv::findContours with
-// RETR_CCOMP gives as a hole of the area's image (it takes the set pixels
-// 8-connected, and past the image's edge as unset). A hand's mask has none
-// in most frames, and this costs a small part of findContours's pass.
-bool EnclosesBackground(const std::vector<PixelRun>& runs, const cv::Rect& area);
+// The background that the set pixels of `runs` (in raster order, inside
+// `area`, their bounding box) enclose: the 4-connected pieces of the area's
+// unset pixels that reach none of its edges, what cv::findContours with
+// RETR_CCOMP gives as holes of the area's image (it takes the set pixels
+// 8-connected, and past the image's edge as unset). Into `holes` (cleared):
+// their runs in raster order, `piece` the hole's index in `boxes`, their
+// bounding boxes. A hand's mask has none in most frames, and this costs a
+// small part of findContours's pass.
+struct Holes {
+  std::vector<PixelRun> runs;
+  std::vector<cv::Rect> boxes;
+};
+void FindHoles(const std::vector<PixelRun>& runs, const cv::Rect& area, Holes* holes);
 
 // Whether p is on the outline of the binary image `mask`: set, with a
 // 4-neighbour not set; past the image's edge counts as set. Without a branch

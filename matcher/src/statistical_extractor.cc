@@ -167,6 +167,7 @@ class StatisticalExtractor : public HandExtractor {
   RunPieces pieces_;                                 // Connect's: the pieces of weak evidence
   std::vector<PixelRun> kept_runs_;                  // Connect's: those kept, frame coordinates
   std::vector<uint8_t> seeded_;   // per piece: holds a strong pixel (then: kept, 255)
+  Holes holes_;                   // Connect's: the background the kept pieces enclose
   cv::Rect hand_box_, kept_box_;  // the largest kept piece's box; that of all kept
   cv::Rect last_box_;             // hand_box_ of the last frame (empty: none)
   int last_move_ = kMaxReach;     // pixels a side of the hand's box moved last (Reach())
@@ -333,13 +334,29 @@ void StatisticalExtractor::Connect(const cv::Mat& bgr, cv::Mat* mask) {
     if (run.piece == hand) hand_box_ |= r;
     kept_runs_.push_back({r.y, r.x, r.br().x, run.piece});
   }
-  // Most frames' masks have no hole, and then findContours's pass over the
-  // box is not needed.
-  if (o_.fill_holes <= 0 || !EnclosesBackground(kept_runs_, kept_box_)) return;
   // Holes: background pieces enclosed by the mask, filled when small (a finger
   // crossing a background of its own colour) or when the frame inside has the
   // colour of the hand round them (a palm over a patch of its own colour),
-  // left otherwise (the gap of a pinch shows the background).
+  // left otherwise (the gap of a pinch shows the background). Most frames'
+  // masks have none, and then findContours's pass over the box is not needed.
+  if (o_.fill_holes <= 0) return;
+  FindHoles(kept_runs_, kept_box_, &holes_);
+  if (holes_.boxes.empty()) return;
+  // "Small" is the area of the hole's contour: a polygon through the centres
+  // of the hand's pixels round it, so inside the hole's box grown by one
+  // pixel. When every hole's box says it is small, they are filled as they
+  // are, without tracing them (sensor noise makes such holes in about two
+  // frames of three; findContours would cost 20 us a frame then).
+  const bool all_small = std::all_of(
+      holes_.boxes.begin(), holes_.boxes.end(),
+      [&](const cv::Rect& b) { return (b.width + 1) * (b.height + 1) <= o_.fill_holes; });
+  if (all_small) {
+    for (const PixelRun& run : holes_.runs) {
+      uint8_t* row = mask->ptr<uint8_t>(run.y);
+      std::fill(row + run.from, row + run.to, 255);
+    }
+    return;
+  }
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
   cv::Mat kept = (*mask)(kept_box_);

@@ -261,8 +261,25 @@ TEST(CoreWindowSums, AreTheErodedMasksWindowsPixelByPixel) {
   }
 }
 
-TEST(EnclosesBackground, IsWhetherFindContoursFindsAHole) {
-  // Random masks, and rings (a hole for certain) and the same ring opened.
+// The holes findContours finds (RETR_CCOMP), filled as the extractor fills
+// them (drawContours, FILLED): the oracle of FindHoles.
+cv::Mat FilledByContours(const cv::Mat& mask, const cv::Rect& box, int* holes) {
+  std::vector<std::vector<cv::Point>> contours, inner;
+  std::vector<cv::Vec4i> hierarchy;
+  cv::findContours(mask(box).clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+  for (size_t i = 0; i < contours.size(); ++i) {
+    if (hierarchy[i][3] >= 0) inner.push_back(contours[i]);
+  }
+  *holes = static_cast<int>(inner.size());
+  cv::Mat filled = mask.clone();
+  cv::Mat in_box = filled(box);
+  if (!inner.empty()) cv::drawContours(in_box, inner, -1, 255, cv::FILLED);
+  return filled;
+}
+
+TEST(FindHoles, AreFindContoursHolesPixelForPixel) {
+  // Random masks, rings (a hole for certain) and the same ring opened, and
+  // speckle of single unset pixels in a filled square (noise's holes).
   const cv::Size size(60, 44);
   int with_holes = 0, without = 0;
   for (uint32_t seed = 0; seed < 300; ++seed) {
@@ -272,21 +289,33 @@ TEST(EnclosesBackground, IsWhetherFindContoursFindsAHole) {
       cv::circle(mask, {30, 22}, 12, 255, 3);
       if (seed % 2) cv::line(mask, {30, 22}, {30, 0}, 0, 2);  // opened to the top
       mask.at<uint8_t>(seed % size.height, (5 * seed) % size.width) ^= 255;
+    } else if (seed % 3 == 2) {
+      mask.setTo(0);
+      mask(cv::Rect(8, 6, 40, 30)).setTo(255);
+      std::mt19937 rng(seed);
+      for (int i = 0; i < 12; ++i) {
+        mask.at<uint8_t>(7 + rng() % 28, 9 + rng() % 38) = 0;
+      }
     }
     const cv::Rect box = cv::boundingRect(mask);
     if (box.empty()) continue;
     RunPieces pieces;
     FindRunPieces(mask, &pieces);
-    std::vector<std::vector<cv::Point>> contours;
-    std::vector<cv::Vec4i> hierarchy;
-    cv::findContours(mask(box).clone(), contours, hierarchy, cv::RETR_CCOMP,
-                     cv::CHAIN_APPROX_SIMPLE);
-    const bool hole = std::any_of(hierarchy.begin(), hierarchy.end(),
-                                  [](const cv::Vec4i& h) { return h[3] >= 0; });
-    (hole ? with_holes : without)++;
-    EXPECT_EQ(EnclosesBackground(pieces.runs, box), hole) << "seed " << seed;
+    Holes holes;
+    FindHoles(pieces.runs, box, &holes);
+    int expected_holes = 0;
+    const cv::Mat want = FilledByContours(mask, box, &expected_holes);
+    (expected_holes > 0 ? with_holes : without)++;
+    EXPECT_EQ(holes.boxes.size(), static_cast<size_t>(expected_holes)) << "seed " << seed;
+    // Filling the holes' runs sets what drawContours sets.
+    cv::Mat got = mask.clone();
+    for (const PixelRun& run : holes.runs) {
+      ASSERT_TRUE(holes.boxes[run.piece].contains({run.from, run.y})) << "seed " << seed;
+      got(cv::Rect(run.from, run.y, run.to - run.from, 1)).setTo(255);
+    }
+    EXPECT_EQ(cv::countNonZero(got != want), 0) << "seed " << seed;
   }
-  EXPECT_GT(with_holes, 30);  // both answers are tried
+  EXPECT_GT(with_holes, 60);  // both answers are tried
   EXPECT_GT(without, 30);
 }
 
