@@ -33,7 +33,7 @@ struct ColourTest {
 // puts at k; `values` is reordered and `spare` used. Its partitions do not
 // branch on the data: over a noisy frame the gain's ratios are random, and
 // std::nth_element's branches, mispredicted about every other element, cost
-// eight times what they do over a clean one.
+// several times what they do over a clean one.
 float KthSmallest(std::vector<float>* values, size_t k, std::vector<float>* spare);
 
 // One row of n pixels: `bgr` the frame's bytes, `gain` per channel; the

@@ -185,8 +185,7 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
   for (cv::Mat* m : {&distance_, &brightness_}) m->create(size_, CV_32FC1);
   for (cv::Mat* m : {&strong_, &weak_, &majority_}) m->create(size_, CV_8UC1);
   // At their largest once here: grown as the hand's box grows, they would
-  // fault their pages in again each time (a sixth of a short clip's time
-  // with a large hand).
+  // fault their pages in again each time.
   nearby_.Reserve(size_);
   core_sums_.Reserve(size_);
 }
@@ -345,8 +344,8 @@ void StatisticalExtractor::Connect(const cv::Mat& bgr, cv::Mat* mask) {
   // "Small" is the area of the hole's contour: a polygon through the centres
   // of the hand's pixels round it, so inside the hole's box grown by one
   // pixel. When every hole's box says it is small, they are filled as they
-  // are, without tracing them (sensor noise makes such holes in about two
-  // frames of three; findContours would cost 20 us a frame then).
+  // are, without tracing them: sensor noise makes such holes in most frames,
+  // and findContours's trace of the box costs more than the rest of Connect.
   const bool all_small = std::all_of(
       holes_.boxes.begin(), holes_.boxes.end(),
       [&](const cv::Rect& b) { return (b.width + 1) * (b.height + 1) <= o_.fill_holes; });
@@ -481,7 +480,7 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   const float faint_factor = 1 / (kRimShare * kRimShare);
   // The next pass's candidates are marked in the mask as they are queued
   // (kQueued, set for every test), so that a pixel beside two trimmed ones is
-  // tested once (a fifth of them were twice); set again before their pass.
+  // tested once; set again before their pass.
   const auto unmark = [&] {
     for (const cv::Point& p : candidates_) mask->at<uint8_t>(p) = 255;
   };

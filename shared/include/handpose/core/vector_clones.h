@@ -23,7 +23,7 @@ namespace handpose {
 // as a row of pixels: GCC's AVX-512 loop takes 64 a step (four registers of
 // floats), its vector epilogue 32, and leaves the rest to a scalar loop that
 // costs several times as much an element, so that a row of a hundred-odd
-// pixels spends a third of its time there. With the element loop inlined into
+// pixels spends much of its time there. With the element loop inlined into
 // body (always_inline) and body into this, a block's count is a constant and
 // its loop vector code only.
 template <typename Body>
