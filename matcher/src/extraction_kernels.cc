@@ -171,8 +171,8 @@ void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& re
   std::vector<uint8_t> column(w + 2);  // set pixels of the 3 rows, per column from x - 1
   const int x0 = std::max(region.x - 1, 0), x1 = std::min(region.br().x + 1, width);
   uint8_t* c = column.data() + (x0 - (region.x - 1));
+  const auto row = [&](int y) { return weak.ptr<uint8_t>(std::clamp(y, 0, height - 1)) + x0; };
   for (int y = region.y; y < region.br().y; ++y) {
-    const auto row = [&](int yy) { return weak.ptr<uint8_t>(std::clamp(yy, 0, height - 1)) + x0; };
     const uint8_t *up = row(y - 1), *m = row(y), *down = row(y + 1);
     InOverlappingBlocks(x1 - x0, [&](int at, int n) { SumThreeRows(at, n, up, m, down, c); });
     if (region.x == 0) column[0] = column[1];
@@ -476,11 +476,13 @@ void CoreWindowSums::Compute(const cv::Mat& bgr, const cv::Mat& mask, const cv::
   Erode(mask);
   const int w = box.width, h = box.height, r = kRadius, stride = stride_;
   const size_t n = static_cast<size_t>(h) * stride;
-  pixels_.assign(n, 0);
+  pixels_.resize(n);
   columns_.resize(n);
   for (int y = 0; y < h; ++y) {
-    CorePixelsRow(w, bgr.ptr<uint8_t>(box.y + y) + 3 * box.x, &core_[y * stride],
-                  &pixels_[y * stride + r]);
+    uint64_t* row = &pixels_[y * stride];
+    std::fill_n(row, r, 0);  // the padding; the box's pixels between
+    std::fill_n(row + r + w, r, 0);
+    CorePixelsRow(w, bgr.ptr<uint8_t>(box.y + y) + 3 * box.x, &core_[y * stride], row + r);
   }
   // Down the columns, the padding's zeros with them.
   ByRows(
