@@ -4,6 +4,13 @@
 #include <cmath>
 
 namespace handpose {
+namespace {
+
+// Counts: far above the rounding of times to nanoseconds at the fastest speed,
+// far below a count.
+constexpr double kCountSlack = 1e-3;
+
+}  // namespace
 
 const char* SafetyStateName(SafetyState s) {
   switch (s) {
@@ -55,7 +62,11 @@ GuardedCommand SafetyGuard::Step(double t, bool hand, double confidence,
       continue;
     }
     const double speed = m == kSpread ? s.max_spread_speed : s.max_finger_speed;
-    const int step = static_cast<int>(std::floor(speed * dt));
+    // Timestamps come rounded (a ROS stamp to the nanosecond, a clip's frame
+    // time from its index): a step that is a whole number of counts at 30
+    // frames a second must not lose one to that rounding, or two front ends
+    // of the same clip command different counts.
+    const int step = static_cast<int>(std::floor(speed * dt + kCountSlack));
     const int delta = std::clamp(clamped - last_[m], -step, step);
     if (delta != clamped - last_[m]) out.limited = true;
     out.counts[m] = last_[m] + delta;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace handpose {
 namespace {
 
@@ -29,6 +31,29 @@ TEST(SafetyGuardTest, LimitsTheJointSpeed) {
   const GuardedCommand d = g.Step(0.2, true, 1, {15000, 0, 0, 0});
   EXPECT_TRUE(d.limited);
   EXPECT_EQ(d.counts[kF1], 2000);  // 10,000 counts/s for 0.1 s
+}
+
+// 3150 counts/s over a frame at 30 frames/s is 105 counts: the same with the
+// frame times rounded to nanoseconds (a ROS stamp) as with exact ones.
+TEST(SafetyGuardTest, SpeedLimitIsTheSameForTimesRoundedToNanoseconds) {
+  BarrettMapping m = Mapping(false);
+  m.safety.max_spread_speed = 3150;
+  for (const long long frame : {1, 46, 299}) {
+    MotorCounts step{};
+    for (const bool rounded : {false, true}) {
+      SafetyGuard g(m);
+      g.Reset({500, 0, 0, 0});
+      const auto time = [&](long long f) {
+        const double t = f / 30.0;
+        return rounded ? std::round(t * 1e9) / 1e9 : t;
+      };
+      g.Step(time(frame - 1), true, 1, {500, 0, 0, 0});
+      const GuardedCommand c = g.Step(time(frame), true, 1, {500, 0, 0, 3150});
+      if (!rounded) step = c.counts;
+      EXPECT_EQ(c.counts[kSpread], 105) << frame << (rounded ? " rounded" : "");
+      EXPECT_EQ(c.counts, step) << frame;
+    }
+  }
 }
 
 TEST(SafetyGuardTest, WatchdogHoldsWhenTrackingIsLost) {
