@@ -36,6 +36,7 @@
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <span>
 #include <vector>
 
 #include "extraction_kernels.h"
@@ -90,11 +91,14 @@ class StatisticalExtractor : public HandExtractor {
   bool OnFrameBorder(const cv::Rect& box) const {
     return box.x == 0 || box.y == 0 || box.br().x == size_.width || box.br().y == size_.height;
   }
-  // The frame inside `hole` (a contour of `kept`, the mask over kept_box_)
-  // has the colour of the hand round it: the hand over a background of its
-  // own colour, not a gap.
-  bool HandColouredHole(const cv::Mat& bgr, const cv::Mat& kept,
-                        const std::vector<cv::Point>& hole) const;
+  // Into the mask: holes_ (FindHoles of the kept pieces) that are small or
+  // HandColouredHole.
+  void FillHoles(const cv::Mat& bgr, cv::Mat* mask);
+  // The frame inside a hole of the mask (its box and runs) has the colour of
+  // the mask's pixels round it: the hand over a background of its own
+  // colour, not a gap.
+  bool HandColouredHole(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& box,
+                        std::span<const PixelRun> runs);
   void TrimRim(const cv::Mat& bgr, const cv::Vec3f& inverse_gain,
                cv::Mat* mask);  // edge pixels less than half hand
   // The share of p's colour that is the hand's (0: its background's, 1: the
@@ -163,16 +167,18 @@ class StatisticalExtractor : public HandExtractor {
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
   cv::Rect textured_box_;
 
-  std::vector<std::vector<cv::Point>> small_holes_;  // Connect's, reused
-  RunPieces pieces_;                                 // Connect's: the pieces of weak evidence
-  std::vector<PixelRun> kept_runs_;                  // Connect's: those kept, frame coordinates
-  std::vector<uint8_t> seeded_;   // per piece: holds a strong pixel (then: kept, 255)
-  Holes holes_;                   // Connect's: the background the kept pieces enclose
-  cv::Rect hand_box_, kept_box_;  // the largest kept piece's box; that of all kept
-  cv::Rect last_box_;             // hand_box_ of the last frame (empty: none)
-  int last_move_ = kMaxReach;     // pixels a side of the hand's box moved last (Reach())
-  int phase_ = 0;                 // the first row Adapt updates next
-  int frames_since_full_ = 0;     // frames since one was segmented whole
+  RunPieces pieces_;                          // Connect's: the pieces of weak evidence
+  std::vector<PixelRun> kept_runs_;           // Connect's: those kept, frame coordinates
+  std::vector<uint8_t> seeded_;               // per piece: holds a strong pixel (then: kept, 255)
+  Holes holes_;                               // FillHoles's: the background the kept pieces enclose
+  std::vector<PixelRun> hole_runs_;           // their runs, hole by hole,
+  std::vector<size_t> first_run_, next_run_;  // from the first of each hole
+  cv::Mat near_hole_;                         // HandColouredHole's (frame-sized)
+  cv::Rect hand_box_, kept_box_;              // the largest kept piece's box; that of all kept
+  cv::Rect last_box_;                         // hand_box_ of the last frame (empty: none)
+  int last_move_ = kMaxReach;  // pixels a side of the hand's box moved last (Reach())
+  int phase_ = 0;              // the first row Adapt updates next
+  int frames_since_full_ = 0;  // frames since one was segmented whole
 };
 
 StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
@@ -183,7 +189,7 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
           std::max(1, static_cast<int>(std::lround(std::sqrt(size_.area() / kGainSamples))))) {
   Precompute(background.Mean(), background.Spread());
   for (cv::Mat* m : {&distance_, &brightness_}) m->create(size_, CV_32FC1);
-  for (cv::Mat* m : {&strong_, &weak_, &majority_}) m->create(size_, CV_8UC1);
+  for (cv::Mat* m : {&strong_, &weak_, &majority_, &near_hole_}) m->create(size_, CV_8UC1);
   // At their largest once here: grown as the hand's box grows, they would
   // fault their pages in again each time.
   nearby_.Reserve(size_);
@@ -333,42 +339,41 @@ void StatisticalExtractor::Connect(const cv::Mat& bgr, cv::Mat* mask) {
     if (run.piece == hand) hand_box_ |= r;
     kept_runs_.push_back({r.y, r.x, r.br().x, run.piece});
   }
-  // Holes: background pieces enclosed by the mask, filled when small (a finger
-  // crossing a background of its own colour) or when the frame inside has the
-  // colour of the hand round them (a palm over a patch of its own colour),
-  // left otherwise (the gap of a pinch shows the background). Most frames'
-  // masks have none, and then findContours's pass over the box is not needed.
-  if (o_.fill_holes <= 0) return;
+  FillHoles(bgr, mask);
+}
+
+void StatisticalExtractor::FillHoles(const cv::Mat& bgr, cv::Mat* mask) {
+  // Holes: background pieces enclosed by the mask, filled when the frame
+  // inside has the colour of the hand round them (the hand over a background
+  // of its own colour: a finger crossing it, a palm over a patch, sensor
+  // noise) or they are tiny (a pixel's colour alone says little), left
+  // otherwise (the gap of a pinch, or between touching fingers, shows the
+  // background: filling small holes whatever their colour gave the tuning
+  // seed worse angles). From the runs of the kept pieces: most frames' masks
+  // have none, and tracing the holes' contours (cv::findContours) cost more
+  // than the rest of Connect.
+  if (o_.fill_holes <= 0 || kept_box_.empty()) return;
   FindHoles(kept_runs_, kept_box_, &holes_);
-  if (holes_.boxes.empty()) return;
-  // "Small" is the area of the hole's contour: a polygon through the centres
-  // of the hand's pixels round it, so inside the hole's box grown by one
-  // pixel. When every hole's box says it is small, they are filled as they
-  // are, without tracing them: sensor noise makes such holes in most frames,
-  // and findContours's trace of the box costs more than the rest of Connect.
-  const bool all_small = std::all_of(
-      holes_.boxes.begin(), holes_.boxes.end(),
-      [&](const cv::Rect& b) { return (b.width + 1) * (b.height + 1) <= o_.fill_holes; });
-  if (all_small) {
-    for (const PixelRun& run : holes_.runs) {
+  const size_t count = holes_.boxes.size();
+  if (count == 0) return;
+  // The runs hole by hole (a counting sort), for HandColouredHole.
+  first_run_.assign(count + 1, 0);
+  for (const PixelRun& run : holes_.runs) ++first_run_[run.piece + 1];
+  std::partial_sum(first_run_.begin(), first_run_.end(), first_run_.begin());
+  hole_runs_.resize(holes_.runs.size());
+  next_run_.assign(first_run_.begin(), first_run_.end() - 1);
+  for (const PixelRun& run : holes_.runs) hole_runs_[next_run_[run.piece]++] = run;
+  for (size_t i = 0; i < count; ++i) {
+    const std::span<const PixelRun> runs(&hole_runs_[first_run_[i]],
+                                         &hole_runs_[first_run_[i + 1]]);
+    int area = 0;
+    for (const PixelRun& run : runs) area += run.to - run.from;
+    if (area > o_.fill_holes && !HandColouredHole(bgr, *mask, holes_.boxes[i], runs)) continue;
+    for (const PixelRun& run : runs) {
       uint8_t* row = mask->ptr<uint8_t>(run.y);
       std::fill(row + run.from, row + run.to, 255);
     }
-    return;
   }
-  std::vector<std::vector<cv::Point>> contours;
-  std::vector<cv::Vec4i> hierarchy;
-  cv::Mat kept = (*mask)(kept_box_);
-  cv::findContours(kept, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
-  small_holes_.clear();
-  for (size_t i = 0; i < contours.size(); ++i) {
-    if (hierarchy[i][3] < 0) continue;  // an outer contour
-    if (cv::contourArea(contours[i]) <= o_.fill_holes || HandColouredHole(bgr, kept, contours[i])) {
-      small_holes_.push_back(contours[i]);
-    }
-  }
-  // All at once: a call per hole costs a pass over the image each.
-  if (!small_holes_.empty()) cv::drawContours(kept, small_holes_, -1, 255, cv::FILLED);
 }
 
 void StatisticalExtractor::BridgeToForearm(cv::Mat* mask) {
@@ -419,21 +424,44 @@ void StatisticalExtractor::BridgeToForearm(cv::Mat* mask) {
   }
 }
 
-bool StatisticalExtractor::HandColouredHole(const cv::Mat& bgr, const cv::Mat& kept,
-                                            const std::vector<cv::Point>& hole) const {
+bool StatisticalExtractor::HandColouredHole(const cv::Mat& bgr, const cv::Mat& mask,
+                                            const cv::Rect& box, std::span<const PixelRun> runs) {
   const int ring = 3;  // pixels of hand round the hole compared with it
-  const cv::Rect r = Grown(cv::boundingRect(hole), ring) & cv::Rect({}, kept.size());
-  cv::Mat inside = cv::Mat::zeros(r.size(), CV_8UC1);
-  cv::drawContours(inside, std::vector<std::vector<cv::Point>>{hole}, 0, 255, cv::FILLED,
-                   cv::LINE_8, cv::noArray(), 0, -r.tl());
-  cv::Mat around;
-  cv::dilate(inside, around,
-             cv::getStructuringElement(cv::MORPH_RECT, {2 * ring + 1, 2 * ring + 1}));
-  around &= ~inside;
-  around &= kept(r);
-  const cv::Mat frame = bgr(r + kept_box_.tl());
-  const cv::Scalar in = cv::mean(frame, inside), out = cv::mean(frame, around);
-  return cv::norm(in - out) < kHoleColourMatch;
+  // The hole and the pixels within `ring` of it (Chebyshev), marked in a
+  // buffer over its box grown by the ring: 2 in the hole, 1 near it.
+  const cv::Rect r = Grown(box, ring) & kept_box_;
+  cv::Mat near = Head(near_hole_, r.size());
+  near.setTo(0);
+  for (const PixelRun& run : runs) {
+    const int from = std::max(run.from - ring, r.x) - r.x;
+    const int to = std::min(run.to + ring, r.br().x) - r.x;
+    for (int y = std::max(run.y - ring, r.y); y < std::min(run.y + ring + 1, r.br().y); ++y) {
+      uint8_t* n = near.ptr<uint8_t>(y - r.y);
+      std::fill(n + from, n + to, uint8_t{1});
+    }
+  }
+  for (const PixelRun& run : runs) {
+    uint8_t* n = near.ptr<uint8_t>(run.y - r.y) - r.x;
+    std::fill(n + run.from, n + run.to, uint8_t{2});
+  }
+  cv::Vec3d in, around;
+  int in_count = 0, around_count = 0;
+  for (int y = 0; y < r.height; ++y) {
+    const uint8_t* n = near.ptr<uint8_t>(y);
+    const uint8_t* m = mask.ptr<uint8_t>(r.y + y) + r.x;
+    const cv::Vec3b* f = bgr.ptr<cv::Vec3b>(r.y + y) + r.x;
+    for (int x = 0; x < r.width; ++x) {
+      if (n[x] == 2) {
+        in += cv::Vec3d(f[x]);
+        ++in_count;
+      } else if (n[x] == 1 && m[x] != 0) {
+        around += cv::Vec3d(f[x]);
+        ++around_count;
+      }
+    }
+  }
+  // A hole is enclosed by the mask, so some of it is round it; no test for none.
+  return around_count > 0 && cv::norm(in / in_count - around / around_count) < kHoleColourMatch;
 }
 
 bool StatisticalExtractor::ReachesEdge() const {

@@ -165,6 +165,25 @@ TEST(StatisticalExtractor, JoinsAHandToItsForearmAcrossACamouflagedWrist) {
   EXPECT_LT(LargestPieceBox(mask).br().y, 130);
 }
 
+// A hole in the mask where the background has the hand's colour is the hand
+// over it, and is filled; one where the frame shows the background (the gap
+// of a pinch) stays.
+TEST(StatisticalExtractor, FillsAHoleOfTheHandsColourNotAGapShowingTheBackground) {
+  cv::Mat bg = Background();
+  const cv::Point patch(130, 120), gap(190, 120);
+  cv::circle(bg, patch, 8, cv::Scalar(140, 170, 220), cv::FILLED);  // Frame's skin
+  BackgroundModel model;
+  for (int i = 0; i < 5; ++i) model.Add(bg);
+  cv::Mat hand = cv::Mat::zeros(bg.size(), CV_8UC1);
+  cv::rectangle(hand, cv::Rect(100, 60, 120, 180), cv::Scalar(255), cv::FILLED);
+  cv::circle(hand, gap, 8, cv::Scalar(0), cv::FILLED);
+  cv::Mat mask;
+  HandExtractor::Create({}, model)->Extract(Frame(bg, hand, 1.0), &mask);
+  EXPECT_EQ(mask.at<uint8_t>(patch), 255);
+  EXPECT_EQ(mask.at<uint8_t>(gap), 0);
+  EXPECT_GT(IoU(mask, hand), 0.97);
+}
+
 TEST(HandExtractor, RefusesBadOptionsAndNoBackground) {
   BackgroundModel model;
   model.Add(Background());

@@ -33,8 +33,10 @@ struct ExtractorOptions {
   // The background follows slow change away from the hand: a row takes this
   // share of the frame each time it is updated (every 8th frame).
   double adapt_rate = 0.04;
-  int fill_holes = 20;  // holes in the mask up to this many pixels are filled
-  int min_area = 40;    // smaller pieces are dropped
+  // Holes in the mask up to this many pixels are filled, larger ones when the
+  // frame inside has the colour of the hand round them (0: none filled).
+  int fill_holes = 1;
+  int min_area = 40;  // smaller pieces are dropped
 
   // kHsv: a pixel is hand when it differs from the background in any of these ways.
   int hue_threshold = 12;         // hue difference (OpenCV hue, 0..179, circular) ...
