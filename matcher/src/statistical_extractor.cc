@@ -105,6 +105,9 @@ class StatisticalExtractor : public HandExtractor {
   // colour of the core within 2 pixels, core_sums_); NaN when nothing tells
   // (no core nearby, or the hand's colour there is its background's).
   float HandShare(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, cv::Point p) const;
+  // The band of the kept box that row y is in (TrimRim's windows).
+  int TrimBand(int y) const { return (y - kept_box_.y) / band_rows_; }
+  void TrimBands();          // into trim_bands_ and band_rows_
   bool ReachesEdge() const;  // the hand comes near an inner edge of region_
   // The margin round last_box_ worked on: twice the largest move of a side of
   // the hand's box between the last two frames, within [kMinReach, kMaxReach].
@@ -119,7 +122,13 @@ class StatisticalExtractor : public HandExtractor {
   // four times a webcam's noise): the tuning seed's clutter gains, pinch gaps
   // (whose background differs from the hand) stay.
   static constexpr double kHoleColourMatch = 12.0;
-  static constexpr int kTrimPasses = 3;      // TrimRim's
+  static constexpr int kTrimPasses = 3;  // TrimRim's
+  // TrimRim's windows are computed band by band of this many rows, each over
+  // the columns the mask spans in it.
+  static constexpr int kTrimBandRows = 40;
+  // Bands are used when their work is at most this share of the box's: each
+  // costs a call of every kernel and its windows' overlap.
+  static constexpr double kMaxBandShare = 0.7;
   static constexpr uint8_t kQueued = 254;    // TrimRim's mark of a queued candidate (set)
   static constexpr int kAdaptRowStride = 8;  // Adapt updates every 8th row a frame
   static constexpr int kTextureRadius = WindowSums::kRadius;  // the texture window's
@@ -158,11 +167,14 @@ class StatisticalExtractor : public HandExtractor {
   // top left): strong and weak evidence, the squared colour distance to the
   // background, the frame's brightness.
   cv::Mat strong_, weak_, distance_, brightness_, majority_;
-  // TrimRim's: the largest distance_ of each pixel's 7x7 window; the mask two
-  // pixels in from its outline (the core) and its sums round each pixel.
-  WindowMax7x7 nearby_;
-  CoreWindowSums core_sums_;
-  std::vector<cv::Point> candidates_, faint_, trimmed_;  // TrimRim's, reused
+  // TrimRim's, per band of kTrimBandRows rows of the kept box (TrimBand()):
+  // the largest distance_ of each pixel's 7x7 window; the mask two pixels in
+  // from its outline (the core) and its sums round each pixel.
+  std::vector<WindowMax7x7> nearby_;
+  std::vector<CoreWindowSums> core_sums_;
+  std::vector<cv::Rect> trim_bands_;  // TrimBands's: per band, the mask's columns (or empty)
+  int band_rows_ = kTrimBandRows;     // and their rows (the box's when one band)
+  std::vector<cv::Point> candidates_, band_outline_, faint_, trimmed_;  // TrimRim's, reused
   // The background's brightness, its window mean and variance; where it is textured.
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
   cv::Rect textured_box_;
@@ -192,8 +204,15 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
   for (cv::Mat* m : {&strong_, &weak_, &majority_, &near_hole_}) m->create(size_, CV_8UC1);
   // At their largest once here: grown as the hand's box grows, they would
   // fault their pages in again each time.
-  nearby_.Reserve(size_);
-  core_sums_.Reserve(size_);
+  const int bands = (size_.height + kTrimBandRows - 1) / kTrimBandRows;
+  nearby_.resize(bands);
+  core_sums_.resize(bands);
+  // A band's windows reach 3 rows past it (WindowMax7x7), its sums 2; the
+  // first may be the whole box.
+  for (WindowMax7x7& n : nearby_) n.Reserve({size_.width, kTrimBandRows + 6});
+  for (CoreWindowSums& c : core_sums_) c.Reserve({size_.width, kTrimBandRows + 4});
+  nearby_[0].Reserve(size_);
+  core_sums_[0].Reserve(size_);
 }
 
 void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread) {
@@ -494,12 +513,24 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   // pass trimmed.
   const cv::Rect& box = kept_box_;
   if (box.empty()) return;
-  // The frame's edge does not make an outline: past it counts as set.
-  OutlinePixels(*mask, box, &candidates_);
-  // "Nearby" once for all passes: the window's maximum filter over the box and
-  // two pixels round it, inside work_ (distance_ is this frame's there only).
-  nearby_.Compute(distance_, Grown(box, 2) & work_);
-  core_sums_.Compute(bgr, *mask, box);
+  // The outline and the windows band by band of rows, over the columns the
+  // mask spans in each: a forearm entering from a corner leaves most of the
+  // box empty, and the windows are read at the mask's pixels only. A window
+  // round a pixel of a band is inside the band's area but where the box's
+  // own would cut it, so it holds what the box's would.
+  const cv::Rect near = Grown(box, 2) & work_;  // distance_ is this frame's there only
+  TrimBands();
+  candidates_.clear();
+  for (size_t i = 0; i < trim_bands_.size(); ++i) {
+    const cv::Rect& band = trim_bands_[i];
+    if (band.empty()) continue;  // no mask pixel, so no candidate and no window read
+    // The frame's edge does not make an outline: past it counts as set.
+    OutlinePixels(*mask, band, &band_outline_);
+    candidates_.insert(candidates_.end(), band_outline_.begin(), band_outline_.end());
+    // "Nearby" once for all passes: the window's maximum filter.
+    nearby_[i].Compute(distance_, Grown(band, 3) & near);
+    core_sums_[i].Compute(bgr, *mask, Grown(band, CoreWindowSums::kRadius) & box);
+  }
   // The passes without a branch on a pixel's tests: about half the
   // candidates are trimmed, and a guess at which costs more than the tests.
   // Those on the outline and faint are gathered first, then those of them
@@ -519,7 +550,8 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
     for (const cv::Point& p : candidates_) {
       // d < share^2 x the window's maximum (squared distances, so the share squared).
       faint_[faint] = p;
-      faint += OnOutline(*mask, p) & (nearby_.At(p) > distance_.at<float>(p) * faint_factor);
+      faint += OnOutline(*mask, p) &
+               (nearby_[TrimBand(p.y)].At(p) > distance_.at<float>(p) * faint_factor);
     }
     trimmed_.resize(faint);
     size_t trimmed = 0;
@@ -551,9 +583,39 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   unmark();  // those queued for a pass after the last
 }
 
+void StatisticalExtractor::TrimBands() {
+  // The outline and the windows band by band of rows, over the columns the
+  // mask spans in each, when that is less work than the box: a forearm
+  // entering from a corner leaves most of the box empty, and the windows are
+  // read at the mask's pixels only. A window round a pixel of a band is
+  // inside the band's area but where the box's own would cut it, so it holds
+  // what the box's would.
+  const cv::Rect& box = kept_box_;
+  trim_bands_.clear();
+  size_t run = 0;  // kept_runs_ are in raster order
+  int band_area = 0;
+  for (int y = box.y; y < box.br().y; y += kTrimBandRows) {
+    const int band_end = std::min(y + kTrimBandRows, box.br().y);
+    int from = box.br().x, to = box.x;
+    for (; run < kept_runs_.size() && kept_runs_[run].y < band_end; ++run) {
+      from = std::min(from, kept_runs_[run].from);
+      to = std::max(to, kept_runs_[run].to);
+    }
+    trim_bands_.push_back(to > from ? cv::Rect(from, y, to - from, band_end - y) : cv::Rect());
+    // The windows' rows and columns past a band are work too.
+    if (to > from) band_area += (to - from + 6) * (band_end - y + 6);
+  }
+  band_rows_ = kTrimBandRows;
+  if (band_area > kMaxBandShare * (box.width + 6) * (box.height + 6)) {
+    trim_bands_.assign(1, box);
+    band_rows_ = box.height;
+  }
+}
+
 float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, cv::Point p) const {
   // Every value computed and NaN chosen at the end, without a branch.
-  const cv::Vec4i core = core_sums_.Window(p);  // the core's pixels round p, their colour's sums
+  const cv::Vec4i core =
+      core_sums_[TrimBand(p.y)].Window(p);  // the core's pixels round p, their colour's sums
   const int n = core[0];
   const size_t i = static_cast<size_t>(p.y) * size_.width + p.x;
   const cv::Vec3f background(mb_[i], mg_[i], mr_[i]);
