@@ -95,6 +95,13 @@ inline float Taps5(const float* c) { return (((c[0] + c[1]) + c[2]) + c[3]) + c[
 
 namespace {
 
+// Whether all n bytes from p are 255 (0 or 255 each).
+[[gnu::always_inline]] inline bool AllSet(const uint8_t* __restrict p, int n) {
+  uint8_t all = 255;
+  for (int i = 0; i < n; ++i) all &= p[i];
+  return all == 255;
+}
+
 // TextureHiddenRow's pixels from `at` to at + n.
 [[gnu::always_inline]] inline void TextureHiddenPixels(int at, int n,
                                                        const WindowSums::Columns& columns,
@@ -125,7 +132,11 @@ HANDPOSE_VECTOR_CLONES
 void TextureHiddenRow(int n, const WindowSums::Columns& columns, const float* mb, const float* vb,
                       float per_pixel, float min_var, float max_ncc2, uint8_t* weak) {
   InOverlappingBlocks(n, [&](int at, int count) {
-    TextureHiddenPixels(at, count, columns, mb, vb, per_pixel, min_var, max_ncc2, weak);
+    // Inside the hand most pixels are weak already, and the test could only
+    // set them: a block of those is skipped.
+    if (!AllSet(weak + at, count)) {
+      TextureHiddenPixels(at, count, columns, mb, vb, per_pixel, min_var, max_ncc2, weak);
+    }
   });
 }
 

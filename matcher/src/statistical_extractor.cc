@@ -76,11 +76,12 @@ class StatisticalExtractor : public HandExtractor {
  private:
   void Precompute(const cv::Mat& mean, const cv::Mat& spread);  // the per-pixel constants
   cv::Vec3f Gain(const cv::Mat& bgr);                           // frame / background, per channel
-  // Steps 2-4 in `region`: the mask, zero outside it.
+  // Steps 2-4 in `region`: the mask, zero outside it. The tests of `done`
+  // (work_ of a smaller region of this frame, segmented before) are kept.
   void Segment(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, const cv::Rect& region,
-               cv::Mat* mask);
-  // Into strong_, weak_, distance_ and brightness_ over work_.
-  void Classify(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);
+               cv::Mat* mask, const cv::Rect& done = {});
+  // Into strong_, weak_, distance_ and brightness_ over work_ but `done`.
+  void Classify(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, const cv::Rect& done);
   void TextureChanged();                            // into weak_: the background's texture is gone
   void Connect(const cv::Mat& bgr, cv::Mat* mask);  // hysteresis, small pieces, holes
   // When the mask's largest piece touches no border of the frame and a piece
@@ -106,8 +107,8 @@ class StatisticalExtractor : public HandExtractor {
   // (no core nearby, or the hand's colour there is its background's).
   float HandShare(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, cv::Point p) const;
   // The band of the kept box that row y is in (TrimRim's windows).
-  int TrimBand(int y) const { return (y - kept_box_.y) / band_rows_; }
-  void TrimBands();          // into trim_bands_ and band_rows_
+  int TrimBand(int y) const { return (y - kept_box_.y) >> band_shift_; }
+  void TrimBands();          // into trim_bands_ and band_shift_
   bool ReachesEdge() const;  // the hand comes near an inner edge of region_
   // The margin round last_box_ worked on: twice the largest move of a side of
   // the hand's box between the last two frames, within [kMinReach, kMaxReach].
@@ -123,9 +124,11 @@ class StatisticalExtractor : public HandExtractor {
   // (whose background differs from the hand) stay.
   static constexpr double kHoleColourMatch = 12.0;
   static constexpr int kTrimPasses = 3;  // TrimRim's
-  // TrimRim's windows are computed band by band of this many rows, each over
-  // the columns the mask spans in it.
-  static constexpr int kTrimBandRows = 40;
+  // TrimRim's windows are computed band by band of kTrimBandRows rows, each
+  // over the columns the mask spans in it; a power of two, as TrimBand is
+  // asked twice a candidate.
+  static constexpr int kTrimBandShift = 5;
+  static constexpr int kTrimBandRows = 1 << kTrimBandShift;
   // Bands are used when their work is at most this share of the box's: each
   // costs a call of every kernel and its windows' overlap.
   static constexpr double kMaxBandShare = 0.7;
@@ -173,7 +176,7 @@ class StatisticalExtractor : public HandExtractor {
   std::vector<WindowMax7x7> nearby_;
   std::vector<CoreWindowSums> core_sums_;
   std::vector<cv::Rect> trim_bands_;  // TrimBands's: per band, the mask's columns (or empty)
-  int band_rows_ = kTrimBandRows;     // and their rows (the box's when one band)
+  int band_shift_ = kTrimBandShift;   // and log2 of their rows (16 when one band: the box)
   std::vector<cv::Point> candidates_, band_outline_, faint_, trimmed_;  // TrimRim's, reused
   // The background's brightness, its window mean and variance; where it is textured.
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
@@ -283,7 +286,7 @@ cv::Vec3f StatisticalExtractor::Gain(const cv::Mat& bgr) {
   return g;
 }
 
-void StatisticalExtractor::Classify(const cv::Mat& bgr, const cv::Vec3f& ig) {
+void StatisticalExtractor::Classify(const cv::Mat& bgr, const cv::Vec3f& ig, const cv::Rect& done) {
   // The background's planar floats, so that the loop vectorises; 8-bit evidence out.
   ColourTest test;
   test.shadow = static_cast<float>(o_.shadow_darkest);
@@ -292,17 +295,28 @@ void StatisticalExtractor::Classify(const cv::Mat& bgr, const cv::Vec3f& ig) {
   test.weak2 = static_cast<float>(o_.weak_sigmas * o_.weak_sigmas);
   // Over a background this dark (the sum of its channels) colour means nothing.
   test.dark3 = static_cast<float>(3 * o_.dark_background);
+  const auto classify = [&](int y, int from, int to) {
+    if (to <= from) return;
+    const size_t at = static_cast<size_t>(y) * size_.width + from;
+    ClassifyRow(to - from, bgr.ptr<uint8_t>(y) + 3 * from, ig, &mb_[at], &mg_[at], &mr_[at],
+                &noise2_[at], &bright_margin_[at], test, strong_.ptr<uint8_t>(y) + from,
+                weak_.ptr<uint8_t>(y) + from, distance_.ptr<float>(y) + from,
+                brightness_.ptr<float>(y) + from);
+  };
   for (int y = work_.y; y < work_.br().y; ++y) {
-    const size_t at = static_cast<size_t>(y) * size_.width + work_.x;
     if (y + kPrefetchRows < work_.br().y) {
       Prefetch(bgr.ptr<uint8_t>(y + kPrefetchRows) + 3 * work_.x, 3 * work_.width);
     }
-    ClassifyRow(work_.width, bgr.ptr<uint8_t>(y) + 3 * work_.x, ig, &mb_[at], &mg_[at], &mr_[at],
-                &noise2_[at], &bright_margin_[at], test, strong_.ptr<uint8_t>(y) + work_.x,
-                weak_.ptr<uint8_t>(y) + work_.x, distance_.ptr<float>(y) + work_.x,
-                brightness_.ptr<float>(y) + work_.x);
+    if (y >= done.y && y < done.br().y) {  // round what is done
+      classify(y, work_.x, done.x);
+      classify(y, done.br().x, work_.br().x);
+    } else {
+      classify(y, work_.x, work_.br().x);
+    }
   }
-  TextureChanged();
+  // The texture test's region is the same round the last hand however large
+  // the region is, so with a part done its results are in weak_ already.
+  if (done.empty()) TextureChanged();
 }
 
 void StatisticalExtractor::TextureChanged() {
@@ -605,10 +619,10 @@ void StatisticalExtractor::TrimBands() {
     // The windows' rows and columns past a band are work too.
     if (to > from) band_area += (to - from + 6) * (band_end - y + 6);
   }
-  band_rows_ = kTrimBandRows;
+  band_shift_ = kTrimBandShift;
   if (band_area > kMaxBandShare * (box.width + 6) * (box.height + 6)) {
     trim_bands_.assign(1, box);
-    band_rows_ = box.height;
+    band_shift_ = 16;  // more than a frame's rows
   }
 }
 
@@ -658,10 +672,10 @@ void StatisticalExtractor::Adapt(const cv::Mat& bgr, const cv::Vec3f& ig) {
 }
 
 void StatisticalExtractor::Segment(const cv::Mat& bgr, const cv::Vec3f& inverse_gain,
-                                   const cv::Rect& region, cv::Mat* mask) {
+                                   const cv::Rect& region, cv::Mat* mask, const cv::Rect& done) {
   region_ = region;
   work_ = Grown(region, kTextureRadius) & cv::Rect({}, size_);
-  Classify(bgr, inverse_gain);
+  Classify(bgr, inverse_gain, done);
   Connect(bgr, mask);
 }
 
@@ -674,7 +688,9 @@ ExtractionStats StatisticalExtractor::Extract(const cv::Mat& bgr, cv::Mat* mask)
       !last_box_.empty() && OnFrameBorder(last_box_) && ++frames_since_full_ < kFullFrameEvery;
   Segment(bgr, inverse, track ? Grown(last_box_, Reach()) & frame : frame, mask);
   if (track && (hand_box_.empty() || ReachesEdge())) {
-    Segment(bgr, inverse, frame, mask);
+    // The tracked region's tests are this frame's: only the rest is tested.
+    const cv::Rect done = work_;  // a copy: Segment sets work_
+    Segment(bgr, inverse, frame, mask, done);
   }
   if (region_ == frame) frames_since_full_ = 0;
   TrimRim(bgr, inverse, mask);

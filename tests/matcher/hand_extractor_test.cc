@@ -116,17 +116,24 @@ TEST(StatisticalExtractor, WorkingRoundTheHandGivesTheWholeFrameMask) {
 }
 
 // A hand that moved further than the region reaches (or a cut in the video)
-// is found again at once, not lost.
+// is found again at once, not lost; the frame is then done whole, the part
+// done first kept, and the mask is a fresh extractor's.
 TEST(StatisticalExtractor, FindsAHandThatJumped) {
   const cv::Mat bg = Background();
   BackgroundModel model;
   for (int i = 0; i < 5; ++i) model.Add(bg);
-  const auto extractor = HandExtractor::Create({}, model);
-  cv::Mat mask;
-  for (const int wrist_x : {80, 240, 240, 120}) {
+  ExtractorOptions o;
+  o.adapt_rate = 0;  // the fresh extractor has not adapted either
+  const auto extractor = HandExtractor::Create(o, model);
+  cv::Mat mask, fresh;
+  // 80 -> 240: nothing where the hand was; 120 -> 150: past the reach.
+  for (const int wrist_x : {80, 240, 240, 120, 150}) {
     const cv::Mat hand = test::SyntheticHand(0, {320, 240}, cv::Point2d(wrist_x, 165));
-    extractor->Extract(Frame(bg, hand, 1.0), &mask);
+    const cv::Mat frame = Frame(bg, hand, 1.0);
+    extractor->Extract(frame, &mask);
     EXPECT_GT(IoU(mask, hand), 0.97) << wrist_x;
+    HandExtractor::Create(o, model)->Extract(frame, &fresh);
+    EXPECT_EQ(cv::norm(mask, fresh, cv::NORM_L1), 0) << wrist_x;
   }
 }
 
