@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <numeric>
 #include <optional>
 
 #include "handpose/core/union_find.h"
@@ -236,20 +237,31 @@ void FindHoles(const std::vector<PixelRun>& runs, const cv::Rect& area, Holes* h
   for (size_t i = 0; i < gaps.size(); ++i) {
     open[UnionFindRoot(parent, static_cast<int>(i))] |= gaps[i].open;
   }
-  // The closed pieces, numbered in the order their first run comes.
-  holes->runs.clear();
+  // The closed pieces, numbered in the order their first run comes, their
+  // runs counted and then placed hole by hole (a counting sort).
   holes->boxes.clear();
-  std::vector<int> hole_of(gaps.size(), -1);
+  holes->first.assign(1, 0);
+  std::vector<int> hole_of(gaps.size(), -1);  // per gap: its hole, or -1 (open)
   for (size_t i = 0; i < gaps.size(); ++i) {
     const int root = UnionFindRoot(parent, static_cast<int>(i));
     if (open[root]) continue;
     if (hole_of[root] < 0) {
       hole_of[root] = static_cast<int>(holes->boxes.size());
       holes->boxes.emplace_back();
+      holes->first.push_back(0);
     }
+    hole_of[i] = hole_of[root];
     const Gap& g = gaps[i];
-    holes->runs.push_back({g.y, g.from, g.to, hole_of[root]});
-    holes->boxes[hole_of[root]] |= cv::Rect(g.from, g.y, g.to - g.from, 1);
+    holes->boxes[hole_of[i]] |= cv::Rect(g.from, g.y, g.to - g.from, 1);
+    ++holes->first[hole_of[i] + 1];
+  }
+  std::partial_sum(holes->first.begin(), holes->first.end(), holes->first.begin());
+  holes->runs.resize(holes->first.back());
+  std::vector<size_t> place(holes->first.begin(), holes->first.end() - 1);
+  for (size_t i = 0; i < gaps.size(); ++i) {
+    if (hole_of[i] < 0) continue;
+    const Gap& g = gaps[i];
+    holes->runs[place[hole_of[i]]++] = {g.y, g.from, g.to, hole_of[i]};
   }
 }
 

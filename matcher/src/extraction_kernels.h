@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "handpose/features/run_pieces.h"
@@ -60,13 +61,19 @@ void MedianOrSeed(const cv::Mat& weak, const cv::Mat& strong, const cv::Rect& re
 // `area`, their bounding box) enclose: the 4-connected pieces of the area's
 // unset pixels that reach none of its edges, what cv::findContours with
 // RETR_CCOMP gives as holes of the area's image (it takes the set pixels
-// 8-connected, and past the image's edge as unset). Into `holes` (cleared):
-// their runs in raster order, `piece` the hole's index in `boxes`, their
-// bounding boxes. A hand's mask has none in most frames, and this costs a
-// small part of findContours's pass.
+// 8-connected, and past the image's edge as unset). Into `holes` (cleared),
+// numbered in the order their first runs come: their runs, hole by hole and
+// each hole's in raster order, `piece` the hole's number; their bounding
+// boxes. A hand's mask has none in most frames, and this costs a small part
+// of findContours's pass.
 struct Holes {
   std::vector<PixelRun> runs;
+  std::vector<size_t> first;  // hole i's runs are runs[first[i]] to runs[first[i + 1]]
   std::vector<cv::Rect> boxes;
+  size_t count() const { return boxes.size(); }
+  std::span<const PixelRun> Runs(size_t i) const {
+    return {runs.data() + first[i], runs.data() + first[i + 1]};
+  }
 };
 void FindHoles(const std::vector<PixelRun>& runs, const cv::Rect& area, Holes* holes);
 

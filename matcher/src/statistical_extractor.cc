@@ -182,18 +182,16 @@ class StatisticalExtractor : public HandExtractor {
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
   cv::Rect textured_box_;
 
-  RunPieces pieces_;                          // Connect's: the pieces of weak evidence
-  std::vector<PixelRun> kept_runs_;           // Connect's: those kept, frame coordinates
-  std::vector<uint8_t> seeded_;               // per piece: holds a strong pixel (then: kept, 255)
-  Holes holes_;                               // FillHoles's: the background the kept pieces enclose
-  std::vector<PixelRun> hole_runs_;           // their runs, hole by hole,
-  std::vector<size_t> first_run_, next_run_;  // from the first of each hole
-  cv::Mat near_hole_;                         // HandColouredHole's (frame-sized)
-  cv::Rect hand_box_, kept_box_;              // the largest kept piece's box; that of all kept
-  cv::Rect last_box_;                         // hand_box_ of the last frame (empty: none)
-  int last_move_ = kMaxReach;  // pixels a side of the hand's box moved last (Reach())
-  int phase_ = 0;              // the first row Adapt updates next
-  int frames_since_full_ = 0;  // frames since one was segmented whole
+  RunPieces pieces_;                 // Connect's: the pieces of weak evidence
+  std::vector<PixelRun> kept_runs_;  // Connect's: those kept, frame coordinates
+  std::vector<uint8_t> seeded_;      // per piece: holds a strong pixel (then: kept, 255)
+  Holes holes_;                      // FillHoles's: the background the kept pieces enclose
+  cv::Mat near_hole_;                // HandColouredHole's (frame-sized)
+  cv::Rect hand_box_, kept_box_;     // the largest kept piece's box; that of all kept
+  cv::Rect last_box_;                // hand_box_ of the last frame (empty: none)
+  int last_move_ = kMaxReach;        // pixels a side of the hand's box moved last (Reach())
+  int phase_ = 0;                    // the first row Adapt updates next
+  int frames_since_full_ = 0;        // frames since one was segmented whole
 };
 
 StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
@@ -212,10 +210,12 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
   core_sums_.resize(bands);
   // A band's windows reach 3 rows past it (WindowMax7x7), its sums 2; the
   // first may be the whole box.
-  for (WindowMax7x7& n : nearby_) n.Reserve({size_.width, kTrimBandRows + 6});
-  for (CoreWindowSums& c : core_sums_) c.Reserve({size_.width, kTrimBandRows + 4});
   nearby_[0].Reserve(size_);
   core_sums_[0].Reserve(size_);
+  for (int i = 1; i < bands; ++i) {
+    nearby_[i].Reserve({size_.width, kTrimBandRows + 6});
+    core_sums_[i].Reserve({size_.width, kTrimBandRows + 4});
+  }
 }
 
 void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread) {
@@ -387,18 +387,8 @@ void StatisticalExtractor::FillHoles(const cv::Mat& bgr, cv::Mat* mask) {
   // than the rest of Connect.
   if (o_.fill_holes <= 0 || kept_box_.empty()) return;
   FindHoles(kept_runs_, kept_box_, &holes_);
-  const size_t count = holes_.boxes.size();
-  if (count == 0) return;
-  // The runs hole by hole (a counting sort), for HandColouredHole.
-  first_run_.assign(count + 1, 0);
-  for (const PixelRun& run : holes_.runs) ++first_run_[run.piece + 1];
-  std::partial_sum(first_run_.begin(), first_run_.end(), first_run_.begin());
-  hole_runs_.resize(holes_.runs.size());
-  next_run_.assign(first_run_.begin(), first_run_.end() - 1);
-  for (const PixelRun& run : holes_.runs) hole_runs_[next_run_[run.piece]++] = run;
-  for (size_t i = 0; i < count; ++i) {
-    const std::span<const PixelRun> runs(&hole_runs_[first_run_[i]],
-                                         &hole_runs_[first_run_[i + 1]]);
+  for (size_t i = 0; i < holes_.count(); ++i) {
+    const std::span<const PixelRun> runs = holes_.Runs(i);
     int area = 0;
     for (const PixelRun& run : runs) area += run.to - run.from;
     if (area > o_.fill_holes && !HandColouredHole(bgr, *mask, holes_.boxes[i], runs)) continue;
@@ -527,11 +517,7 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   // pass trimmed.
   const cv::Rect& box = kept_box_;
   if (box.empty()) return;
-  // The outline and the windows band by band of rows, over the columns the
-  // mask spans in each: a forearm entering from a corner leaves most of the
-  // box empty, and the windows are read at the mask's pixels only. A window
-  // round a pixel of a band is inside the band's area but where the box's
-  // own would cut it, so it holds what the box's would.
+  // The outline and the windows band by band of rows (TrimBands).
   const cv::Rect near = Grown(box, 2) & work_;  // distance_ is this frame's there only
   TrimBands();
   candidates_.clear();
@@ -628,8 +614,8 @@ void StatisticalExtractor::TrimBands() {
 
 float StatisticalExtractor::HandShare(const cv::Mat& bgr, const cv::Vec3f& ig, cv::Point p) const {
   // Every value computed and NaN chosen at the end, without a branch.
-  const cv::Vec4i core =
-      core_sums_[TrimBand(p.y)].Window(p);  // the core's pixels round p, their colour's sums
+  // The core's pixels round p, and their colour's sums.
+  const cv::Vec4i core = core_sums_[TrimBand(p.y)].Window(p);
   const int n = core[0];
   const size_t i = static_cast<size_t>(p.y) * size_.width + p.x;
   const cv::Vec3f background(mb_[i], mg_[i], mr_[i]);
