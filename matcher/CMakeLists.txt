@@ -10,7 +10,7 @@ if(HANDPOSE_BUILD_MATCHER)
     SOURCES src/frame_source.cc src/image_sequence.cc src/hand_extractor.cc src/hsv_extractor.cc
             src/statistical_extractor.cc src/extraction_kernels.cc src/skin_colour.cc
             src/view_plausibility.cc src/placement.cc src/pose_estimator.cc src/pose_refiner.cc
-            src/pose_search.cc
+            src/pose_search.cc src/local_regression.cc
             src/result_writer.cc src/temporal_filter.cc src/stereo_source.cc src/pipeline.cc
             src/robot_sink.cc src/calibration.cc src/operator_view.cc src/arm_pose.cc
     PUBLIC handpose_database handpose_features handpose_hand handpose_render handpose_robot

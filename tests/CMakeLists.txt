@@ -86,6 +86,7 @@ if(HANDPOSE_BUILD_MATCHER)
             matcher/hand_extractor_test.cc matcher/pose_search_test.cc
             matcher/temporal_filter_test.cc matcher/operator_view_test.cc
             matcher/arm_pose_test.cc matcher/extraction_kernels_test.cc
+            matcher/local_regression_test.cc
     LIBS handpose_matcher)
   # frame_source_test reads the pattern parser and extraction_kernels_test the
   # extractor's kernels, internal to the matcher.

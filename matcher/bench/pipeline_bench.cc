@@ -1,7 +1,8 @@
 // Two camera frames to joint angles, end to end, on a rendered clip decoded into
 // memory first (decoding is the camera's work, not ours): extraction, features,
 // search and filter, single-threaded and with the two cameras on two threads,
-// without and with the refinement (--refine); then extraction alone, for each
+// without and with the refinement (--refine), and single-threaded without the
+// local regression (the blend of the k best); then extraction alone, for each
 // extractor, in the same run.
 //   build/bin/handdb clip --out CLIP --frames 300
 //   build/bin/bench_pipeline --db DB.h5 --clip CLIP [--repeat 5] [--refine-repeat 1]
@@ -19,15 +20,16 @@
 using namespace handpose;
 
 // The same loop as handmatch run, on frames already decoded, with no sinks:
-// one thread, then the cameras on two; a row each, with the time per stage.
+// one thread, then (with two_threads) the cameras on two; a row each, with the
+// time per stage.
 void PrintPipelineRows(const PoseDatabase& db, const std::vector<std::array<cv::Mat, 2>>& frames,
                        const std::array<BackgroundModel, 2>& background, const HandModel& model,
-                       bool refine, int repeat) {
+                       const EstimatorOptions& eo, const std::string& label, int repeat,
+                       bool two_threads) {
   double single_fps = 0;
   for (const bool parallel : {false, true}) {
+    if (parallel && !two_threads) break;
     MemoryStereoSource source(frames, background, 30.0, repeat);
-    EstimatorOptions eo;
-    eo.refine.enabled = refine;
     PoseEstimator estimator(db, eo);
     PipelineOptions o;
     o.parallel = parallel;
@@ -40,8 +42,7 @@ void PrintPipelineRows(const PoseDatabase& db, const std::vector<std::array<cv::
     const double fps = n / seconds;
     if (!parallel) single_fps = fps;
     const std::string row =
-        fmt::format("{}{}", parallel ? "two threads (cameras in parallel)" : "one thread",
-                    refine ? ", refined" : "");
+        fmt::format("{}{}", parallel ? "two threads (cameras in parallel)" : "one thread", label);
     std::printf("%-44s %7.0f frame pairs/s (%6.0f us each)%s\n", row.c_str(), fps, 1e6 / fps,
                 parallel ? fmt::format(", {:.2f}x one thread", fps / single_fps).c_str() : "");
     std::printf(
@@ -117,8 +118,17 @@ int main(int argc, char** argv) {
                 frames[0][0].cols, frames[0][0].rows, static_cast<unsigned long long>(db.size()));
     cv::setNumThreads(1);
     const HandModel model = LoadDatabaseHand(db.header(), DefaultMeshPath(), db_path);
-    PrintPipelineRows(db, frames, background, model, false, repeat);
-    if (refine_repeat > 0) PrintPipelineRows(db, frames, background, model, true, refine_repeat);
+    const EstimatorOptions defaults;
+    PrintPipelineRows(db, frames, background, model, defaults, "", repeat, true);
+    EstimatorOptions blend = defaults;
+    blend.regression.neighbors = 0;
+    PrintPipelineRows(db, frames, background, model, blend, ", no regression (blend)", repeat,
+                      false);
+    if (refine_repeat > 0) {
+      EstimatorOptions refined = defaults;
+      refined.refine.enabled = true;
+      PrintPipelineRows(db, frames, background, model, refined, ", refined", refine_repeat, true);
+    }
     PrintExtractionRows(frames, background, repeat);
   } catch (const InputError& e) {
     std::fprintf(stderr, "bench_pipeline: %s\n", e.what());

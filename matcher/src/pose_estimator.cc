@@ -31,12 +31,13 @@ void EstimatorOptions::Check() const {
   search.Check();
   filter.Check();
   if (refine.enabled) refine.Check();
+  regression.Check();
   if (!(prior_weight >= 0)) throw InputError("prior weight", "must not be negative");
   if (prior_pool < 1) throw InputError("prior pool", "must be positive");
 }
 
 PoseEstimator::PoseEstimator(const PoseDatabase& db, const EstimatorOptions& options)
-    : db_(db), options_(options), filter_(options.filter) {
+    : db_(db), options_(options), regression_(options.regression), filter_(options.filter) {
   options_.Check();
   if (db.header().feature_params != features_.options().ToJson()) {
     throw InputError(db.path(),
@@ -44,6 +45,7 @@ PoseEstimator::PoseEstimator(const PoseDatabase& db, const EstimatorOptions& opt
   }
   SearchOptions search = options_.search;
   if (options_.prior_weight > 0) search.k = std::max(search.k, options_.prior_pool);
+  if (Regresses()) search.k = std::max(search.k, options_.regression.neighbors);
   search_ = MakeSearch(db, search);
   if (options_.refine.enabled) {
     const DatabaseHeader& h = db.header();
@@ -205,6 +207,15 @@ void PoseEstimator::RerankTowardsPrevious(std::vector<Neighbor>* best) const {
   *best = std::move(reranked);
 }
 
+HandPose PoseEstimator::Result(const QueryViews& views, std::vector<Neighbor>* best) {
+  const auto usable = [](const StoredView& v) { return v.status == 0; };
+  if (Regresses() && usable(views[0]) && usable(views[1])) {
+    return regression_.Predict(db_, views, *best);
+  }
+  best->resize(std::min<size_t>(best->size(), options_.search.k));
+  return Blend(*best);
+}
+
 HandPose PoseEstimator::Blend(const std::vector<Neighbor>& best) const {
   HandPose pose;
   const size_t used = options_.blend ? best.size() : 1;
@@ -249,7 +260,6 @@ Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, bool para
   e.exhaustive = result_.exhaustive;
   std::vector<Neighbor> best = result_.neighbors;
   if (options_.prior_weight > 0 && have_previous_) RerankTowardsPrevious(&best);
-  best.resize(std::min<size_t>(best.size(), options_.search.k));
   e.best_entry = best.front().entry;
   e.distance = best.front().distance;
   e.confidence = Confidence(views, best.front(), &e.area_ratio);
@@ -260,7 +270,7 @@ Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, bool para
     e.times.filter_us = MicrosSince(t1);
     return e;
   }
-  e.raw = Blend(best);
+  e.raw = Result(views, &best);
   e.times.filter_us = MicrosSince(t1);
   Refine(parallel, &e);
   const auto t2 = std::chrono::steady_clock::now();

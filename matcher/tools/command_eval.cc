@@ -23,6 +23,7 @@ Action AddEvalCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--min-candidates", options->search.min_candidates)->capture_default_str();
   AddSearchOptions(cmd, &options->search);
+  AddResultOptions(cmd, options.get());
   AddTimeOptions(cmd, options.get());
   AddRefineOptions(cmd, &options->refine);
   AddExtractorOptions(cmd, &options->extractor);

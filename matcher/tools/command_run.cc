@@ -284,6 +284,7 @@ Action AddRunCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--nearest", a->nearest, "the best entry alone instead of a blend of the k best");
   cmd->add_flag("--no-filter", a->no_filter, "no temporal filter");
+  AddResultOptions(cmd, &o);
   AddTimeOptions(cmd, &o);
   AddRefineOptions(cmd, &o.refine);
   AddExtractorOptions(cmd, &o.extractor);

@@ -20,6 +20,17 @@ void AddSearchOptions(CLI::App* cmd, SearchOptions* s) {
   cmd->add_option("--k", s->k, "entries blended")->capture_default_str();
 }
 
+void AddResultOptions(CLI::App* cmd, EstimatorOptions* o) {
+  cmd->add_option("--regression", o->regression.neighbors,
+                  "nearest entries the local regression of the angles on the cells is fitted "
+                  "on (0: off, a blend of the --k best)")
+      ->capture_default_str();
+  cmd->add_option("--regression-ridge", o->regression.ridge,
+                  "the regression's ridge, squared cell units: larger stays nearer the "
+                  "neighbours' mean")
+      ->capture_default_str();
+}
+
 void AddTimeOptions(CLI::App* cmd, EstimatorOptions* o) {
   cmd->add_option("--prior-weight", o->prior_weight,
                   "re-rank candidates towards the previous pose (0: off)")

@@ -16,7 +16,9 @@ trap 'rm -rf "$dir"' EXIT
 
 "$handdb" build --grid "$grid" --out "$dir/db.h5" --quiet > /dev/null
 mkdir "$dir/clip"
-"$handdb" clip --out "$dir/clip" --frames-per-pose 24 --frames 288 --seed 5 \
+# A second a failure: the watchdog (0.5 s) leaves half of it to open the
+# fingers, however closed the estimate of the open hand before it left them.
+"$handdb" clip --out "$dir/clip" --frames-per-pose 30 --frames 360 --seed 5 \
   --script open,cap0,open,glare1,open,noise0,open,dim,pinch,bright,open,cap1 > /dev/null
 for mode in hold open; do
   sed "s/on_lost: hold/on_lost: $mode/" "$mapping" > "$dir/$mode.yaml"

@@ -202,7 +202,7 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
   EstimatorOptions paper = options;
   paper.search.method = SearchMethod::kPaper;
   paper.search.cells = Stage2Cells::kOtherCamera;
-  paper.blend = false;
+  paper.blend = false;  // and so no regression
   paper.filter.enabled = false;
   paper.refine.enabled = false;  // the paper has no fit
   for (const auto& c : index["clips"]) {

@@ -11,6 +11,7 @@
 
 #include "handpose/features/feature_extractor.h"
 #include "handpose/matcher/hand_extractor.h"
+#include "handpose/matcher/local_regression.h"
 #include "handpose/matcher/pose_refiner.h"
 #include "handpose/matcher/pose_search.h"
 #include "handpose/matcher/temporal_filter.h"
@@ -30,9 +31,12 @@ struct EstimatorOptions {
   // Below this the estimate is "no hand": calibrated with bench_confidence so
   // that garbage frames fall below it and frames of a hand above (docs/matcher.md).
   double min_confidence = 0.2;
-  // A distance-weighted mean (weights 1 / (1 + distance)) of the k best entries;
-  // false: the best entry alone (the paper).
+  // The result from the nearest entries: a local regression of their angles on
+  // their cells (regression.neighbors > 0), else a distance-weighted mean
+  // (weights 1 / (1 + distance)) of the k best; false: the best entry alone
+  // (the paper).
   bool blend = true;
+  RegressionOptions regression;
   // > 0: candidates are re-ranked by distance + prior_weight x the mean absolute
   // difference (degrees) of their finger angles from the previous estimate (the
   // paper's earlier system searched near its previous result).
@@ -125,11 +129,16 @@ class PoseEstimator {
   void RerankTowardsPrevious(std::vector<Neighbor>* best) const;
   // The distance-weighted mean of the best entries (or the best alone).
   HandPose Blend(const std::vector<Neighbor>& best) const;
+  bool Regresses() const { return options_.blend && options_.regression.neighbors > 0; }
+  // From the candidates (best first): LocalRegression when both views have a
+  // hand (it fits on both cameras' cells), else the blend or the best alone.
+  HandPose Result(const QueryViews& views, std::vector<Neighbor>* best);
 
   const PoseDatabase& db_;
   EstimatorOptions options_;
   FeatureExtractor features_;
   std::unique_ptr<PoseSearch> search_;
+  LocalRegression regression_;
   std::array<std::unique_ptr<HandExtractor>, 2> extractors_;  // made by SetBackground
   PoseFilter filter_;
   bool have_previous_ = false;
