@@ -11,7 +11,8 @@
 namespace handpose {
 namespace {
 
-constexpr int kRowBytes = 2 * kNumCells;  // a neighbour's two cameras' cells
+constexpr int kRowBytes = 2 * kNumCells;             // a neighbour's two cameras' cells
+constexpr int kProportionRow = 2 * kNumProportions;  // and their proportions
 
 // The products of the cells in `row` with those of each of n rows from `rows`
 // (kRowBytes apart), exact: at most 128 x 255 x 255 a product. A function
@@ -40,6 +41,22 @@ void CellProducts(const uint8_t* row, const uint8_t* rows, int n, int64_t* out) 
                ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]));
   for (; k < n; ++k) sum += a[k] * b[k];
   return sum;
+}
+
+// gram (n x n) += the products of n rows' values in `count` columns (each
+// `stride` apart): gram[i][j] += c[i] c[j] for each column c, in column order,
+// so that vectorised or not the same bits.
+HANDPOSE_VECTOR_CLONES
+void AddOuterProducts(int n, int stride, const double* __restrict columns, int count,
+                      double* __restrict gram) {
+  for (int i = 0; i < n; ++i) {
+    double* row = gram + static_cast<size_t>(i) * n;
+    for (int k = 0; k < count; ++k) {
+      const double* column = columns + static_cast<size_t>(k) * stride;
+      const double a = column[i];
+      for (int j = 0; j < n; ++j) row[j] += a * column[j];
+    }
+  }
 }
 
 // a x = b for a positive definite n x n matrix a (row-major), by Cholesky in
@@ -87,6 +104,9 @@ void RegressionOptions::Check() const {
   if (!(ridge > 0 && std::isfinite(ridge))) {
     throw InputError("--regression-ridge", "must be positive");
   }
+  if (!(proportion_weight >= 0 && std::isfinite(proportion_weight))) {
+    throw InputError("--regression-proportions", "must not be negative");
+  }
 }
 
 LocalRegression::LocalRegression(const RegressionOptions& options) : options_(options) {
@@ -109,7 +129,22 @@ HandPose LocalRegression::Predict(const PoseDatabase& db, const QueryViews& quer
                   db.cells(cam) + static_cast<size_t>(nearest[i].entry) * kNumCells, kNumCells);
     }
   }
+  // The proportions, weighted: a column each, a row a neighbour and the
+  // query's last.
+  const double weight = 255 * options_.proportion_weight;
+  proportions_.resize(static_cast<size_t>(n + 1) * kProportionRow);
+  for (int i = 0; i <= n; ++i) {
+    for (int cam = 0; cam < 2; ++cam) {
+      const float* p =
+          i < n ? db.proportions(cam) + static_cast<size_t>(nearest[i].entry) * kNumProportions
+                : query[cam].proportions.data();
+      for (int k = 0; k < kNumProportions; ++k) {
+        proportions_[static_cast<size_t>(cam * kNumProportions + k) * (n + 1) + i] = weight * p[k];
+      }
+    }
+  }
   CentredProducts(query, n);
+  AddProportionProducts(n);
   Solve(n);
   // The angles' mean over the neighbours plus the fitted model's move from
   // it: sum_i alpha_i (y_i - mean), within the neighbours' range.
@@ -174,6 +209,25 @@ void LocalRegression::CentredProducts(const QueryViews& query, int n) {
     }
     gram_[i * n + i] += options_.ridge;
     rhs_[i] = static_cast<double>(with_query[i]) - row_mean_[i] - query_mean + mean_mean;
+  }
+}
+
+void LocalRegression::AddProportionProducts(int n) {
+  // Centred on the neighbours' mean, as the cells.
+  if (options_.proportion_weight == 0) return;
+  const int stride = n + 1;
+  for (int k = 0; k < kProportionRow; ++k) {
+    double* column = &proportions_[static_cast<size_t>(k) * stride];
+    double mean = 0;
+    for (int i = 0; i < n; ++i) mean += column[i];
+    mean /= n;
+    for (int i = 0; i <= n; ++i) column[i] -= mean;
+  }
+  AddOuterProducts(n, stride, proportions_.data(), kProportionRow, gram_.data());
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < kProportionRow; ++k) {
+      rhs_[i] += proportions_[k * stride + i] * proportions_[k * stride + n];
+    }
   }
 }
 

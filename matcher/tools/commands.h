@@ -19,7 +19,7 @@ Action AddRgbdEvalCommand(CLI::App& app);
 void AddExtractorOptions(CLI::App* cmd, ExtractorOptions* options);
 // --search, --ef and --k, for every command that searches the database.
 void AddSearchOptions(CLI::App* cmd, SearchOptions* options);
-// --regression and its ridge: how the nearest entries make the result.
+// --regression and its settings: how the nearest entries make the result.
 void AddResultOptions(CLI::App* cmd, EstimatorOptions* options);
 // --prior-weight, --min-cutoff and --beta: what the estimate takes from earlier frames.
 void AddTimeOptions(CLI::App* cmd, EstimatorOptions* options);

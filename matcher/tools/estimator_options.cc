@@ -29,6 +29,10 @@ void AddResultOptions(CLI::App* cmd, EstimatorOptions* o) {
                   "the regression's ridge, squared cell units: larger stays nearer the "
                   "neighbours' mean")
       ->capture_default_str();
+  cmd->add_option("--regression-proportions", o->regression.proportion_weight,
+                  "the regression's weight of the views' proportions beside the cells (0: the "
+                  "cells alone)")
+      ->capture_default_str();
 }
 
 void AddTimeOptions(CLI::App* cmd, EstimatorOptions* o) {

@@ -35,10 +35,17 @@ double AngleAt(int d, double u, double v) {
   return dof.min_deg + (dof.max_deg - dof.min_deg) * (0.1 + 0.5 * u + 0.1 * v * (1 + d % 3));
 }
 
-QueryViews ViewsOf(const std::array<uint8_t, kRow>& cells) {
+// A camera's proportions at (u, v), smooth in both.
+std::array<float, kNumProportions> ProportionsAt(int cam, double u, double v) {
+  return {static_cast<float>(0.4 + 0.2 * u * v + 0.05 * cam),
+          static_cast<float>(0.5 + 0.1 * std::sin(3 * u + v)), static_cast<float>(0.45 + 0.1 * v)};
+}
+
+QueryViews ViewsOf(const std::array<uint8_t, kRow>& cells, double u, double v) {
   QueryViews q;
   for (int cam = 0; cam < 2; ++cam) {
     std::copy_n(cells.begin() + cam * kNumCells, kNumCells, q[cam].cells.begin());
+    q[cam].proportions = ProportionsAt(cam, u, v);
   }
   return q;
 }
@@ -57,6 +64,7 @@ class LocalRegressionTest : public ::testing::Test {
         const auto cells = CellsAt(u, v);
         for (int cam = 0; cam < 2; ++cam) {
           std::copy_n(cells.begin() + cam * kNumCells, kNumCells, e.views[cam].cells.begin());
+          e.views[cam].proportions = ProportionsAt(cam, u, v);
           e.views[cam].hand_area = 2000;
         }
         entries.push_back(e);
@@ -116,7 +124,7 @@ TEST_F(LocalRegressionTest, FindsThePoseBetweenTheEntriesWhereTheirMeanCannot) {
   double regression_error = 0, mean_error = 0;
   for (int t = 0; t < 20; ++t) {
     const double u = corner(rng), v = corner(rng);
-    const QueryViews q = ViewsOf(CellsAt(u, v));
+    const QueryViews q = ViewsOf(CellsAt(u, v), u, v);
     const std::vector<Neighbor> nearest = Nearest(q);
     const HandPose pose = regression.Predict(*db_, q, nearest);
     for (int d = 0; d < kNumDofs; ++d) {
@@ -131,31 +139,45 @@ TEST_F(LocalRegressionTest, FindsThePoseBetweenTheEntriesWhereTheirMeanCannot) {
 }
 
 TEST_F(LocalRegressionTest, AgreesWithADenseRidgeSolve) {
-  // The reference: the same ridge regression, centred in floating point and
-  // solved by Eigen, from queries with noise (so that no entry is the query).
+  // The reference: the same ridge regression on the cells and the weighted
+  // proportions, centred in floating point and solved by Eigen, from queries
+  // with noise (so that no entry is the query).
   RegressionOptions o;
   o.neighbors = 40;
   o.ridge = 3e4;
   LocalRegression regression(o);
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> uniform(0, 1);
+  // The proportions are columns after the cells, x their weight and 255.
+  const int columns = kRow + 2 * kNumProportions;
+  const double w = 255 * o.proportion_weight;
   for (int t = 0; t < 10; ++t) {
-    auto cells = CellsAt(uniform(rng), uniform(rng));
+    const double u = uniform(rng), v = uniform(rng);
+    auto cells = CellsAt(u, v);
     for (uint8_t& c : cells) c = static_cast<uint8_t>(std::clamp<int>(c + rng() % 21 - 10, 0, 255));
-    const QueryViews q = ViewsOf(cells);
+    const QueryViews q = ViewsOf(cells, v, u);  // proportions of another pose
     const std::vector<Neighbor> nearest = Nearest(q);
     const int n = o.neighbors;
-    Eigen::MatrixXd x(n, kRow), y(n, kNumDofs);
-    for (int i = 0; i < n; ++i) {
-      for (int cam = 0; cam < 2; ++cam) {
+    Eigen::MatrixXd x(n, columns), y(n, kNumDofs);
+    Eigen::RowVectorXd query(columns);
+    for (int cam = 0; cam < 2; ++cam) {
+      for (int i = 0; i < n; ++i) {
         for (int c = 0; c < kNumCells; ++c) {
           x(i, cam * kNumCells + c) = db_->cells(cam)[nearest[i].entry * kNumCells + c];
         }
+        for (int k = 0; k < kNumProportions; ++k) {
+          x(i, kRow + cam * kNumProportions + k) =
+              w * db_->proportions(cam)[nearest[i].entry * kNumProportions + k];
+        }
       }
+      for (int c = 0; c < kNumCells; ++c) query(cam * kNumCells + c) = q[cam].cells[c];
+      for (int k = 0; k < kNumProportions; ++k) {
+        query(kRow + cam * kNumProportions + k) = w * q[cam].proportions[k];
+      }
+    }
+    for (int i = 0; i < n; ++i) {
       for (int d = 0; d < kNumDofs; ++d) y(i, d) = db_->angles()[nearest[i].entry * kNumDofs + d];
     }
-    Eigen::RowVectorXd query(kRow);
-    for (int d = 0; d < kRow; ++d) query(d) = cells[d];
     const Eigen::RowVectorXd x_mean = x.colwise().mean(), y_mean = y.colwise().mean();
     const Eigen::MatrixXd xc = x.rowwise() - x_mean, yc = y.rowwise() - y_mean;
     const Eigen::MatrixXd gram = xc * xc.transpose() + o.ridge * Eigen::MatrixXd::Identity(n, n);
@@ -173,7 +195,7 @@ TEST_F(LocalRegressionTest, NeverLeavesTheNeighboursRange) {
   // Cells unlike any entry's: the linear model would extrapolate far.
   std::array<uint8_t, kRow> cells;
   for (int d = 0; d < kRow; ++d) cells[d] = d % 2 == 0 ? 255 : 0;
-  const QueryViews q = ViewsOf(cells);
+  const QueryViews q = ViewsOf(cells, 0.5, 0.5);
   const std::vector<Neighbor> nearest = Nearest(q);
   RegressionOptions o;
   o.neighbors = 30;
@@ -191,7 +213,7 @@ TEST_F(LocalRegressionTest, NeverLeavesTheNeighboursRange) {
 }
 
 TEST_F(LocalRegressionTest, ALargeRidgeGivesTheNeighboursMean) {
-  const QueryViews q = ViewsOf(CellsAt(0.33, 0.71));
+  const QueryViews q = ViewsOf(CellsAt(0.33, 0.71), 0.33, 0.71);
   const std::vector<Neighbor> nearest = Nearest(q);
   RegressionOptions o;
   o.neighbors = 16;
@@ -214,6 +236,9 @@ TEST(RegressionOptions, RefusesNeighboursAndRidgesThatCannotFit) {
     o.ridge = r;
     EXPECT_THROW(o.Check(), InputError) << r;
   }
+  o.ridge = 5e4;
+  o.proportion_weight = -1;
+  EXPECT_THROW(o.Check(), InputError);
 }
 
 }  // namespace

@@ -5,7 +5,8 @@
 // smoothly with the cells, so a local linear model moves the estimate along
 // the directions in which the neighbours' cells and angles vary together
 // (locally weighted regression, as in Cleveland's loess, with a ridge because
-// a few dozen entries do not determine 128 cells' coefficients).
+// a few dozen entries do not determine 128 cells' coefficients). The views'
+// proportions are regressors too.
 #pragma once
 
 #include <cstdint>
@@ -20,14 +21,21 @@ namespace handpose {
 
 struct RegressionOptions {
   // The nearest entries the regression is fitted on (0: off, the blend of the
-  // --k best alone). On the tuning seed's synergy set 32, 48 and 64 took the
-  // finger error 8.45 -> 8.17, 8.08 and 8.04; the fit's cost grows as the
-  // square (docs/matcher.md).
+  // --k best alone). On the tuning seed's synergy set, with the cells alone,
+  // 32, 48 and 64 took the finger error 8.45 -> 8.17, 8.08 and 8.04; with the
+  // proportions 48 and 64 gave 7.89 and 7.83. The cost grows as the square.
   int neighbors = 48;
   // The ridge, in squared cell units (a cell is 0..255): larger stays nearer
-  // the neighbours' mean pose. Tuning seed, 48 entries: 3e4 8.09, 5e4 8.08,
-  // 1e5 8.12, 3e5 8.29.
+  // the neighbours' mean pose. Tuning seed, 48 entries, the cells alone: 3e4
+  // 8.09, 5e4 8.08, 1e5 8.12, 3e5 8.29 (with the proportions 3e4 to 8e4 gave
+  // 7.89 to 7.92).
   double ridge = 5e4;
+  // The weight of the views' proportions (tall, top-heavy, right-biased:
+  // paper section 3.2) as regressors beside the cells: a unit of a proportion
+  // counts as this many cells' whole range (255); 0: the cells alone. They
+  // are measured on the mask's pixels, which the 8x8 cells round off. Tuning
+  // seed, 48 entries: 0 8.08, 8 7.90, 12 7.89, 16 7.90, 24 7.92.
+  double proportion_weight = 12;
   void Check() const;  // throws InputError
 };
 
@@ -48,6 +56,9 @@ class LocalRegression {
   // Into gram_ and rhs_: the neighbours' centred cells' products with each
   // other, plus the ridge on the diagonal, and with the query's centred cells.
   void CentredProducts(const QueryViews& query, int n);
+  // Into gram_ and rhs_: the same products of the centred, weighted
+  // proportions_.
+  void AddProportionProducts(int n);
   // gram_ x alpha = rhs_, by Cholesky in place (gram_ becomes its factor).
   void Solve(int n);
 
@@ -58,6 +69,9 @@ class LocalRegression {
   // with the query's.
   std::vector<int64_t> products_;
   std::vector<double> row_mean_;  // per neighbour, its row of products' mean
+  // Both cameras' proportions x the weight, a column each of a row per
+  // neighbour and then the query's.
+  std::vector<double> proportions_;
   // n x n, row-major: the system's matrix, then its Cholesky factor (lower).
   std::vector<double> gram_;
   std::vector<double> rhs_;     // the right-hand side, then the solution
