@@ -98,8 +98,8 @@ void CholeskySolve(int n, double* __restrict a, double* __restrict b, double* __
 
 void RegressionOptions::Check() const {
   if (neighbors != 0 && (neighbors < 2 || neighbors > LocalRegression::kMaxNeighbors)) {
-    throw InputError("--regression-neighbors", "must be 0 (off) or from 2 to " +
-                                                   std::to_string(LocalRegression::kMaxNeighbors));
+    throw InputError("--regression", "must be 0 (off) or from 2 to " +
+                                         std::to_string(LocalRegression::kMaxNeighbors));
   }
   if (!(ridge > 0 && std::isfinite(ridge))) {
     throw InputError("--regression-ridge", "must be positive");
@@ -118,31 +118,7 @@ HandPose LocalRegression::Predict(const PoseDatabase& db, const QueryViews& quer
   const int n = static_cast<int>(std::min<size_t>(nearest.size(), options_.neighbors));
   HandPose pose;
   if (n < 1) return pose;
-  cells_.resize(static_cast<size_t>(n) * kRowBytes);
-  for (int i = 0; i < n; ++i) {
-    // The angles are read last; the search did not touch them.
-    const float* angles = db.angles() + static_cast<size_t>(nearest[i].entry) * kNumDofs;
-    __builtin_prefetch(angles);
-    __builtin_prefetch(angles + kNumDofs - 1);
-    for (int cam = 0; cam < 2; ++cam) {
-      std::memcpy(&cells_[static_cast<size_t>(i) * kRowBytes + cam * kNumCells],
-                  db.cells(cam) + static_cast<size_t>(nearest[i].entry) * kNumCells, kNumCells);
-    }
-  }
-  // The proportions, weighted: a column each, a row a neighbour and the
-  // query's last.
-  const double weight = 255 * options_.proportion_weight;
-  proportions_.resize(static_cast<size_t>(n + 1) * kProportionRow);
-  for (int i = 0; i <= n; ++i) {
-    for (int cam = 0; cam < 2; ++cam) {
-      const float* p =
-          i < n ? db.proportions(cam) + static_cast<size_t>(nearest[i].entry) * kNumProportions
-                : query[cam].proportions.data();
-      for (int k = 0; k < kNumProportions; ++k) {
-        proportions_[static_cast<size_t>(cam * kNumProportions + k) * (n + 1) + i] = weight * p[k];
-      }
-    }
-  }
+  Gather(db, query, nearest, n);
   CentredProducts(query, n);
   AddProportionProducts(n);
   Solve(n);
@@ -169,6 +145,35 @@ HandPose LocalRegression::Predict(const PoseDatabase& db, const QueryViews& quer
         std::clamp(mean[d] + moved[d] - mean[d] * alpha_sum, double{lo[d]}, double{hi[d]});
   }
   return pose;
+}
+
+void LocalRegression::Gather(const PoseDatabase& db, const QueryViews& query,
+                             std::span<const Neighbor> nearest, int n) {
+  cells_.resize(static_cast<size_t>(n) * kRowBytes);
+  for (int i = 0; i < n; ++i) {
+    // The angles are read last; the search did not touch them.
+    const float* angles = db.angles() + static_cast<size_t>(nearest[i].entry) * kNumDofs;
+    __builtin_prefetch(angles);
+    __builtin_prefetch(angles + kNumDofs - 1);
+    for (int cam = 0; cam < 2; ++cam) {
+      std::memcpy(&cells_[static_cast<size_t>(i) * kRowBytes + cam * kNumCells],
+                  db.cells(cam) + static_cast<size_t>(nearest[i].entry) * kNumCells, kNumCells);
+    }
+  }
+  // The proportions, weighted: a column each, a row a neighbour and the
+  // query's last.
+  const double weight = 255 * options_.proportion_weight;
+  proportions_.resize(static_cast<size_t>(n + 1) * kProportionRow);
+  for (int i = 0; i <= n; ++i) {
+    for (int cam = 0; cam < 2; ++cam) {
+      const float* p =
+          i < n ? db.proportions(cam) + static_cast<size_t>(nearest[i].entry) * kNumProportions
+                : query[cam].proportions.data();
+      for (int k = 0; k < kNumProportions; ++k) {
+        proportions_[static_cast<size_t>(cam * kNumProportions + k) * (n + 1) + i] = weight * p[k];
+      }
+    }
+  }
 }
 
 void LocalRegression::CentredProducts(const QueryViews& query, int n) {

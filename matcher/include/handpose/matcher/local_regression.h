@@ -46,13 +46,16 @@ class LocalRegression {
   explicit LocalRegression(const RegressionOptions& options);
 
   // The angles at the query's cells (both cameras'), from `nearest` (best
-  // first; the first options.neighbors of them are used, at least 2). Each
+  // first; the first options.neighbors of them, or all when fewer). Each
   // angle stays within the range the neighbours hold for it: the model
   // interpolates between them and never extrapolates past them.
   HandPose Predict(const PoseDatabase& db, const QueryViews& query,
                    std::span<const Neighbor> nearest);
 
  private:
+  // Into cells_ and proportions_: the first n neighbours' and the query's.
+  void Gather(const PoseDatabase& db, const QueryViews& query, std::span<const Neighbor> nearest,
+              int n);
   // Into gram_ and rhs_: the neighbours' centred cells' products with each
   // other, plus the ridge on the diagonal, and with the query's centred cells.
   void CentredProducts(const QueryViews& query, int n);
