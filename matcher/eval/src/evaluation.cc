@@ -284,7 +284,8 @@ void WriteEvaluationReport(const Evaluation& ev, const std::string& dir) {
       "absolute error (MAE) and 95th percentile of the absolute error. *Paper* is the paper's "
       "setting on the same frames (stage 2 on the other camera, the nearest entry, no filter); "
       "*mean pose* always answers the database's mean pose; *oracle* is the database entry "
-      "nearest the truth over the 21 angles, the best a lookup could do. *synergy* poses come "
+      "nearest the truth over the 21 angles, the best an answer that is one of its entries could "
+      "be (the local regression moves between them). *synergy* poses come "
       "from a natural-motion model written apart from the database's prior (out of its "
       "distribution: the headline); *natural* ones from the prior itself.\n\n";
   nlohmann::ordered_json json;
