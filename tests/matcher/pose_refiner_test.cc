@@ -61,6 +61,12 @@ std::vector<PoseRefinerTest::Case>* PoseRefinerTest::cases_ = nullptr;
 TEST_F(PoseRefinerTest, BringsTheLookupCloserToPosesTheDatabaseDoesNotHold) {
   EstimatorOptions lookup_only;
   lookup_only.filter.enabled = false;
+  // From the blend of the nearest entries: on this small database the local
+  // regression's 48 entries reach poses far apart, and from its start the fit
+  // gains less (11.8 -> 11.5 degrees, against 12.1 -> 10.7 from the blend's);
+  // on the natural database it is the other way round (handmatch eval --refine
+  // on seed 2: 8.09 from the regression's start, 9.03 from the blend's).
+  lookup_only.regression.neighbors = 0;
   EstimatorOptions refined = lookup_only;
   refined.refine.enabled = true;
   PoseEstimator a(*db_, lookup_only), b(*db_, refined);
