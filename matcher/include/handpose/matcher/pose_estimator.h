@@ -1,7 +1,8 @@
 // From two views to joint angles: features of both masks (the shared
-// FeatureExtractor), the search, a blend of the best entries, an optional
-// re-ranking towards the previous pose, the optional refinement (a fit of the
-// model to both views), the temporal filter.
+// FeatureExtractor), the search, an optional re-ranking towards the previous
+// pose, the result from the best entries (a local regression on their cells,
+// or a blend), the optional refinement (a fit of the model to both views),
+// the temporal filter.
 #pragma once
 
 #include <array>

@@ -46,8 +46,10 @@ struct SearchOptions {
   // pipeline stays above 500 frame pairs/s either way, so accuracy wins.
   std::array<float, kNumProportions> thresholds{0.03f, 0.03f, 0.03f};
   Stage2Cells cells = Stage2Cells::kBothCameras;
-  // Neighbours returned (and blended): on the tuning seed's synergy set 4
-  // beats 1, 2, 3, 5, 7, 10 and 25, and 10 on the in-prior natural set too.
+  // Neighbours returned (the estimator asks more for its local regression
+  // and blends these when that is off): for the blend, on the tuning seed's
+  // synergy set 4 beat 1, 2, 3, 5, 7, 10 and 25, and 10 on the in-prior
+  // natural set too.
   int k = 4;
   int min_candidates = 1;     // widen until stage 1 keeps at least this many (1: the paper)
   float widen_factor = 2.0f;  // threshold growth per widening
