@@ -19,6 +19,10 @@ double MicrosSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
 }
 
+bool BothViewsHaveAHand(const QueryViews& views) {
+  return views[0].status == 0 && views[1].status == 0;
+}
+
 }  // namespace
 
 void EstimatorOptions::Check() const {
@@ -168,9 +172,9 @@ std::string PoseEstimator::RefuseViews(const Estimate& e) const {
 
 float PoseEstimator::Confidence(const QueryViews& views, const Neighbor& best,
                                 float* area_ratio) const {
-  const bool both = views[0].status == 0 && views[1].status == 0;
   const int compared_cells =
-      kNumCells * (both && options_.search.cells == Stage2Cells::kBothCameras ? 2 : 1);
+      kNumCells *
+      (BothViewsHaveAHand(views) && options_.search.cells == Stage2Cells::kBothCameras ? 2 : 1);
   const double rms = best.distance / std::sqrt(static_cast<double>(compared_cells)) / 255.0;
   double log_ratio = 0;
   int used = 0;
@@ -208,8 +212,7 @@ void PoseEstimator::RerankTowardsPrevious(std::vector<Neighbor>* best) const {
 }
 
 HandPose PoseEstimator::Result(const QueryViews& views, std::vector<Neighbor>* best) {
-  const auto usable = [](const StoredView& v) { return v.status == 0; };
-  if (Regresses() && usable(views[0]) && usable(views[1])) {
+  if (Regresses() && BothViewsHaveAHand(views)) {
     return regression_.Predict(db_, views, *best);
   }
   best->resize(std::min<size_t>(best->size(), options_.search.k));
