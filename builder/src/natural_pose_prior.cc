@@ -13,7 +13,7 @@ double Clamp01(double x) { return std::clamp(x, 0.0, 1.0); }
 
 }  // namespace
 
-HandPose SampleNaturalPose(uint64_t seed, uint64_t index) {
+HandPose SampleNaturalPose(uint64_t seed, uint64_t index, double decoupling) {
   CounterRandom r(seed, index);
   HandPose p;
   const double closure = r.Uniform();
@@ -29,14 +29,23 @@ HandPose SampleNaturalPose(uint64_t seed, uint64_t index) {
     const int f = static_cast<int>(r.Uniform() * 4) % 4;
     flex[f] = r.Uniform();
   }
+  // MCP and PIP apart (the hook grip: MCP straight, PIP bent; the flat
+  // grip: the reverse), by a share of the hand common to its fingers and a
+  // share of each finger's own, drawn only when asked so that a prior
+  // without it gives the poses it always gave.
+  double apart[4] = {0, 0, 0, 0};
+  if (decoupling > 0) {
+    const double common = r.Normal();
+    for (double& a : apart) a = decoupling * (0.7 * common + 0.7 * r.Normal());
+  }
   const double spread_max[4] = {18, 8, 15, 25};
   const double openness = 1.0 - (flex[0] + flex[1] + flex[2] + flex[3]) / 4.0;
   const double spread_amount = r.Uniform();
   for (int f = 0; f < 4; ++f) {
     const Finger finger = static_cast<Finger>(f + 1);
     const auto flexion = FlexionDofs(finger);  // MCP, PIP
-    p[flexion[0]] = 90.0 * Clamp01(flex[f] + 0.08 * r.Normal()) - 5.0;
-    p[flexion[1]] = 105.0 * Clamp01(flex[f] + 0.08 * r.Normal());
+    p[flexion[0]] = 90.0 * Clamp01(flex[f] + apart[f] + 0.08 * r.Normal()) - 5.0;
+    p[flexion[1]] = 105.0 * Clamp01(flex[f] - apart[f] + 0.08 * r.Normal());
     p[SpreadDof(finger)] =
         spread_max[f] * Clamp01(openness * spread_amount + 0.1 * r.Normal()) + 3.0 * r.Normal();
   }

@@ -90,7 +90,7 @@ uint64_t GridPattern::size() const {
 }
 
 HandPose GridPattern::PoseAt(uint64_t local) const {
-  if (sample == "natural") return SampleNaturalPose(seed, local);
+  if (sample == "natural") return SampleNaturalPose(seed, local, decoupling);
   if (sample == "uniform") return SampleUniformPose(seed, local);
   HandPose pose = fixed;
   for (size_t a = axes.size(); a-- > 0;) {
@@ -129,7 +129,8 @@ PoseGrid PoseGrid::Parse(const std::string& text, const std::string& source, uin
       GridPattern pattern;
       pattern.line = Line(p);
       if (!p.IsMap()) Fail(source, p, "a pattern is a map");
-      CheckKeys(p, {"name", "fixed", "axes", "sample", "count", "seed"}, source, "a pattern");
+      CheckKeys(p, {"name", "fixed", "axes", "sample", "count", "seed", "decoupling"}, source,
+                "a pattern");
       pattern.name =
           p["name"] ? p["name"].as<std::string>() : fmt::format("pattern{}", names.size());
       if (!names.insert(pattern.name).second) {
@@ -152,8 +153,17 @@ PoseGrid PoseGrid::Parse(const std::string& text, const std::string& source, uin
           TooMany(source, p["count"], fmt::format("pattern '{}' has", pattern.name), max_poses);
         }
         pattern.seed = p["seed"] ? p["seed"].as<uint64_t>() : 0;
+        if (const YAML::Node d = p["decoupling"]) {
+          if (pattern.sample != "natural") Fail(source, d, "decoupling belongs to natural samples");
+          pattern.decoupling = d.as<double>();
+          if (!(pattern.decoupling >= 0 && pattern.decoupling <= 1)) {
+            Fail(source, d, "decoupling is a share of the closure, from 0 to 1");
+          }
+        }
       } else {
-        if (p["count"] || p["seed"]) Fail(source, p, "count and seed belong to samples");
+        if (p["count"] || p["seed"] || p["decoupling"]) {
+          Fail(source, p, "count, seed and decoupling belong to samples");
+        }
         if (const YAML::Node fixed = p["fixed"]) {
           if (!fixed.IsMap()) Fail(source, fixed, "fixed is a map of DOF: degrees");
           for (const auto& kv : fixed) {

@@ -1,6 +1,8 @@
 // handdb grid FILE: the number of poses per pattern and in all, without rendering.
 #include <cstdio>
 
+#include <fmt/format.h>
+
 #include "commands.h"
 #include "handpose/builder/pose_grid.h"
 
@@ -17,6 +19,7 @@ Action AddGridCommand(CLI::App& app) {
     std::printf("%-16s %-28s %10s\n", "pattern", "kind", "poses");
     for (const GridPattern& p : grid.patterns()) {
       std::string kind = p.sample.empty() ? "grid" : "sample:" + p.sample;
+      if (p.decoupling > 0) kind += fmt::format(" decoupled {:g}", p.decoupling);
       if (p.sample.empty()) {
         kind += " ";
         for (size_t a = 0; a < p.axes.size(); ++a) {

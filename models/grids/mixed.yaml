@@ -1,8 +1,7 @@
-# 771,456 poses, half from the natural-pose prior (as natural.yaml) and half with
-# every joint independent and uniform over its range. On the evaluation's test
-# set (seed 2) this keeps the natural-motion figures within their targets (finger
-# MAE 6.8 degrees against 6.4 for natural.yaml) and brings the uniform stress set
-# from 15.6 to 14.3 degrees (the database's mean pose: 16.1).
+# 771,456 poses, half from the natural-pose prior (natural.yaml's, without its
+# MCP-PIP decoupling) and half with every joint independent and uniform over
+# its range: for poses far from natural motion (the evaluation's uniform stress
+# set), at some cost on natural motion.
 format: handpose-grid
 version: 1
 patterns:

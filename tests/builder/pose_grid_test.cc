@@ -52,6 +52,13 @@ patterns:
   EXPECT_EQ(g.PoseAt(12).deg, SampleNaturalPose(3, 4).deg);
 }
 
+TEST(PoseGrid, NaturalSamplesTakeTheirDecoupling) {
+  const PoseGrid g = PoseGrid::Parse(
+      "patterns:\n  - {name: a, sample: natural, count: 3, seed: 3, decoupling: 0.15}\n", "test");
+  EXPECT_EQ(g.PoseAt(2).deg, SampleNaturalPose(3, 2, 0.15).deg);
+  EXPECT_NE(g.PoseAt(2).deg, SampleNaturalPose(3, 2).deg);
+}
+
 TEST(PoseGrid, BadGridsNameTheLine) {
   const auto error = [](const std::string& text) {
     try {
@@ -80,6 +87,15 @@ TEST(PoseGrid, BadGridsNameTheLine) {
   EXPECT_NE(
       error("patterns:\n  - name: s\n    smaple: natural\n").find("line 3: unknown key 'smaple'"),
       std::string::npos);
+  EXPECT_NE(error("patterns:\n  - {sample: uniform, count: 3, decoupling: 0.1}\n")
+                .find("line 2: decoupling belongs to natural samples"),
+            std::string::npos);
+  EXPECT_NE(error("patterns:\n  - {sample: natural, count: 3, decoupling: -0.1}\n")
+                .find("line 2: decoupling is a share of the closure, from 0 to 1"),
+            std::string::npos);
+  EXPECT_NE(error(head + "      - {wrist_flexion: [0, 5]}\n    decoupling: 0.1\n")
+                .find("count, seed and decoupling belong to samples"),
+            std::string::npos);
   EXPECT_NE(error("patterns: [\n").find("g.yaml: line"), std::string::npos);
   EXPECT_THROW(PoseGrid::Load("/nonexistent/grid.yaml"), InputError);
 }
@@ -138,6 +154,25 @@ TEST(NaturalPosePrior, NeighbouringFingersMoveTogetherAndStayInRange) {
     EXPECT_EQ(SampleNaturalPose(1, i).deg, p.deg);  // a function of (seed, index)
   }
   EXPECT_NE(SampleNaturalPose(1, 0).deg, SampleNaturalPose(2, 0).deg);
+}
+
+// The share of poses whose index finger hooks (MCP straight, PIP bent) or lies
+// flat (MCP bent, PIP straight): grips a real hand makes.
+double HookedOrFlat(double decoupling) {
+  int n = 0;
+  const int poses = 5000;
+  for (int i = 0; i < poses; ++i) {
+    const HandPose p = SampleNaturalPose(4, i, decoupling);
+    const double mcp = p[Dof::kIndexMcpFlexion], pip = p[Dof::kIndexPipFlexion];
+    n += (mcp < 20 && pip > 50) || (mcp > 60 && pip < 30);
+  }
+  return static_cast<double>(n) / poses;
+}
+
+TEST(NaturalPosePrior, DecouplingHooksAndFlattensFingers) {
+  EXPECT_LT(HookedOrFlat(0), 0.005);  // MCP and PIP follow the closure together
+  EXPECT_GT(HookedOrFlat(0.15), 0.04);
+  EXPECT_GT(HookedOrFlat(0.25), HookedOrFlat(0.15));
 }
 
 }  // namespace

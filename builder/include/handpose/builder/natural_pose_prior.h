@@ -9,7 +9,9 @@
 //    ring -> little, correlation 0.6, 0.7 and 0.8: ring and little move together
 //    most), and with probability 0.3 one finger leaves the others (pointing,
 //    a "V", a raised little finger);
-//  - MCP and PIP follow the finger's closure with small independent jitter; the
+//  - MCP and PIP follow the finger's closure with small independent jitter,
+//    and, when asked (`decoupling`), apart from each other: a hand hooks its
+//    fingers (MCP straight, PIP bent) or lays them flat (the reverse); the
 //    DIP follows the PIP (the hand model couples it);
 //  - spread shrinks as the hand closes;
 //  - the palm arches with ring and little finger closure;
@@ -26,7 +28,9 @@
 
 namespace handpose {
 
-HandPose SampleNaturalPose(uint64_t seed, uint64_t index);
+// `decoupling` > 0 moves each finger's MCP and PIP apart by a normal share of
+// its closure with this sd (0: they follow the closure together).
+HandPose SampleNaturalPose(uint64_t seed, uint64_t index, double decoupling = 0);
 
 // A uniform pose: every DOF independent and uniform over its range (a stress prior).
 HandPose SampleUniformPose(uint64_t seed, uint64_t index);

@@ -32,6 +32,7 @@ struct GridPattern {
   std::string sample;          // non-empty: a sample from this prior ("natural") instead of a grid
   uint64_t count = 0;          // sample size
   uint64_t seed = 0;
+  double decoupling = 0;  // natural samples: SampleNaturalPose's
 
   uint64_t size() const;
   HandPose PoseAt(uint64_t local_index) const;
