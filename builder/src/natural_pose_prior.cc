@@ -54,6 +54,8 @@ HandPose SampleNaturalPose(uint64_t seed, uint64_t index, double decoupling) {
   const double t = r.Uniform() < 0.4 ? Clamp01(flex[0] + 0.15 * r.Normal()) : r.Uniform();
   p[Dof::kThumbCmFlexion] = -10.0 + 45.0 * t + 6.0 * r.Normal();
   p[Dof::kThumbCmAbduction] = 5.0 + 30.0 * t + 6.0 * r.Normal();
+  // The thumb abducts off its path too (an "L" of thumb and index), when asked.
+  if (decoupling > 0) p[Dof::kThumbCmAbduction] += 100.0 * decoupling * r.Normal();
   p[Dof::kThumbOpposition] = 35.0 * t + 6.0 * r.Normal();
   p[Dof::kThumbMcpFlexion] = 45.0 * Clamp01(t + 0.15 * r.Normal());
   p[Dof::kThumbIpFlexion] = 65.0 * Clamp01(t + 0.2 * r.Normal()) - 5.0;

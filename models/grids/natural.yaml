@@ -10,7 +10,8 @@
 #    the reverse; 0 keeps them together); the DIP follows the PIP;
 #  - spread shrinks as the hand closes; the palm arches with ring and little;
 #  - the thumb on its usual path from extended to opposed, following the index
-#    in 40% of poses (pinching);
+#    in 40% of poses (pinching); its abduction off the path by a normal 100 x
+#    `decoupling` degrees;
 #  - wrist flexion and deviation normal about neutral (sd 25 and 10 degrees),
 #    forearm rotation uniform over its range.
 # Entry i depends only on (seed, i) and the decoupling.

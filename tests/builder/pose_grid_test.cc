@@ -175,5 +175,23 @@ TEST(NaturalPosePrior, DecouplingHooksAndFlattensFingers) {
   EXPECT_GT(HookedOrFlat(0.25), HookedOrFlat(0.15));
 }
 
+// How far the thumb's abduction follows its path (which opposition follows too).
+double AbductionWithOpposition(double decoupling) {
+  const int n = 5000;
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  for (int i = 0; i < n; ++i) {
+    const HandPose p = SampleNaturalPose(5, i, decoupling);
+    const double a = p[Dof::kThumbCmAbduction], b = p[Dof::kThumbOpposition];
+    sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
+  }
+  const double ca = saa / n - (sa / n) * (sa / n), cb = sbb / n - (sb / n) * (sb / n);
+  return (sab / n - (sa / n) * (sb / n)) / std::sqrt(ca * cb);
+}
+
+TEST(NaturalPosePrior, DecouplingLetsTheThumbAbductOffItsPath) {
+  EXPECT_GT(AbductionWithOpposition(0), 0.65);
+  EXPECT_LT(AbductionWithOpposition(0.15), 0.55);
+}
+
 }  // namespace
 }  // namespace handpose

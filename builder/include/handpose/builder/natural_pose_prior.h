@@ -17,7 +17,9 @@
 //  - the palm arches with ring and little finger closure;
 //  - the thumb moves along its usual path from extended to opposed (CM flexion,
 //    abduction and opposition with MCP and IP together), following the index
-//    closure with probability 0.4 (pinching), independently otherwise;
+//    closure with probability 0.4 (pinching), independently otherwise; with
+//    `decoupling`, its abduction leaves the path by a normal 100 x decoupling
+//    degrees;
 //  - the wrist flexes and deviates about its neutral position (normal, sd 25
 //    and 10 degrees) and the forearm rotates uniformly over its range.
 #pragma once
@@ -29,7 +31,8 @@
 namespace handpose {
 
 // `decoupling` > 0 moves each finger's MCP and PIP apart by a normal share of
-// its closure with this sd (0: they follow the closure together).
+// its closure with this sd, and the thumb's abduction off its path (0: they
+// follow the closure and the path together).
 HandPose SampleNaturalPose(uint64_t seed, uint64_t index, double decoupling = 0);
 
 // A uniform pose: every DOF independent and uniform over its range (a stress prior).
