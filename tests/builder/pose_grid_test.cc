@@ -100,11 +100,11 @@ TEST(PoseGrid, BadGridsNameTheLine) {
   EXPECT_THROW(PoseGrid::Load("/nonexistent/grid.yaml"), InputError);
 }
 
-double Correlation(bool natural, Dof a, Dof b) {
+double Correlation(bool natural, Dof a, Dof b, double decoupling = 0) {
   double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
   const int n = 5000;
   for (int i = 0; i < n; ++i) {
-    const HandPose p = natural ? SampleNaturalPose(9, i) : SampleUniformPose(9, i);
+    const HandPose p = natural ? SampleNaturalPose(9, i, decoupling) : SampleUniformPose(9, i);
     sa += p[a], sb += p[b], saa += p[a] * p[a], sbb += p[b] * p[b], sab += p[a] * p[b];
   }
   const double ca = saa / n - (sa / n) * (sa / n), cb = sbb / n - (sb / n) * (sb / n);
@@ -175,22 +175,10 @@ TEST(NaturalPosePrior, DecouplingHooksAndFlattensFingers) {
   EXPECT_GT(HookedOrFlat(0.25), HookedOrFlat(0.15));
 }
 
-// How far the thumb's abduction follows its path (which opposition follows too).
-double AbductionWithOpposition(double decoupling) {
-  const int n = 5000;
-  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-  for (int i = 0; i < n; ++i) {
-    const HandPose p = SampleNaturalPose(5, i, decoupling);
-    const double a = p[Dof::kThumbCmAbduction], b = p[Dof::kThumbOpposition];
-    sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
-  }
-  const double ca = saa / n - (sa / n) * (sa / n), cb = sbb / n - (sb / n) * (sb / n);
-  return (sab / n - (sa / n) * (sb / n)) / std::sqrt(ca * cb);
-}
-
 TEST(NaturalPosePrior, DecouplingLetsTheThumbAbductOffItsPath) {
-  EXPECT_GT(AbductionWithOpposition(0), 0.65);
-  EXPECT_LT(AbductionWithOpposition(0.15), 0.55);
+  // Abduction and opposition both follow the thumb's path.
+  EXPECT_GT(Correlation(true, Dof::kThumbCmAbduction, Dof::kThumbOpposition), 0.65);
+  EXPECT_LT(Correlation(true, Dof::kThumbCmAbduction, Dof::kThumbOpposition, 0.15), 0.55);
 }
 
 }  // namespace
