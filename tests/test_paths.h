@@ -23,9 +23,8 @@ inline std::string RigPath() { return std::string(HANDPOSE_MODELS_DIR) + "/rigs/
 class ScratchDir {
  public:
   ScratchDir()
-      : owner_(getpid()), path_(::testing::TempDir() + "/handpose-test-" + std::to_string(owner_)) {
-    std::filesystem::create_directories(path_);
-  }
+      : owner_(getpid()),
+        path_(::testing::TempDir() + "/handpose-test-" + std::to_string(owner_)) {}
   ~ScratchDir() {
     std::error_code ignored;  // a test's file still open elsewhere is no reason to fail
     if (getpid() == owner_) std::filesystem::remove_all(path_, ignored);
@@ -39,7 +38,7 @@ class ScratchDir {
 
 inline std::string TempPath(const std::string& name) {
   static const ScratchDir scratch;
-  std::filesystem::create_directories(scratch.path());  // a test may have removed it
+  std::filesystem::create_directories(scratch.path());  // made here: a test may remove it
   return scratch.path() + "/" + name;
 }
 
