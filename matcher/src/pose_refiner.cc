@@ -2,7 +2,10 @@
 
 #include <tbb/parallel_invoke.h>
 
+#include <algorithm>
 #include <limits>
+#include <map>
+#include <string>
 
 #include "handpose/core/error.h"
 #include "handpose/features/fine_cells.h"
@@ -12,17 +15,15 @@ namespace {
 
 constexpr double kPriorScaleDeg = 10.0;  // the prior's angle unit (RefineOptions::prior_weight)
 
-// A move of the descent: DOF `a` by the step and, for a coupled move, DOF `b`
-// by `b_sign` x the step. Two views cannot tell some joints apart (a finger bent
-// at the MCP or at the PIP, a flexed wrist or flexed knuckles, from the side),
-// so moving one alone climbs out of a valley that moving both follows: on the
-// tuning seed the coupled moves took the fit from 7% to 12% off the finger error.
-struct Move {
-  int a, b, b_sign;
-};
-
-std::vector<Move> Moves() {
-  std::vector<Move> moves;
+// The single and coupled moves, as (a, b, b_sign). Two views cannot tell some
+// joints apart (a finger bent at the MCP or at the PIP, a flexed wrist or
+// flexed knuckles, from the side), so moving one alone climbs out of a valley
+// that moving both follows: on the tuning seed the coupled moves took the fit
+// from 7% to 12% off the finger error. (Ordered a part of the hand after
+// another, so that fewer still parts are redrawn, the fit was hardly quicker
+// and a little less accurate on the tuning seed.)
+std::vector<std::array<int, 3>> MoveDofs() {
+  std::vector<std::array<int, 3>> moves;
   for (int d = 0; d < kNumDofs; ++d) moves.push_back({d, -1, 0});
   const auto coupled = [&](Dof a, Dof b) {
     for (const int sign : {1, -1})
@@ -37,6 +38,13 @@ std::vector<Move> Moves() {
   coupled(Dof::kWristFlexion, Dof::kIndexMcpFlexion);
   coupled(Dof::kWristFlexion, Dof::kMiddleMcpFlexion);
   return moves;
+}
+
+// The part of the hand a DOF belongs to: the first word of the joint it turns
+// ("thumb", "index", ..., "wrist", "forearm").
+std::string PartOf(int dof) {
+  const std::string joint = DofTable()[dof].joint;
+  return joint.substr(0, joint.find('-'));
 }
 
 }  // namespace
@@ -57,6 +65,51 @@ PoseRefiner::PoseRefiner(const RefineOptions& options, const HandModel& model, c
     : options_(options), model_(model), rig_(rig), hand_(hand), features_(features) {
   options_.Check();
   for (PinholeCamera& c : rig_.cameras) c = Scaled(c, options_.scale);
+  BuildMoves();
+}
+
+void PoseRefiner::BuildMoves() {
+  model_.Pose(HandPose{}, hand_, &mesh_);  // the triangles, in the order every pose has them
+  std::map<std::string, int> group_of_parts;
+  std::vector<std::vector<bool>> group_vertices;  // per group: the vertices its moves turn
+  for (const auto& [a, b, b_sign] : MoveDofs()) {
+    const std::string pa = PartOf(a), pb = b >= 0 ? PartOf(b) : pa;
+    const std::string parts = pa == pb ? pa : pa + "+" + pb;
+    const auto [it, added] = group_of_parts.emplace(parts, static_cast<int>(group_vertices.size()));
+    if (added) {
+      std::vector<bool> moved(mesh_.positions.size(), false);
+      for (int d = 0; d < kNumDofs; ++d) {
+        if (PartOf(d) != pa && PartOf(d) != pb) continue;
+        const std::vector<bool> by_d = model_.VerticesMovedBy(static_cast<Dof>(d));
+        for (size_t v = 0; v < moved.size(); ++v) moved[v] = moved[v] || by_d[v];
+      }
+      // The same vertices as a group before (the wrist's with a finger's): that group.
+      const auto same = std::find(group_vertices.begin(), group_vertices.end(), moved);
+      it->second = static_cast<int>(same - group_vertices.begin());
+      if (same == group_vertices.end()) group_vertices.push_back(moved);
+    }
+    moves_.push_back({a, b, b_sign, it->second});
+  }
+  groups_.resize(group_vertices.size());
+  for (size_t g = 0; g < groups_.size(); ++g) {
+    const std::vector<bool>& moved = group_vertices[g];
+    for (size_t t = 0; t + 2 < mesh_.indices.size(); t += 3) {
+      const uint32_t* tri = &mesh_.indices[t];
+      const bool moves = moved[tri[0]] || moved[tri[1]] || moved[tri[2]];
+      std::vector<uint32_t>& part = moves ? groups_[g].moving : groups_[g].still;
+      part.insert(part.end(), tri, tri + 3);
+    }
+  }
+  // Group h's still triangles are unsettled by g's moves when g turns one of their vertices.
+  for (size_t g = 0; g < groups_.size(); ++g) {
+    for (size_t h = 0; h < groups_.size(); ++h) {
+      const std::vector<uint32_t>& still = groups_[h].still;
+      if (std::any_of(still.begin(), still.end(), [&](uint32_t v) { return group_vertices[g][v]; }))
+        groups_[g].unsettles.push_back(static_cast<int>(h));
+    }
+  }
+  still_current_.assign(groups_.size(), false);
+  for (CameraWork& w : work_) w.still.resize(groups_.size());
 }
 
 FineView PoseRefiner::Observe(const cv::Mat& upright, const cv::Rect& cutout) const {
@@ -65,9 +118,21 @@ FineView PoseRefiner::Observe(const cv::Mat& upright, const cv::Rect& cutout) co
   return fine;
 }
 
-double PoseRefiner::ViewCost(int cam) {
+double PoseRefiner::ViewCost(int cam, int group) {
   CameraWork& w = work_[cam];
-  w.rasterizer.Render(mesh_, rig_.cameras[cam], &w.mask);
+  const PinholeCamera& camera = rig_.cameras[cam];
+  if (group < 0) {
+    w.rasterizer.Render(mesh_, camera, &w.mask);
+  } else {
+    cv::Mat& still = w.still[group];
+    if (!still_current_[group]) {
+      still.create(camera.height, camera.width, CV_8UC1);
+      still.setTo(0);
+      w.rasterizer.Draw(mesh_, groups_[group].still, camera, &still);
+    }
+    still.copyTo(w.mask);
+    w.rasterizer.Draw(mesh_, groups_[group].moving, camera, &w.mask);
+  }
   cv::Rect cutout;
   if (!features_.Extract(w.mask, &w.upright, &cutout).ok()) {
     return std::numeric_limits<double>::infinity();
@@ -82,15 +147,17 @@ double PoseRefiner::ViewCost(int cam) {
   return sum;
 }
 
-double PoseRefiner::Cost(const HandPose& pose, const HandPose& start, bool parallel) {
+double PoseRefiner::Cost(const HandPose& pose, const HandPose& start, int group, bool parallel) {
   ++evaluations_;
   model_.Pose(pose, hand_, &mesh_);
   std::array<double, 2> view{};
   if (parallel) {
-    tbb::parallel_invoke([&] { view[0] = ViewCost(0); }, [&] { view[1] = ViewCost(1); });
+    tbb::parallel_invoke([&] { view[0] = ViewCost(0, group); },
+                         [&] { view[1] = ViewCost(1, group); });
   } else {
-    view = {ViewCost(0), ViewCost(1)};
+    view = {ViewCost(0, group), ViewCost(1, group)};
   }
+  if (group >= 0) still_current_[group] = true;
   double prior = 0;
   for (int d = 0; d < kNumDofs; ++d) {
     const double z = (pose.deg[d] - start.deg[d]) / kPriorScaleDeg;
@@ -99,38 +166,44 @@ double PoseRefiner::Cost(const HandPose& pose, const HandPose& start, bool paral
   return view[0] + view[1] + options_.prior_weight * prior;
 }
 
+bool PoseRefiner::TryMove(const Move& m, double signed_step, const HandPose& start, bool parallel,
+                          HandPose* pose, double* best) {
+  HandPose trial = *pose;
+  trial.deg[m.a] += signed_step;
+  if (m.b >= 0) trial.deg[m.b] += m.b_sign * signed_step;
+  trial = trial.Clamped();
+  if (trial.deg == pose->deg) return false;  // at the limits
+  const double cost = Cost(trial, start, m.group, parallel);
+  if (cost >= *best) return false;
+  *best = cost;
+  *pose = trial;
+  for (const int h : groups_[m.group].unsettles) still_current_[h] = false;
+  return true;
+}
+
 RefineResult PoseRefiner::Refine(const std::array<FineView, 2>& observed, const HandPose& from,
                                  bool parallel) {
   HANDPOSE_CHECK(observed[0].size() == observed[1].size() &&
                  observed[0].size() == static_cast<size_t>(options_.grid * options_.grid));
   observed_ = &observed;
   evaluations_ = 0;
+  still_current_.assign(groups_.size(), false);
   RefineResult r;
   const HandPose start = from.Clamped();
-  double best = Cost(start, start, parallel);
+  double best = Cost(start, start, -1, parallel);
   r.cost_before = best;
   HandPose pose = start;
   // Coordinate descent, first improvement: each move is made by +step or
   // -step when that lowers the objective; a step is swept again while anything
   // moved.
-  static const std::vector<Move> kMoves = Moves();
   for (const double step : options_.steps_deg) {
     for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
       bool moved = false;
-      for (const Move& m : kMoves) {
+      for (const Move& m : moves_) {
         for (const double signed_step : {step, -step}) {
-          HandPose trial = pose;
-          trial.deg[m.a] += signed_step;
-          if (m.b >= 0) trial.deg[m.b] += m.b_sign * signed_step;
-          trial = trial.Clamped();
-          if (trial.deg == pose.deg) continue;  // at the limits
-          const double cost = Cost(trial, start, parallel);
-          if (cost < best) {
-            best = cost;
-            pose = trial;
-            moved = true;
-            break;
-          }
+          if (!TryMove(m, signed_step, start, parallel, &pose, &best)) continue;
+          moved = true;
+          break;
         }
       }
       if (!moved) break;

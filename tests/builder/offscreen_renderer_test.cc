@@ -76,6 +76,34 @@ TEST_F(RendererTest, TheCoreRasterizerAgreesWithOsMesa) {
   EXPECT_GE(worst, 0.99);
 }
 
+// The fit draws a pose's unchanged part once and only the moved part anew:
+// the mesh drawn in parts must be the whole render, bit for bit.
+TEST_F(RendererTest, TheCoreRasterizerDrawsAMeshInPartsAsAWhole) {
+  std::mt19937 rng(12);
+  SilhouetteRasterizer rasterizer;
+  PosedMesh mesh;
+  cv::Mat whole, parts;
+  for (int i = 0; i < 10; ++i) {
+    const HandPose pose = RandomPose(rng);
+    model_->Pose(pose, i % 2 ? Handedness::kLeft : Handedness::kRight, &mesh);
+    // Every third triangle in one part, the rest in the other.
+    std::array<std::vector<uint32_t>, 2> part;
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+      part[(t / 3) % 3 == 0].insert(part[(t / 3) % 3 == 0].end(), &mesh.indices[t],
+                                    &mesh.indices[t] + 3);
+    }
+    for (int cam = 0; cam < 2; ++cam) {
+      const PinholeCamera& camera = rig_->cameras[cam];
+      rasterizer.Render(mesh, camera, &whole);
+      parts = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
+      rasterizer.Draw(mesh, part[0], camera, &parts);
+      EXPECT_LT(cv::countNonZero(parts), cv::countNonZero(whole));
+      rasterizer.Draw(mesh, part[1], camera, &parts);
+      EXPECT_EQ(cv::countNonZero(whole != parts), 0) << "pose " << i << ", camera " << cam;
+    }
+  }
+}
+
 TEST_F(RendererTest, HandIsUprightWithTheForearmLeavingAtTheBottom) {
   for (int cam = 0; cam < 2; ++cam) {
     const cv::Mat mask = Mask(HandPose{}, cam);

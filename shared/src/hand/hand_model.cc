@@ -509,6 +509,25 @@ void HandModel::Pose(const HandPose& pose, Handedness hand, PosedMesh* out) cons
   }
 }
 
+std::vector<bool> HandModel::VerticesMovedBy(Dof dof) const {
+  std::vector<bool> bone_moves(bones_.size(), false);
+  for (const int j : order_) {  // parents first, so a parent's flag is final
+    const Bone& b = bones_[j];
+    bone_moves[j] = b.parent >= 0 && bone_moves[b.parent];
+    for (const Drive& d : b.drives) bone_moves[j] = bone_moves[j] || d.dof == static_cast<int>(dof);
+  }
+  std::vector<bool> moved(bind_positions_.size(), false);
+  for (size_t v = 0; v < moved.size(); ++v) {
+    // As Pose() blends them: the first influence always, the others up to a zero weight.
+    for (int k = 0; k < 4; ++k) {
+      const float w = influence_weights_[v][k];
+      if (k > 0 && w == 0) break;
+      if (w != 0 && bone_moves[influence_bones_[v][k]]) moved[v] = true;
+    }
+  }
+  return moved;
+}
+
 std::array<Eigen::Vector3d, kNumMeshJoints> HandModel::JointPositions(const HandPose& pose,
                                                                       Handedness hand) const {
   const std::vector<Eigen::Isometry3d> global = PosedGlobals(pose);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "handpose/core/error.h"
 #include "handpose/core/vector_clones.h"
 
 namespace handpose {
@@ -93,6 +94,13 @@ void SilhouetteRasterizer::Render(const PosedMesh& mesh, const PinholeCamera& ca
                                   cv::Mat* mask) {
   mask->create(camera.height, camera.width, CV_8UC1);
   mask->setTo(0);
+  Draw(mesh, mesh.indices, camera, mask);
+}
+
+void SilhouetteRasterizer::Draw(const PosedMesh& mesh, const std::vector<uint32_t>& triangles,
+                                const PinholeCamera& camera, cv::Mat* mask) {
+  HANDPOSE_CHECK(mask->type() == CV_8UC1 && mask->rows == camera.height &&
+                 mask->cols == camera.width);
   const Eigen::Matrix3f r = camera.camera_from_hand.linear().cast<float>();
   const Eigen::Vector3f t = camera.camera_from_hand.translation().cast<float>();
   const float fx = static_cast<float>(camera.fx), fy = static_cast<float>(camera.fy),
@@ -104,7 +112,7 @@ void SilhouetteRasterizer::Render(const PosedMesh& mesh, const PinholeCamera& ca
                         ? Eigen::Vector3f(fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy, p.z())
                         : Eigen::Vector3f(0, 0, -1);
   }
-  FillFrontFaces(mesh.indices, projected_, mask);
+  FillFrontFaces(triangles, projected_, mask);
 }
 
 }  // namespace handpose

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "handpose/core/error.h"
@@ -115,6 +116,44 @@ TEST_F(HandModelTest, SkinFollowsTheBones) {
   const double before = (rest_mesh.positions[nearest].cast<double>() - rest[kIndexTip]).norm();
   const double after = (posed_mesh.positions[nearest].cast<double>() - posed[kIndexTip]).norm();
   EXPECT_NEAR(before, after, 0.003);
+}
+
+// What the fit relies on to draw only a moved part anew: the vertices a DOF
+// is said not to move stay bit for bit, and the ones it is said to move do move.
+TEST_F(HandModelTest, VerticesMovedByTellWhatADofMoves) {
+  const HandPose base =
+      HandPose::Parse("index_mcp_flexion=30,thumb_cm_abduction=20,wrist_flexion=10");
+  PosedMesh before, after;
+  model_->Pose(base, Handedness::kRight, &before);
+  for (int d = 0; d < kNumDofs; ++d) {
+    const std::vector<bool> moved = model_->VerticesMovedBy(static_cast<Dof>(d));
+    ASSERT_EQ(moved.size(), before.positions.size());
+    HandPose turned = base;
+    turned.deg[d] += base.deg[d] > 0 ? -7 : 7;
+    model_->Pose(turned, Handedness::kRight, &after);
+    int flagged = 0, stayed = 0, shifted = 0;
+    for (size_t v = 0; v < moved.size(); ++v) {
+      const bool same = after.positions[v] == before.positions[v];
+      if (moved[v]) {
+        ++flagged;
+        shifted += !same;
+      } else {
+        stayed += same;
+      }
+    }
+    const char* name = DofTable()[d].name;
+    EXPECT_EQ(stayed, static_cast<int>(moved.size()) - flagged) << name;
+    EXPECT_GT(flagged, 20) << name;
+    EXPECT_GT(shifted, flagged * 0.9) << name;  // a few lie on the joint's axis
+  }
+  // A finger's flexion leaves the other fingers and the forearm alone; the wrist's moves the hand.
+  const std::vector<bool> index = model_->VerticesMovedBy(Dof::kIndexPipFlexion);
+  const std::vector<bool> wrist = model_->VerticesMovedBy(Dof::kWristFlexion);
+  const int n_index = static_cast<int>(std::count(index.begin(), index.end(), true));
+  const int n_wrist = static_cast<int>(std::count(wrist.begin(), wrist.end(), true));
+  EXPECT_LT(n_index, static_cast<int>(index.size()) / 5);
+  EXPECT_GT(n_wrist, static_cast<int>(wrist.size()) / 2);
+  EXPECT_LT(n_wrist, static_cast<int>(wrist.size()));
 }
 
 TEST_F(HandModelTest, LeftHandIsTheMirrorImage) {

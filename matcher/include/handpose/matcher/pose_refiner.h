@@ -2,7 +2,9 @@
 // coordinate descent over the 21 angles that renders the model in both of the
 // database's cameras (the CPU SilhouetteRasterizer) and compares the renders'
 // upright cutouts with the observed ones on a fine grid (FineCells, through the
-// same FeatureExtractor), with a weak pull towards the start. The lookup can only
+// same FeatureExtractor), with a weak pull towards the start. A move redraws
+// only the part of the hand it turns over the rest, drawn once for the pose it
+// moves from (the same masks as drawing the whole). The lookup can only
 // return poses the database holds; the fit moves between them. docs/matcher.md
 // has its figures and what limits it (two outlines admit many hands).
 #pragma once
@@ -67,17 +69,37 @@ class PoseRefiner {
   const RefineOptions& options() const { return options_; }
 
  private:
+  // A move of the descent: DOF `a` by the step and, for a coupled move, DOF `b`
+  // by `b_sign` x the step; `group` indexes groups_.
+  struct Move {
+    int a, b, b_sign, group;
+  };
+  // The triangles (vertex indices, three a triangle) that the moves of a group
+  // turn (one finger's, or the whole hand's for the wrist's) and the ones they
+  // leave in place, and the groups whose still triangles its moves turn.
+  struct MoveGroup {
+    std::vector<uint32_t> moving, still;
+    std::vector<int> unsettles;
+  };
   // One camera's renderer and buffers (one each, so they can run at once).
   struct CameraWork {
     SilhouetteRasterizer rasterizer;
     cv::Mat mask, upright;
     FineView fine;
+    std::vector<cv::Mat> still;  // per group: its still triangles drawn at the current pose
   };
+  // moves_ and groups_ from the model's skinning (once; the mesh's order is the model's).
+  void BuildMoves();
   // The objective of `pose`: the fine cells' squared differences over both
   // cameras plus the pull towards `start`; +infinity when a render has no hand.
-  double Cost(const HandPose& pose, const HandPose& start, bool parallel);
+  // `group` >= 0: `pose` differs from the current one by a move of that group,
+  // so only its moving triangles are drawn anew.
+  double Cost(const HandPose& pose, const HandPose& start, int group, bool parallel);
   // One camera's squared difference of the render of mesh_ (or +infinity).
-  double ViewCost(int cam);
+  double ViewCost(int cam, int group);
+  // Tries `m` by `signed_step` from *pose: keeps it and returns true when it lowers *best.
+  bool TryMove(const Move& m, double signed_step, const HandPose& start, bool parallel,
+               HandPose* pose, double* best);
 
   RefineOptions options_;
   const HandModel& model_;
@@ -86,6 +108,10 @@ class PoseRefiner {
   FeatureExtractor features_;
   PosedMesh mesh_;
   std::array<CameraWork, 2> work_;
+  std::vector<Move> moves_;
+  std::vector<MoveGroup> groups_;
+  // Per group: whether work_[*].still[group] is of the current pose.
+  std::vector<bool> still_current_;
   const std::array<FineView, 2>* observed_ = nullptr;  // during Refine
   int evaluations_ = 0;
 };

@@ -63,6 +63,11 @@ class HandModel {
   std::array<Eigen::Vector3d, kNumMeshJoints> JointPositions(const HandPose& pose,
                                                              Handedness hand) const;
 
+  // Per vertex of the posed mesh: whether DOF `dof` moves it (it is skinned to
+  // a bone the DOF turns or to one of that bone's descendants). Vertices it
+  // does not move stay where they are, bit for bit, whatever the DOF's angle.
+  std::vector<bool> VerticesMovedBy(Dof dof) const;
+
   const HandShape& shape() const { return shape_; }
   // FNV-1a 64 of the mesh file bytes, hex: identifies the mesh a database was built from.
   const std::string& mesh_digest() const { return mesh_digest_; }

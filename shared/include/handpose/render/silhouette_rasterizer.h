@@ -20,6 +20,12 @@ class SilhouetteRasterizer {
   // 255 where a front face of the mesh covers a pixel centre, 0 elsewhere
   // (CV_8UC1 of the camera's size). `mask` is reused between calls.
   void Render(const PosedMesh& mesh, const PinholeCamera& camera, cv::Mat* mask);
+  // Sets to 255 the pixels that the front faces among `triangles` (vertex
+  // indices into the mesh, three a triangle) cover, over what `mask` holds
+  // (CV_8UC1 of the camera's size): drawing the mesh's triangles in parts
+  // onto one mask gives Render()'s mask, bit for bit.
+  void Draw(const PosedMesh& mesh, const std::vector<uint32_t>& triangles,
+            const PinholeCamera& camera, cv::Mat* mask);
 
  private:
   std::vector<Eigen::Vector3f> projected_;  // per vertex: pixel x, y and depth (<= 0: behind)
