@@ -93,6 +93,9 @@ void PoseRefiner::BuildMoves() {
   groups_.resize(group_vertices.size());
   for (size_t g = 0; g < groups_.size(); ++g) {
     const std::vector<bool>& moved = group_vertices[g];
+    for (size_t v = 0; v < moved.size(); ++v) {
+      if (moved[v]) groups_[g].vertices.push_back(static_cast<uint32_t>(v));
+    }
     for (size_t t = 0; t + 2 < mesh_.indices.size(); t += 3) {
       const uint32_t* tri = &mesh_.indices[t];
       const bool moves = moved[tri[0]] || moved[tri[1]] || moved[tri[2]];
@@ -149,7 +152,12 @@ double PoseRefiner::ViewCost(int cam, int group) {
 
 double PoseRefiner::Cost(const HandPose& pose, const HandPose& start, int group, bool parallel) {
   ++evaluations_;
-  model_.Pose(pose, hand_, &mesh_);
+  if (group < 0) {
+    model_.Pose(pose, hand_, &mesh_);
+  } else {
+    mesh_.positions = current_mesh_.positions;
+    model_.PosePositions(pose, hand_, groups_[group].vertices, &mesh_);
+  }
   std::array<double, 2> view{};
   if (parallel) {
     tbb::parallel_invoke([&] { view[0] = ViewCost(0, group); },
@@ -177,6 +185,7 @@ bool PoseRefiner::TryMove(const Move& m, double signed_step, const HandPose& sta
   if (cost >= *best) return false;
   *best = cost;
   *pose = trial;
+  std::swap(current_mesh_.positions, mesh_.positions);
   for (const int h : groups_[m.group].unsettles) still_current_[h] = false;
   return true;
 }
@@ -191,6 +200,7 @@ RefineResult PoseRefiner::Refine(const std::array<FineView, 2>& observed, const 
   RefineResult r;
   const HandPose start = from.Clamped();
   double best = Cost(start, start, -1, parallel);
+  current_mesh_ = mesh_;
   r.cost_before = best;
   HandPose pose = start;
   // Coordinate descent, first improvement: each move is made by +step or

@@ -475,7 +475,7 @@ std::vector<Eigen::Isometry3d> HandModel::PosedGlobals(const HandPose& pose) con
   return global;
 }
 
-void HandModel::Pose(const HandPose& pose, Handedness hand, PosedMesh* out) const {
+std::vector<Eigen::Matrix<float, 3, 4>> HandModel::SkinMatrices(const HandPose& pose) const {
   const std::vector<Eigen::Isometry3d> global = PosedGlobals(pose);
   std::vector<Eigen::Matrix<float, 3, 4>> skin(bones_.size());
   for (size_t j = 0; j < bones_.size(); ++j) {
@@ -483,16 +483,27 @@ void HandModel::Pose(const HandPose& pose, Handedness hand, PosedMesh* out) cons
     m.matrix().topRows<3>() *= shape_.scale;
     skin[j] = m.matrix().topRows<3>().cast<float>();
   }
+  return skin;
+}
+
+Eigen::Matrix<float, 3, 4> HandModel::BlendedSkin(
+    size_t v, const std::vector<Eigen::Matrix<float, 3, 4>>& skin) const {
+  Eigen::Matrix<float, 3, 4> m = influence_weights_[v][0] * skin[influence_bones_[v][0]];
+  for (int k = 1; k < 4; ++k) {
+    if (influence_weights_[v][k] == 0) break;
+    m += influence_weights_[v][k] * skin[influence_bones_[v][k]];
+  }
+  return m;
+}
+
+void HandModel::Pose(const HandPose& pose, Handedness hand, PosedMesh* out) const {
+  const std::vector<Eigen::Matrix<float, 3, 4>> skin = SkinMatrices(pose);
   const size_t nv = bind_positions_.size();
   out->positions.resize(nv);
   out->normals.resize(nv);
   const float mirror = hand == Handedness::kLeft ? -1.0f : 1.0f;
   for (size_t v = 0; v < nv; ++v) {
-    Eigen::Matrix<float, 3, 4> m = influence_weights_[v][0] * skin[influence_bones_[v][0]];
-    for (int k = 1; k < 4; ++k) {
-      if (influence_weights_[v][k] == 0) break;
-      m += influence_weights_[v][k] * skin[influence_bones_[v][k]];
-    }
+    const Eigen::Matrix<float, 3, 4> m = BlendedSkin(v, skin);
     Eigen::Vector3f p = m.leftCols<3>() * bind_positions_[v] + m.col(3);
     Eigen::Vector3f n = (m.leftCols<3>() * bind_normals_[v]).normalized();
     p.x() *= mirror;
@@ -506,6 +517,19 @@ void HandModel::Pose(const HandPose& pose, Handedness hand, PosedMesh* out) cons
     for (size_t t = 0; t + 2 < out->indices.size(); t += 3) {
       std::swap(out->indices[t + 1], out->indices[t + 2]);
     }
+  }
+}
+
+void HandModel::PosePositions(const HandPose& pose, Handedness hand,
+                              const std::vector<uint32_t>& vertices, PosedMesh* out) const {
+  HANDPOSE_CHECK(out->positions.size() == bind_positions_.size());
+  const std::vector<Eigen::Matrix<float, 3, 4>> skin = SkinMatrices(pose);
+  const float mirror = hand == Handedness::kLeft ? -1.0f : 1.0f;
+  for (const uint32_t v : vertices) {
+    const Eigen::Matrix<float, 3, 4> m = BlendedSkin(v, skin);
+    Eigen::Vector3f p = m.leftCols<3>() * bind_positions_[v] + m.col(3);
+    p.x() *= mirror;
+    out->positions[v] = p;
   }
 }
 

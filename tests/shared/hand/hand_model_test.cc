@@ -156,6 +156,29 @@ TEST_F(HandModelTest, VerticesMovedByTellWhatADofMoves) {
   EXPECT_LT(n_wrist, static_cast<int>(wrist.size()));
 }
 
+TEST_F(HandModelTest, PosePositionsRedoesTheListedVerticesAsPoseDoes) {
+  const HandPose from = HandPose::Parse("index_mcp_flexion=30,thumb_ip_flexion=20");
+  const HandPose to = HandPose::Parse("index_mcp_flexion=45,thumb_ip_flexion=20,index_spread=5");
+  for (const Handedness hand : {Handedness::kRight, Handedness::kLeft}) {
+    PosedMesh whole, part;
+    model_->Pose(to, hand, &whole);
+    model_->Pose(from, hand, &part);
+    std::vector<uint32_t> listed;
+    const std::vector<bool> moved = model_->VerticesMovedBy(Dof::kIndexMcpFlexion);
+    for (size_t v = 0; v < moved.size(); ++v) {
+      if (moved[v]) listed.push_back(static_cast<uint32_t>(v));
+    }
+    const std::vector<Eigen::Vector3f> before = part.positions;
+    model_->PosePositions(to, hand, listed, &part);
+    int changed = 0;
+    for (size_t v = 0; v < moved.size(); ++v) {
+      ASSERT_EQ(part.positions[v], whole.positions[v]) << "vertex " << v;
+      changed += part.positions[v] != before[v];
+    }
+    EXPECT_GT(changed, 20);  // the listed vertices were redone, the others were already right
+  }
+}
+
 TEST_F(HandModelTest, LeftHandIsTheMirrorImage) {
   const HandPose pose =
       HandPose::Parse("thumb_cm_flexion=20,ring_pip_flexion=50,wrist_deviation=10");

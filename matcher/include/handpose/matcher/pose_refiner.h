@@ -74,10 +74,12 @@ class PoseRefiner {
   struct Move {
     int a, b, b_sign, group;
   };
-  // The triangles (vertex indices, three a triangle) that the moves of a group
-  // turn (one finger's, or the whole hand's for the wrist's) and the ones they
-  // leave in place, and the groups whose still triangles its moves turn.
+  // The vertices that the moves of a group turn (one finger's, or the whole
+  // hand's for the wrist's); the triangles (vertex indices, three a triangle)
+  // with one of them and those without; the groups whose still triangles its
+  // moves turn.
   struct MoveGroup {
+    std::vector<uint32_t> vertices;
     std::vector<uint32_t> moving, still;
     std::vector<int> unsettles;
   };
@@ -106,7 +108,8 @@ class PoseRefiner {
   CameraRig rig_;
   Handedness hand_;
   FeatureExtractor features_;
-  PosedMesh mesh_;
+  PosedMesh mesh_;          // the pose being tried
+  PosedMesh current_mesh_;  // the pose the moves start from
   std::array<CameraWork, 2> work_;
   std::vector<Move> moves_;
   std::vector<MoveGroup> groups_;

@@ -58,6 +58,11 @@ class HandModel {
 
   // The posed skin of hand and forearm. `out` is reused to avoid allocations.
   void Pose(const HandPose& pose, Handedness hand, PosedMesh* out) const;
+  // Pose()'s positions of `vertices` alone, the same bits, written into `out`
+  // (a mesh Pose() made for this model); the rest of it is left as it is.
+  // With VerticesMovedBy, what a fit redoes when a move turns part of the hand.
+  void PosePositions(const HandPose& pose, Handedness hand, const std::vector<uint32_t>& vertices,
+                     PosedMesh* out) const;
 
   // Forward kinematics: the 25 mesh joints (MeshJointNames() order), hand frame.
   std::array<Eigen::Vector3d, kNumMeshJoints> JointPositions(const HandPose& pose,
@@ -97,6 +102,11 @@ class HandModel {
   friend struct Builder;
 
   std::vector<Eigen::Isometry3d> PosedGlobals(const HandPose& pose) const;
+  // Per bone: hand frame at rest -> posed, shape and scale applied (what skinning blends).
+  std::vector<Eigen::Matrix<float, 3, 4>> SkinMatrices(const HandPose& pose) const;
+  // Vertex v's blend of `skin`.
+  Eigen::Matrix<float, 3, 4> BlendedSkin(size_t v,
+                                         const std::vector<Eigen::Matrix<float, 3, 4>>& skin) const;
 
   HandShape shape_;
   std::string mesh_digest_;
