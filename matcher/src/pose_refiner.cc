@@ -16,12 +16,14 @@ namespace {
 constexpr double kPriorScaleDeg = 10.0;  // the prior's angle unit (RefineOptions::prior_weight)
 
 // The single and coupled moves, as (a, b, b_sign). Two views cannot tell some
-// joints apart (a finger bent at the MCP or at the PIP, a flexed wrist or
-// flexed knuckles, from the side), so moving one alone climbs out of a valley
-// that moving both follows: on the tuning seed the coupled moves took the fit
-// from 7% to 12% off the finger error. (Ordered a part of the hand after
-// another, so that fewer still parts are redrawn, the fit was hardly quicker
-// and a little less accurate on the tuning seed.)
+// joints apart (a finger bent at the MCP or at the PIP, the thumb's joints from
+// the side), so moving one alone climbs out of a valley that moving both
+// follows: on the tuning seed the coupled moves took the fit from 7% to 12% off
+// the finger error. The wrist's flexion coupled with the index and middle MCPs
+// was kept in under 0.2% of its trials, redraws the whole hand, and without it
+// the fit was as accurate and a fifth quicker (tuning seed). Ordered a part of
+// the hand after another, so that fewer still parts are redrawn, the fit was
+// hardly quicker and a little less accurate.
 std::vector<std::array<int, 3>> MoveDofs() {
   std::vector<std::array<int, 3>> moves;
   for (int d = 0; d < kNumDofs; ++d) moves.push_back({d, -1, 0});
@@ -35,8 +37,6 @@ std::vector<std::array<int, 3>> MoveDofs() {
   coupled(Dof::kLittleMcpFlexion, Dof::kLittlePipFlexion);
   coupled(Dof::kThumbMcpFlexion, Dof::kThumbIpFlexion);
   coupled(Dof::kThumbCmFlexion, Dof::kThumbMcpFlexion);
-  coupled(Dof::kWristFlexion, Dof::kIndexMcpFlexion);
-  coupled(Dof::kWristFlexion, Dof::kMiddleMcpFlexion);
   return moves;
 }
 
@@ -70,23 +70,20 @@ PoseRefiner::PoseRefiner(const RefineOptions& options, const HandModel& model, c
 
 void PoseRefiner::BuildMoves() {
   model_.Pose(HandPose{}, hand_, &mesh_);  // the triangles, in the order every pose has them
-  std::map<std::string, int> group_of_parts;
+  std::map<std::string, int> group_of_part;
   std::vector<std::vector<bool>> group_vertices;  // per group: the vertices its moves turn
   for (const auto& [a, b, b_sign] : MoveDofs()) {
-    const std::string pa = PartOf(a), pb = b >= 0 ? PartOf(b) : pa;
-    const std::string parts = pa == pb ? pa : pa + "+" + pb;
-    const auto [it, added] = group_of_parts.emplace(parts, static_cast<int>(group_vertices.size()));
+    const std::string part = PartOf(a);
+    HANDPOSE_CHECK(b < 0 || PartOf(b) == part);  // a coupled move stays in one part
+    const auto [it, added] = group_of_part.emplace(part, static_cast<int>(group_vertices.size()));
     if (added) {
       std::vector<bool> moved(mesh_.positions.size(), false);
       for (int d = 0; d < kNumDofs; ++d) {
-        if (PartOf(d) != pa && PartOf(d) != pb) continue;
+        if (PartOf(d) != part) continue;
         const std::vector<bool> by_d = model_.VerticesMovedBy(static_cast<Dof>(d));
         for (size_t v = 0; v < moved.size(); ++v) moved[v] = moved[v] || by_d[v];
       }
-      // The same vertices as a group before (the wrist's with a finger's): that group.
-      const auto same = std::find(group_vertices.begin(), group_vertices.end(), moved);
-      it->second = static_cast<int>(same - group_vertices.begin());
-      if (same == group_vertices.end()) group_vertices.push_back(moved);
+      group_vertices.push_back(moved);
     }
     moves_.push_back({a, b, b_sign, it->second});
   }
