@@ -108,8 +108,7 @@ void PoseRefiner::BuildMoves() {
         groups_[g].unsettles.push_back(static_cast<int>(h));
     }
   }
-  still_current_.assign(groups_.size(), false);
-  for (CameraWork& w : work_) w.still.resize(groups_.size());
+  for (CameraWork& w : work_) w.still.resize(groups_.size());  // still_current_: at Refine
 }
 
 FineView PoseRefiner::Observe(const cv::Mat& upright, const cv::Rect& cutout) const {

@@ -89,8 +89,8 @@ TEST_F(RendererTest, TheCoreRasterizerDrawsAMeshInPartsAsAWhole) {
     // Every third triangle in one part, the rest in the other.
     std::array<std::vector<uint32_t>, 2> part;
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-      part[(t / 3) % 3 == 0].insert(part[(t / 3) % 3 == 0].end(), &mesh.indices[t],
-                                    &mesh.indices[t] + 3);
+      std::vector<uint32_t>& into = part[(t / 3) % 3 == 0];
+      into.insert(into.end(), &mesh.indices[t], &mesh.indices[t] + 3);
     }
     for (int cam = 0; cam < 2; ++cam) {
       const PinholeCamera& camera = rig_->cameras[cam];
