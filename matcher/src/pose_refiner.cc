@@ -100,12 +100,16 @@ void PoseRefiner::BuildMoves() {
       part.insert(part.end(), tri, tri + 3);
     }
   }
-  // Group h's still triangles are unsettled by g's moves when g turns one of their vertices.
+  // Group h's still triangles are unsettled by g's moves when g turns one of
+  // their vertices; g carries h when it turns every vertex h turns.
   for (size_t g = 0; g < groups_.size(); ++g) {
+    const auto turned_by_g = [&](uint32_t v) { return group_vertices[g][v]; };
     for (size_t h = 0; h < groups_.size(); ++h) {
-      const std::vector<uint32_t>& still = groups_[h].still;
-      if (std::any_of(still.begin(), still.end(), [&](uint32_t v) { return group_vertices[g][v]; }))
+      const MoveGroup& other = groups_[h];
+      if (std::any_of(other.still.begin(), other.still.end(), turned_by_g))
         groups_[g].unsettles.push_back(static_cast<int>(h));
+      if (std::all_of(other.vertices.begin(), other.vertices.end(), turned_by_g))
+        groups_[h].carried_by.push_back(static_cast<int>(g));
     }
   }
   for (CameraWork& w : work_) w.still.resize(groups_.size());  // still_current_: at Refine
@@ -186,6 +190,40 @@ bool PoseRefiner::TryMove(const Move& m, double signed_step, const HandPose& sta
   return true;
 }
 
+void PoseRefiner::Descend(double step, const HandPose& start, bool parallel, HandPose* pose,
+                          double* best) {
+  // First improvement: each move is made by +step or -step when that lowers
+  // the objective. A move that failed both ways is tried again only once a
+  // move that carries what it turns was kept (of its own part of the hand, or
+  // of the wrist or forearm): until then the outline it changes is as it was
+  // (but for other parts in front of it and the cutout's normalisation). On
+  // the tuning seed retrying every move every sweep cost 1.7 times as many
+  // renders for about the same error. On a clock of the moves tried: when
+  // each move last failed (-1: not yet), when a move of each group was kept.
+  std::vector<int> failed_at(moves_.size(), -1), kept_at(groups_.size(), -1);
+  int clock = 0;
+  for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
+    bool moved = false;
+    for (size_t i = 0; i < moves_.size(); ++i) {
+      const Move& m = moves_[i];
+      const std::vector<int>& carriers = groups_[m.group].carried_by;
+      if (failed_at[i] >= 0 && std::none_of(carriers.begin(), carriers.end(),
+                                            [&](int h) { return kept_at[h] > failed_at[i]; }))
+        continue;
+      ++clock;
+      if (TryMove(m, step, start, parallel, pose, best) ||
+          TryMove(m, -step, start, parallel, pose, best)) {
+        kept_at[m.group] = clock;
+        failed_at[i] = -1;
+        moved = true;
+      } else {
+        failed_at[i] = clock;
+      }
+    }
+    if (!moved) break;
+  }
+}
+
 RefineResult PoseRefiner::Refine(const std::array<FineView, 2>& observed, const HandPose& from,
                                  bool parallel) {
   HANDPOSE_CHECK(observed[0].size() == observed[1].size() &&
@@ -199,22 +237,7 @@ RefineResult PoseRefiner::Refine(const std::array<FineView, 2>& observed, const 
   current_mesh_ = mesh_;
   r.cost_before = best;
   HandPose pose = start;
-  // Coordinate descent, first improvement: each move is made by +step or
-  // -step when that lowers the objective; a step is swept again while anything
-  // moved.
-  for (const double step : options_.steps_deg) {
-    for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
-      bool moved = false;
-      for (const Move& m : moves_) {
-        for (const double signed_step : {step, -step}) {
-          if (!TryMove(m, signed_step, start, parallel, &pose, &best)) continue;
-          moved = true;
-          break;
-        }
-      }
-      if (!moved) break;
-    }
-  }
+  for (const double step : options_.steps_deg) Descend(step, start, parallel, &pose, &best);
   observed_ = nullptr;
   r.deg = pose.deg;
   r.cost_after = best;

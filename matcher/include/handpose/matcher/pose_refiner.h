@@ -77,11 +77,12 @@ class PoseRefiner {
   // The vertices that the moves of a group turn (one finger's, or the whole
   // hand's for the wrist's); the triangles (vertex indices, three a triangle)
   // with one of them and those without; the groups whose still triangles its
-  // moves turn.
+  // moves turn; the groups that turn every vertex it turns (itself included).
   struct MoveGroup {
     std::vector<uint32_t> vertices;
     std::vector<uint32_t> moving, still;
     std::vector<int> unsettles;
+    std::vector<int> carried_by;
   };
   // One camera's renderer and buffers (one each, so they can run at once).
   struct CameraWork {
@@ -99,6 +100,9 @@ class PoseRefiner {
   double Cost(const HandPose& pose, const HandPose& start, int group, bool parallel);
   // One camera's squared difference of the render of mesh_ (or +infinity).
   double ViewCost(int cam, int group);
+  // A coordinate descent at one step size: sweeps over the moves, up to
+  // options_.sweeps while anything moved.
+  void Descend(double step, const HandPose& start, bool parallel, HandPose* pose, double* best);
   // Tries `m` by `signed_step` from *pose: keeps it and returns true when it lowers *best.
   bool TryMove(const Move& m, double signed_step, const HandPose& start, bool parallel,
                HandPose* pose, double* best);
