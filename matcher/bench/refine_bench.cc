@@ -8,6 +8,7 @@
 //   build/bin/handdb testset --out TS --sets synergy --frames 20 --conditions nominal clutter
 //   build/bin/bench_refine --db DB.h5 --testset TS --png refine_tradeoff.png
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include <CLI/CLI.hpp>
@@ -27,8 +28,11 @@ struct Setting {
   bool refine = false;
   double scale = 1;
   int sweeps = 4;
+  std::vector<double> steps_deg = RefineOptions{}.steps_deg;
   std::string Label() const {
-    return refine ? fmt::format("scale {:g}, sweeps {}", scale, sweeps) : "lookup alone";
+    return refine ? fmt::format("scale {:g}, steps {}, sweeps {}", scale, fmt::join(steps_deg, "/"),
+                                sweeps)
+                  : "lookup alone";
   }
 };
 
@@ -43,24 +47,26 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   return cli::RunReportingErrors("bench_refine", [&] {
     const PoseDatabase db = PoseDatabase::Open(db_path);
-    // From the cheapest fit to the default (scale 1, 4 sweeps).
-    const std::vector<Setting> settings{{false, 1, 4}, {true, 0.5, 1}, {true, 0.5, 4},
-                                        {true, 1, 1},  {true, 1, 2},   {true, 1, 4}};
+    // From the cheapest fit to the default (the last).
+    const std::vector<Setting> settings{{false},           {true, 0.5, 1}, {true, 0.5, 4},
+                                        {true, 1, 4, {3}}, {true, 1, 1},   {true, 1, 2},
+                                        {true, 1, 4}};
     std::vector<LabelledPoint> points;
-    std::printf("%-22s %10s %12s %12s %12s\n", "setting", "finger MAE", "pairs/s", "paper MAE",
+    std::printf("%-32s %10s %12s %12s %12s\n", "setting", "finger MAE", "pairs/s", "paper MAE",
                 "oracle MAE");
     for (const Setting& s : settings) {
       EstimatorOptions o;
       o.refine.enabled = s.refine;
       o.refine.scale = s.scale;
       o.refine.sweeps = s.sweeps;
+      o.refine.steps_deg = s.steps_deg;
       const Evaluation ev = Evaluate(db, db_path, testset, o, {false, false});
       const ClipEvaluation* headline = Headline(ev);
       if (headline == nullptr) {
         throw InputError(testset, "has neither a synergy nor a natural set to measure on");
       }
       const double mae = headline->ours.FingerMae();
-      std::printf("%-22s %10.2f %12.1f %12.2f %12.2f\n", s.Label().c_str(), mae, ev.fps(),
+      std::printf("%-32s %10.2f %12.1f %12.2f %12.2f\n", s.Label().c_str(), mae, ev.fps(),
                   headline->paper.FingerMae(), headline->oracle.FingerMae());
       std::fflush(stdout);
       points.push_back({s.Label(), ev.fps(), mae});

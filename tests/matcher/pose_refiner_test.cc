@@ -63,9 +63,8 @@ TEST_F(PoseRefinerTest, BringsTheLookupCloserToPosesTheDatabaseDoesNotHold) {
   lookup_only.filter.enabled = false;
   // From the blend of the nearest entries: on this small database the local
   // regression's 48 entries reach poses far apart, and from its start the fit
-  // gains less (11.8 -> 11.5 degrees, against 12.1 -> 10.7 from the blend's);
-  // on the natural database it is the other way round (handmatch eval --refine
-  // on seed 2: 8.09 from the regression's start, 9.03 from the blend's).
+  // gains less than from the blend's; on the natural database it is the other
+  // way round.
   lookup_only.regression.neighbors = 0;
   EstimatorOptions refined = lookup_only;
   refined.refine.enabled = true;
@@ -84,7 +83,7 @@ TEST_F(PoseRefinerTest, BringsTheLookupCloserToPosesTheDatabaseDoesNotHold) {
   }
   before /= n, after /= n;
   // The small database's nearest entries are far from these poses (12 degrees),
-  // farther than the descent reaches well: it must still gain (1.4 here).
+  // farther than the descent reaches well: it must still gain (1.7 here).
   EXPECT_LT(after, before - 0.7) << "finger MAE " << before << " -> " << after;
 }
 

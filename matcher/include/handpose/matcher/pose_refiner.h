@@ -33,8 +33,9 @@ struct RefineOptions {
   double scale = 1.0;
   // The descent's step sizes in degrees, largest first; each is swept over the
   // moves up to `sweeps` times. Small steps: the database's start is near, and
-  // from 8 degrees down the fit went astray more often (tuning seed).
-  std::vector<double> steps_deg{4, 2, 1};
+  // from 8 or 4 degrees down the fit went astray more often than from 3; a
+  // third step of half the second added nothing (tuning seed).
+  std::vector<double> steps_deg{3, 1.5};
   int sweeps = 4;
   // The pull towards the lookup's pose: this weight x the sum over DOFs of
   // ((angle - start) / 10 degrees)^2, in units of the squared fine-cell
