@@ -69,7 +69,8 @@ PoseRefiner::PoseRefiner(const RefineOptions& options, const HandModel& model, c
 }
 
 void PoseRefiner::BuildMoves() {
-  model_.Pose(HandPose{}, hand_, &mesh_);  // the triangles, in the order every pose has them
+  PosedMesh mesh;
+  model_.Pose(HandPose{}, hand_, &mesh);  // the triangles, in the order every pose has them
   std::map<std::string, int> group_of_part;
   std::vector<std::vector<bool>> group_vertices;  // per group: the vertices its moves turn
   for (const auto& [a, b, b_sign] : MoveDofs()) {
@@ -77,7 +78,7 @@ void PoseRefiner::BuildMoves() {
     HANDPOSE_CHECK(b < 0 || PartOf(b) == part);  // a coupled move stays in one part
     const auto [it, added] = group_of_part.emplace(part, static_cast<int>(group_vertices.size()));
     if (added) {
-      std::vector<bool> moved(mesh_.positions.size(), false);
+      std::vector<bool> moved(mesh.positions.size(), false);
       for (int d = 0; d < kNumDofs; ++d) {
         if (PartOf(d) != part) continue;
         const std::vector<bool> by_d = model_.VerticesMovedBy(static_cast<Dof>(d));
@@ -93,8 +94,8 @@ void PoseRefiner::BuildMoves() {
     for (size_t v = 0; v < moved.size(); ++v) {
       if (moved[v]) groups_[g].vertices.push_back(static_cast<uint32_t>(v));
     }
-    for (size_t t = 0; t + 2 < mesh_.indices.size(); t += 3) {
-      const uint32_t* tri = &mesh_.indices[t];
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+      const uint32_t* tri = &mesh.indices[t];
       const bool moves = moved[tri[0]] || moved[tri[1]] || moved[tri[2]];
       std::vector<uint32_t>& part = moves ? groups_[g].moving : groups_[g].still;
       part.insert(part.end(), tri, tri + 3);
@@ -112,7 +113,8 @@ void PoseRefiner::BuildMoves() {
         groups_[h].carried_by.push_back(static_cast<int>(g));
     }
   }
-  for (CameraWork& w : work_) w.still.resize(groups_.size());  // still_current_: at Refine
+  for (std::vector<cv::Mat>& still : still_)
+    still.resize(groups_.size());  // still_current_: at Refine
 }
 
 FineView PoseRefiner::Observe(const cv::Mat& upright, const cv::Rect& cutout) const {
@@ -121,20 +123,14 @@ FineView PoseRefiner::Observe(const cv::Mat& upright, const cv::Rect& cutout) co
   return fine;
 }
 
-double PoseRefiner::ViewCost(int cam, int group) {
-  CameraWork& w = work_[cam];
+double PoseRefiner::ViewCost(int cam, int group, Lane* lane) {
+  CameraWork& w = lane->work[cam];
   const PinholeCamera& camera = rig_.cameras[cam];
   if (group < 0) {
-    w.rasterizer.Render(mesh_, camera, &w.mask);
+    w.rasterizer.Render(lane->mesh, camera, &w.mask);
   } else {
-    cv::Mat& still = w.still[group];
-    if (!still_current_[group]) {
-      still.create(camera.height, camera.width, CV_8UC1);
-      still.setTo(0);
-      w.rasterizer.Draw(mesh_, groups_[group].still, camera, &still);
-    }
-    still.copyTo(w.mask);
-    w.rasterizer.Draw(mesh_, groups_[group].moving, camera, &w.mask);
+    still_[cam][group].copyTo(w.mask);
+    w.rasterizer.Draw(lane->mesh, groups_[group].moving, camera, &w.mask);
   }
   cv::Rect cutout;
   if (!features_.Extract(w.mask, &w.upright, &cutout).ok()) {
@@ -150,44 +146,86 @@ double PoseRefiner::ViewCost(int cam, int group) {
   return sum;
 }
 
-double PoseRefiner::Cost(const HandPose& pose, const HandPose& start, int group, bool parallel) {
-  ++evaluations_;
+double PoseRefiner::Cost(const HandPose& pose, const HandPose& start, int group, Lane* lane) {
   if (group < 0) {
-    model_.Pose(pose, hand_, &mesh_);
+    model_.Pose(pose, hand_, &lane->mesh);
   } else {
-    mesh_.positions = current_mesh_.positions;
-    model_.PosePositions(pose, hand_, groups_[group].vertices, &mesh_);
+    lane->mesh.positions = current_mesh_.positions;
+    model_.PosePositions(pose, hand_, groups_[group].vertices, &lane->mesh);
   }
-  std::array<double, 2> view{};
-  if (parallel) {
-    tbb::parallel_invoke([&] { view[0] = ViewCost(0, group); },
-                         [&] { view[1] = ViewCost(1, group); });
-  } else {
-    view = {ViewCost(0, group), ViewCost(1, group)};
-  }
-  if (group >= 0) still_current_[group] = true;
   double prior = 0;
   for (int d = 0; d < kNumDofs; ++d) {
     const double z = (pose.deg[d] - start.deg[d]) / kPriorScaleDeg;
     prior += z * z;
   }
-  return view[0] + view[1] + options_.prior_weight * prior;
+  return ViewCost(0, group, lane) + ViewCost(1, group, lane) + options_.prior_weight * prior;
 }
 
-bool PoseRefiner::TryMove(const Move& m, double signed_step, const HandPose& start, bool parallel,
-                          HandPose* pose, double* best) {
-  HandPose trial = *pose;
-  trial.deg[m.a] += signed_step;
-  if (m.b >= 0) trial.deg[m.b] += m.b_sign * signed_step;
-  trial = trial.Clamped();
-  if (trial.deg == pose->deg) return false;  // at the limits
-  const double cost = Cost(trial, start, m.group, parallel);
-  if (cost >= *best) return false;
-  *best = cost;
-  *pose = trial;
-  std::swap(current_mesh_.positions, mesh_.positions);
-  for (const int h : groups_[m.group].unsettles) still_current_[h] = false;
-  return true;
+void PoseRefiner::DrawStill(int group, int cam, SilhouetteRasterizer* rasterizer) {
+  const PinholeCamera& camera = rig_.cameras[cam];
+  cv::Mat& still = still_[cam][group];
+  still.create(camera.height, camera.width, CV_8UC1);
+  still.setTo(0);
+  rasterizer->Draw(current_mesh_, groups_[group].still, camera, &still);
+}
+
+void PoseRefiner::NextTrials(int next, int lanes, double step, const HandPose& pose,
+                             const std::vector<int>& failed_at, const std::vector<int>& kept_at) {
+  trials_.clear();
+  for (int k = next;
+       k < 2 * static_cast<int>(moves_.size()) && static_cast<int>(trials_.size()) < lanes; ++k) {
+    const int i = k / 2, sign = k % 2 == 0 ? 1 : -1;
+    const Move& m = moves_[i];
+    const std::vector<int>& carriers = groups_[m.group].carried_by;
+    if (sign > 0 && failed_at[i] >= 0 && std::none_of(carriers.begin(), carriers.end(), [&](int h) {
+          return kept_at[h] > failed_at[i];
+        })) {
+      ++k;  // and its - trial
+      continue;
+    }
+    HandPose trial = pose;
+    trial.deg[m.a] += sign * step;
+    if (m.b >= 0) trial.deg[m.b] += m.b_sign * sign * step;
+    trial = trial.Clamped();
+    trials_.push_back({i, sign, trial, trial.deg == pose.deg, 0.0, -1});
+  }
+}
+
+void PoseRefiner::RenderTrials(const HandPose& start) {
+  std::array<Trial*, 2> rendered{};
+  int n = 0;
+  for (Trial& t : trials_) {
+    if (t.at_limit) continue;
+    t.lane = n;
+    rendered[n++] = &t;
+  }
+  evaluations_ += n;
+  const auto group = [&](int i) { return moves_[rendered[i]->move].group; };
+  // Each lane first draws its group's still part where it is not of the
+  // current pose; two trials of one group (a move's + and -) share it, then
+  // drawn a camera a thread.
+  std::array<bool, 2> settle{};
+  for (int i = 0; i < n; ++i)
+    settle[i] = !still_current_[group(i)] && (i == 0 || group(1) != group(0));
+  if (n == 2 && settle[0] && group(0) == group(1)) {
+    tbb::parallel_invoke([&] { DrawStill(group(0), 0, &lanes_[0].work[0].rasterizer); },
+                         [&] { DrawStill(group(0), 1, &lanes_[1].work[1].rasterizer); });
+    settle[0] = false;
+  }
+  const auto render = [&](int i) {
+    Lane& lane = lanes_[i];
+    if (settle[i]) {
+      for (int cam = 0; cam < 2; ++cam) DrawStill(group(i), cam, &lane.work[cam].rasterizer);
+    }
+    rendered[i]->cost = Cost(rendered[i]->pose, start, group(i), &lane);
+  };
+  if (n == 2) {
+    tbb::parallel_invoke([&] { render(0); }, [&] { render(1); });
+  } else if (n == 1) {
+    render(0);
+  }
+  // Here, not in the lanes: the flags are bits of one vector.
+  for (int i = 0; i < n; ++i) still_current_[group(i)] = true;
 }
 
 void PoseRefiner::Descend(double step, const HandPose& start, bool parallel, HandPose* pose,
@@ -198,26 +236,34 @@ void PoseRefiner::Descend(double step, const HandPose& start, bool parallel, Han
   // of the wrist or forearm): until then the outline it changes is as it was
   // (but for other parts in front of it and the cutout's normalisation). On
   // the tuning seed retrying every move every sweep cost 1.7 times as many
-  // renders for about the same error. On a clock of the moves tried: when
-  // each move last failed (-1: not yet), when a move of each group was kept.
+  // renders for about the same error. On a clock of the trials' outcomes:
+  // when each move last failed (-1: not yet), when a move of each group was kept.
   std::vector<int> failed_at(moves_.size(), -1), kept_at(groups_.size(), -1);
   int clock = 0;
+  const int lanes = parallel ? 2 : 1;
   for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
     bool moved = false;
-    for (size_t i = 0; i < moves_.size(); ++i) {
-      const Move& m = moves_[i];
-      const std::vector<int>& carriers = groups_[m.group].carried_by;
-      if (failed_at[i] >= 0 && std::none_of(carriers.begin(), carriers.end(),
-                                            [&](int h) { return kept_at[h] > failed_at[i]; }))
-        continue;
-      ++clock;
-      if (TryMove(m, step, start, parallel, pose, best) ||
-          TryMove(m, -step, start, parallel, pose, best)) {
-        kept_at[m.group] = clock;
-        failed_at[i] = -1;
-        moved = true;
-      } else {
-        failed_at[i] = clock;
+    int next = 0;  // the sweep's next trial: move next / 2, + when even
+    for (NextTrials(next, lanes, step, *pose, failed_at, kept_at); !trials_.empty();
+         NextTrials(next, lanes, step, *pose, failed_at, kept_at)) {
+      RenderTrials(start);
+      // In order, up to the first that is kept: those after it were tried
+      // from a pose that is no longer the current one.
+      for (const Trial& t : trials_) {
+        next = 2 * t.move + (t.sign > 0 ? 1 : 2);
+        const int group = moves_[t.move].group;
+        if (!t.at_limit && t.cost < *best) {
+          *best = t.cost;
+          *pose = t.pose;
+          std::swap(current_mesh_.positions, lanes_[t.lane].mesh.positions);
+          for (const int h : groups_[group].unsettles) still_current_[h] = false;
+          kept_at[group] = ++clock;
+          failed_at[t.move] = -1;
+          moved = true;
+          next = 2 * t.move + 2;
+          break;
+        }
+        if (t.sign < 0) failed_at[t.move] = ++clock;
       }
     }
     if (!moved) break;
@@ -233,8 +279,9 @@ RefineResult PoseRefiner::Refine(const std::array<FineView, 2>& observed, const 
   still_current_.assign(groups_.size(), false);
   RefineResult r;
   const HandPose start = from.Clamped();
-  double best = Cost(start, start, -1, parallel);
-  current_mesh_ = mesh_;
+  double best = Cost(start, start, -1, &lanes_[0]);
+  evaluations_ = 1;
+  current_mesh_ = lanes_[0].mesh;
   r.cost_before = best;
   HandPose pose = start;
   for (const double step : options_.steps_deg) Descend(step, start, parallel, &pose, &best);

@@ -235,7 +235,8 @@ Action AddRunCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--mirror0", a->mirror0, "camera 0 sees the back of the hand");
   cmd->add_flag("--mirror1", a->mirror1, "camera 1 sees the thumb side");
-  cmd->add_option("--threads", a->threads, "1, or 2 to extract the cameras in parallel")
+  cmd->add_option("--threads", a->threads,
+                  "1, or 2: the cameras extracted in parallel, the fit's trials two at a time")
       ->check(CLI::Range(1, 2))
       ->capture_default_str();
   cmd->add_flag("--show", a->show,

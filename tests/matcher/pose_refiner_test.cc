@@ -117,6 +117,37 @@ TEST_F(PoseRefinerTest, FindsThePoseFromAStartNearIt) {
   EXPECT_LT(after, 0.8 * before) << "finger MAE " << before << " -> " << after;
 }
 
+TEST_F(PoseRefinerTest, TwoThreadsGiveTheAnswerOfOne) {
+  // With `parallel` a second trial renders while the first does, as if the
+  // first failed; what the descent keeps must be what one thread keeps.
+  const HandModel model = HandModel::Load(test::MeshPath());
+  const CameraRig rig = CameraRig::Load(test::RigPath());
+  PoseRefiner one(RefineOptions{}, model, rig, Handedness::kRight, FeatureOptions{});
+  PoseRefiner two(RefineOptions{}, model, rig, Handedness::kRight, FeatureOptions{});
+  const FeatureExtractor features;
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> offset(-10, 10);
+  int extra_renders = 0;
+  for (const Case& c : *cases_) {
+    std::array<FineView, 2> observed;
+    for (int cam = 0; cam < 2; ++cam) {
+      cv::Mat upright;
+      cv::Rect cutout;
+      ASSERT_TRUE(features.Extract(c.masks[cam], &upright, &cutout).ok());
+      observed[cam] = one.Observe(upright, cutout);
+    }
+    HandPose start = c.truth;
+    for (int d = 0; d < kNumDofs; ++d) start.deg[d] += offset(random);
+    const RefineResult a = one.Refine(observed, start, /*parallel=*/false);
+    const RefineResult b = two.Refine(observed, start, /*parallel=*/true);
+    EXPECT_EQ(a.cost_after, b.cost_after);
+    for (int d = 0; d < kNumDofs; ++d) EXPECT_EQ(a.deg[d], b.deg[d]) << DofTable()[d].name;
+    extra_renders += b.evaluations - a.evaluations;
+  }
+  // The second trial is wasted when the first is kept, a few percent of them.
+  EXPECT_GT(extra_renders, 0);
+}
+
 TEST_F(PoseRefinerTest, ARenderOfTheStartIsAFixedPoint) {
   // Observed = the refiner's own render of the start: nothing can do better.
   const HandModel model = HandModel::Load(test::MeshPath());

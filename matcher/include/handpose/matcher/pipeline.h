@@ -44,7 +44,7 @@ class FrameSink {
 
 struct PipelineOptions {
   long long max_frames = -1;  // stop after this many pairs (-1: the whole stream)
-  bool parallel = false;      // both cameras' extraction and features on two threads
+  bool parallel = false;      // two threads: the cameras' extraction and features, the fit's trials
   Handedness hand = Handedness::kRight;
   // How often the database file is checked for having been rewritten under the run.
   long long database_check_frames = 30;

@@ -101,7 +101,7 @@ class PoseEstimator {
   Estimate FromMasks(const std::array<cv::Mat, 2>& masks, double time_s);
   // From the two camera frames (CV_8UC3): extraction against the background,
   // then as FromMasks. With `parallel`, the cameras are extracted and featured
-  // on two threads.
+  // on two threads, and the fit renders two trials at once.
   Estimate FromFrames(const std::array<cv::Mat, 2>& frames, double time_s, bool parallel = false);
   // The hand masks of two frames (extraction only).
   void Masks(const std::array<cv::Mat, 2>& frames, std::array<cv::Mat, 2>* masks);

@@ -64,7 +64,8 @@ class PoseRefiner {
   // The observed fine cells of a view whose features are kOk.
   FineView Observe(const cv::Mat& upright, const cv::Rect& cutout) const;
   // From `start` towards the poses whose renders match `observed` (both
-  // cameras). With `parallel`, the two cameras render on two threads.
+  // cameras). With `parallel`, two trials render at once on two threads (the
+  // second as if the first failed): the same answer as without, to the bit.
   RefineResult Refine(const std::array<FineView, 2>& observed, const HandPose& start,
                       bool parallel);
   const RefineOptions& options() const { return options_; }
@@ -85,40 +86,62 @@ class PoseRefiner {
     std::vector<int> unsettles;
     std::vector<int> carried_by;
   };
-  // One camera's renderer and buffers (one each, so they can run at once).
+  // One camera's renderer and buffers.
   struct CameraWork {
     SilhouetteRasterizer rasterizer;
     cv::Mat mask, upright;
     FineView fine;
-    std::vector<cv::Mat> still;  // per group: its still triangles drawn at the current pose
+  };
+  // What one trial renders into; two, so that two trials can run at once.
+  struct Lane {
+    PosedMesh mesh;  // the pose being tried
+    std::array<CameraWork, 2> work;
+  };
+  // A trial of the descent: move `move` by `sign` x the step, to `pose`;
+  // `at_limit` when the joint limits leave the pose as it is (a failure
+  // without a render); once rendered, its cost and the lane it is in.
+  struct Trial {
+    int move, sign;
+    HandPose pose;
+    bool at_limit;
+    double cost;
+    int lane;
   };
   // moves_ and groups_ from the model's skinning (once; the mesh's order is the model's).
   void BuildMoves();
   // The objective of `pose`: the fine cells' squared differences over both
   // cameras plus the pull towards `start`; +infinity when a render has no hand.
   // `group` >= 0: `pose` differs from the current one by a move of that group,
-  // so only its moving triangles are drawn anew.
-  double Cost(const HandPose& pose, const HandPose& start, int group, bool parallel);
-  // One camera's squared difference of the render of mesh_ (or +infinity).
-  double ViewCost(int cam, int group);
+  // so only its moving triangles are drawn anew (over still_).
+  double Cost(const HandPose& pose, const HandPose& start, int group, Lane* lane);
+  // One camera's squared difference of the render of lane->mesh (or +infinity).
+  double ViewCost(int cam, int group, Lane* lane);
+  // Draws the group's still triangles at the current pose into still_[cam].
+  void DrawStill(int group, int cam, SilhouetteRasterizer* rasterizer);
   // A coordinate descent at one step size: sweeps over the moves, up to
   // options_.sweeps while anything moved.
   void Descend(double step, const HandPose& start, bool parallel, HandPose* pose, double* best);
-  // Tries `m` by `signed_step` from *pose: keeps it and returns true when it lowers *best.
-  bool TryMove(const Move& m, double signed_step, const HandPose& start, bool parallel,
-               HandPose* pose, double* best);
+  // The descent's next trials in order from trial `next` of a sweep (move
+  // next / 2, + then -), as many as `lanes`, as if each failed; skips the moves
+  // no kept move changed since they failed (failed_at, kept_at: Descend's).
+  void NextTrials(int next, int lanes, double step, const HandPose& pose,
+                  const std::vector<int>& failed_at, const std::vector<int>& kept_at);
+  // Renders the trials (those not at a limit) into their costs, on as many threads.
+  void RenderTrials(const HandPose& start);
 
   RefineOptions options_;
   const HandModel& model_;
   CameraRig rig_;
   Handedness hand_;
   FeatureExtractor features_;
-  PosedMesh mesh_;          // the pose being tried
   PosedMesh current_mesh_;  // the pose the moves start from
-  std::array<CameraWork, 2> work_;
+  std::array<Lane, 2> lanes_;
+  std::vector<Trial> trials_;  // NextTrials's
   std::vector<Move> moves_;
   std::vector<MoveGroup> groups_;
-  // Per group: whether work_[*].still[group] is of the current pose.
+  // Per camera and group: its still triangles drawn at the current pose, when
+  // still_current_[group].
+  std::array<std::vector<cv::Mat>, 2> still_;
   std::vector<bool> still_current_;
   const std::array<FineView, 2>* observed_ = nullptr;  // during Refine
   int evaluations_ = 0;
