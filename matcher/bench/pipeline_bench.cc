@@ -41,8 +41,7 @@ void PrintPipelineRows(const PoseDatabase& db, const std::vector<std::array<cv::
     const double n = static_cast<double>(s.frames);
     const double fps = n / seconds;
     if (!parallel) single_fps = fps;
-    const std::string row =
-        fmt::format("{}{}", parallel ? "two threads" : "one thread", label);
+    const std::string row = fmt::format("{}{}", parallel ? "two threads" : "one thread", label);
     std::printf("%-44s %7.0f frame pairs/s (%6.0f us each)%s\n", row.c_str(), fps, 1e6 / fps,
                 parallel ? fmt::format(", {:.2f}x one thread", fps / single_fps).c_str() : "");
     std::printf(
