@@ -22,6 +22,18 @@ double FingerMae(const HandPose& a, const HandPose& b) {
   return sum / kNumFingerDofs;
 }
 
+// The refiner's observed views of two masks, as the estimator takes them.
+void Observe(const PoseRefiner& refiner, const std::array<cv::Mat, 2>& masks,
+             std::array<FineView, 2>* observed) {
+  const FeatureExtractor features;
+  for (int cam = 0; cam < 2; ++cam) {
+    cv::Mat upright;
+    cv::Rect cutout;
+    ASSERT_TRUE(features.Extract(masks[cam], &upright, &cutout).ok());
+    (*observed)[cam] = refiner.Observe(upright, cutout);
+  }
+}
+
 // The small database, and OSMesa masks of poses from the second natural-motion
 // model (not the database's generator), as a camera would give them.
 class PoseRefinerTest : public ::testing::Test {
@@ -94,18 +106,12 @@ TEST_F(PoseRefinerTest, FindsThePoseFromAStartNearIt) {
   const HandModel model = HandModel::Load(test::MeshPath());
   const CameraRig rig = CameraRig::Load(test::RigPath());
   PoseRefiner refiner(RefineOptions{}, model, rig, Handedness::kRight, FeatureOptions{});
-  const FeatureExtractor features;
   std::mt19937 random(7);
   std::uniform_real_distribution<double> offset(-8, 8);
   double before = 0, after = 0;
   for (const Case& c : *cases_) {
     std::array<FineView, 2> observed;
-    for (int cam = 0; cam < 2; ++cam) {
-      cv::Mat upright;
-      cv::Rect cutout;
-      ASSERT_TRUE(features.Extract(c.masks[cam], &upright, &cutout).ok());
-      observed[cam] = refiner.Observe(upright, cutout);
-    }
+    ASSERT_NO_FATAL_FAILURE(Observe(refiner, c.masks, &observed));
     HandPose start = c.truth;
     for (int d = 0; d < kNumFingerDofs; ++d) start.deg[d] += offset(random);
     start = start.Clamped();
@@ -124,18 +130,12 @@ TEST_F(PoseRefinerTest, TwoThreadsGiveTheAnswerOfOne) {
   const CameraRig rig = CameraRig::Load(test::RigPath());
   PoseRefiner one(RefineOptions{}, model, rig, Handedness::kRight, FeatureOptions{});
   PoseRefiner two(RefineOptions{}, model, rig, Handedness::kRight, FeatureOptions{});
-  const FeatureExtractor features;
   std::mt19937 random(11);
   std::uniform_real_distribution<double> offset(-10, 10);
   int extra_renders = 0;
   for (const Case& c : *cases_) {
     std::array<FineView, 2> observed;
-    for (int cam = 0; cam < 2; ++cam) {
-      cv::Mat upright;
-      cv::Rect cutout;
-      ASSERT_TRUE(features.Extract(c.masks[cam], &upright, &cutout).ok());
-      observed[cam] = one.Observe(upright, cutout);
-    }
+    ASSERT_NO_FATAL_FAILURE(Observe(one, c.masks, &observed));
     HandPose start = c.truth;
     for (int d = 0; d < kNumDofs; ++d) start.deg[d] += offset(random);
     const RefineResult a = one.Refine(observed, start, /*parallel=*/false);
