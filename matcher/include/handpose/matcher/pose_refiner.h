@@ -52,7 +52,8 @@ using FineView = std::vector<float>;
 struct RefineResult {
   std::array<double, kNumDofs> deg{};      // the refined angles
   double cost_before = 0, cost_after = 0;  // the objective at the start and at the end
-  int evaluations = 0;                     // renders of both cameras
+  // Renders of both cameras (with `parallel`, the second trials thrown away too).
+  int evaluations = 0;
 };
 
 class PoseRefiner {
