@@ -496,6 +496,13 @@ Eigen::Matrix<float, 3, 4> HandModel::BlendedSkin(
   return m;
 }
 
+Eigen::Vector3f HandModel::SkinnedPosition(size_t v, const Eigen::Matrix<float, 3, 4>& m,
+                                           Handedness hand) const {
+  Eigen::Vector3f p = m.leftCols<3>() * bind_positions_[v] + m.col(3);
+  if (hand == Handedness::kLeft) p.x() = -p.x();
+  return p;
+}
+
 void HandModel::Pose(const HandPose& pose, Handedness hand, PosedMesh* out) const {
   const std::vector<Eigen::Matrix<float, 3, 4>> skin = SkinMatrices(pose);
   const size_t nv = bind_positions_.size();
@@ -504,11 +511,9 @@ void HandModel::Pose(const HandPose& pose, Handedness hand, PosedMesh* out) cons
   const float mirror = hand == Handedness::kLeft ? -1.0f : 1.0f;
   for (size_t v = 0; v < nv; ++v) {
     const Eigen::Matrix<float, 3, 4> m = BlendedSkin(v, skin);
-    Eigen::Vector3f p = m.leftCols<3>() * bind_positions_[v] + m.col(3);
     Eigen::Vector3f n = (m.leftCols<3>() * bind_normals_[v]).normalized();
-    p.x() *= mirror;
     n.x() *= mirror;
-    out->positions[v] = p;
+    out->positions[v] = SkinnedPosition(v, m, hand);
     out->normals[v] = n;
   }
   out->indices = indices_;
@@ -524,13 +529,8 @@ void HandModel::PosePositions(const HandPose& pose, Handedness hand,
                               const std::vector<uint32_t>& vertices, PosedMesh* out) const {
   HANDPOSE_CHECK(out->positions.size() == bind_positions_.size());
   const std::vector<Eigen::Matrix<float, 3, 4>> skin = SkinMatrices(pose);
-  const float mirror = hand == Handedness::kLeft ? -1.0f : 1.0f;
-  for (const uint32_t v : vertices) {
-    const Eigen::Matrix<float, 3, 4> m = BlendedSkin(v, skin);
-    Eigen::Vector3f p = m.leftCols<3>() * bind_positions_[v] + m.col(3);
-    p.x() *= mirror;
-    out->positions[v] = p;
-  }
+  for (const uint32_t v : vertices)
+    out->positions[v] = SkinnedPosition(v, BlendedSkin(v, skin), hand);
 }
 
 std::vector<bool> HandModel::VerticesMovedBy(Dof dof) const {

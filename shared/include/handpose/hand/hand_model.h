@@ -107,6 +107,9 @@ class HandModel {
   // Vertex v's blend of `skin`.
   Eigen::Matrix<float, 3, 4> BlendedSkin(size_t v,
                                          const std::vector<Eigen::Matrix<float, 3, 4>>& skin) const;
+  // Vertex v's position under its blend `m`, mirrored for a left hand.
+  Eigen::Vector3f SkinnedPosition(size_t v, const Eigen::Matrix<float, 3, 4>& m,
+                                  Handedness hand) const;
 
   HandShape shape_;
   std::string mesh_digest_;
