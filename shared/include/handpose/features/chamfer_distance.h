@@ -6,8 +6,8 @@
 // pixel steps, the image's outside counting as set (far from anything unset;
 // a pixel that nothing unset reaches gets 8,192).
 // Two passes like OpenCV's, with the moves to the rows before (or after)
-// taken for a whole row at once, so that they vectorise, and only the move
-// along the row in order.
+// taken for a whole row at once, so that they vectorise, and the move along
+// the row as a running minimum, eight pixels at a time.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -28,6 +28,7 @@ class ChamferDistance {
   // image; reused between calls.
   std::vector<uint32_t> steps_;
   std::vector<uint32_t> across_;  // a row's best move from the other rows
+  std::vector<int32_t> along_;    // a row's distances during the move along it, padded
 };
 
 }  // namespace handpose
