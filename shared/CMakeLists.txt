@@ -35,6 +35,12 @@ handpose_library(NAME rig INCLUDE ${inc}
 handpose_library(NAME render INCLUDE ${inc}
   SOURCES src/render/silhouette_rasterizer.cc
   PUBLIC handpose_hand handpose_rig opencv_core)
+# Its span loop vectorises its selects only when GCC may assume that float
+# operations do not trap (no exceptions are enabled); the same bits either way.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/render/silhouette_rasterizer.cc PROPERTIES COMPILE_OPTIONS
+                              -fno-trapping-math)
+endif()
 
 # The silhouette features: one code path for renders and camera frames.
 handpose_library(NAME features INCLUDE ${inc}

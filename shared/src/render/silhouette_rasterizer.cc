@@ -1,9 +1,11 @@
 #include "handpose/render/silhouette_rasterizer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include "handpose/core/error.h"
 #include "handpose/core/vector_clones.h"
@@ -40,55 +42,116 @@ inline void SetSpan(uint8_t* p, int n) {
   }
 }
 
-// Fills the pixel centres inside a front face (negative area), a row span at
-// a time: on each row every edge bounds x on one side.
-inline void FillTriangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
-                         const Eigen::Vector3f& c, cv::Mat* mask) {
-  const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({a.y(), b.y(), c.y()}))));
-  const int y1 =
-      std::min(mask->rows - 1, static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}))));
+// A triangle's rows are filled in three passes over all the triangles drawn:
+// the rows each front face covers, with its edges, are listed; the span of
+// every listed row is computed in one loop that vectorises (three divisions a
+// row, which a triangle at a time leaves to the scalar divider); the spans are
+// set. Most triangles of a hand mesh cover a pixel row or two, so that a
+// triangle at a time spends its time on the divisions' latency. The spans are
+// the same to the bit as one triangle's rows computed in turn: the same
+// operations on the same floats.
+
+// Rows y0 to y1 of front face (a, b, c) into `rows` from row `at` on.
+void ListRows(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c, int y0,
+              int y1, size_t at, SilhouetteRasterizer::Rows* rows) {
   const float xmin = std::min({a.x(), b.x(), c.x()}), xmax = std::max({a.x(), b.x(), c.x()});
   const Eigen::Vector3f* edges[3][2] = {{&a, &b}, {&b, &c}, {&c, &a}};
-  for (int y = y0; y <= y1; ++y) {
-    const float fy = static_cast<float>(y);
-    float lo = xmin, hi = xmax;
-    // Inside: (q - p) x (X - p) <= 0 for each edge p -> q, that is
-    // dy (x - px) >= dx (y - py).
-    for (const auto& e : edges) {
-      const Eigen::Vector3f &p = *e[0], &q = *e[1];
-      const float dx = q.x() - p.x(), dy = q.y() - p.y();
-      const float bound = dx * (fy - p.y());
-      if (dy > 0) {
-        lo = std::max(lo, p.x() + bound / dy);
-      } else if (dy < 0) {
-        hi = std::min(hi, p.x() + bound / dy);
-      } else if (bound > 0) {
-        hi = lo - 1;  // a horizontal edge with the row on its outer side
-      }
+  for (int y = y0; y <= y1; ++y, ++at) {
+    rows->y[at] = y;
+    rows->xmin[at] = xmin;
+    rows->xmax[at] = xmax;
+    for (int e = 0; e < 3; ++e) {
+      const Eigen::Vector3f &p = *edges[e][0], &q = *edges[e][1];
+      rows->px[e][at] = p.x();
+      rows->py[e][at] = p.y();
+      rows->dx[e][at] = q.x() - p.x();
+      rows->dy[e][at] = q.y() - p.y();
     }
-    const int x0 = std::max(0, static_cast<int>(std::ceil(lo)));
-    const int x1 = std::min(mask->cols - 1, static_cast<int>(std::floor(hi)));
-    if (x0 <= x1) SetSpan(mask->ptr<uint8_t>(y) + x0, x1 - x0 + 1);
   }
 }
 
-// Every front face of `indices` over `projected`. Compiled for AVX2 and
-// AVX-512 too (vector_clones.h): their rounding instructions take the
-// ceilings and floors that the baseline builds from several, and the results
-// are the same bits.
+// Every listed row's span of pixel centres inside its triangle, [x0, x1]
+// (empty when x1 < x0), clipped to [0, width).
 HANDPOSE_VECTOR_CLONES
-void FillFrontFaces(const std::vector<uint32_t>& indices,
-                    const std::vector<Eigen::Vector3f>& projected, cv::Mat* mask) {
-  for (size_t i = 0; i + 2 < indices.size(); i += 3) {
-    const Eigen::Vector3f &a = projected[indices[i]], &b = projected[indices[i + 1]],
-                          &c = projected[indices[i + 2]];
+void RowSpans(int n, int width, const int* __restrict y, const float* __restrict xmin,
+              const float* __restrict xmax, const std::array<const float*, 3>& px,
+              const std::array<const float*, 3>& py, const std::array<const float*, 3>& dx,
+              const std::array<const float*, 3>& dy, int* __restrict x0, int* __restrict x1) {
+  const float right = static_cast<float>(width - 1);
+  for (int i = 0; i < n; ++i) {
+    const float fy = static_cast<float>(y[i]);
+    float lo = xmin[i], hi = xmax[i];
+    // Inside: (q - p) x (X - p) <= 0 for each edge p -> q, that is
+    // dy (x - px) >= dx (y - py).
+#pragma GCC unroll 3
+    for (int e = 0; e < 3; ++e) {
+      const float d = dy[e][i], bound = dx[e][i] * (fy - py[e][i]);
+      const float at = px[e][i] + bound / d;
+      // Without a branch (& and |, not && and ||), so that the loop vectorises.
+      lo = (d > 0) & (lo < at) ? at : lo;
+      hi = (d < 0) & (at < hi) ? at : hi;
+      // A horizontal edge with the row on its outer side: empty.
+      hi = (d == 0) & (bound > 0) ? -std::numeric_limits<float>::infinity() : hi;
+    }
+    // Clipped before the conversion, which then holds every value: the same
+    // integers as clipping after it.
+    x0[i] = static_cast<int>(std::ceil(std::min(std::max(lo, 0.0f), right + 1)));
+    x1[i] = static_cast<int>(std::floor(std::max(std::min(hi, right), -1.0f)));
+  }
+}
+
+// The mesh's vertices in the camera's pixels (x, y and depth; (0, 0, -1)
+// nearer than the near plane).
+HANDPOSE_VECTOR_CLONES
+void Project(const std::vector<Eigen::Vector3f>& positions, const PinholeCamera& camera,
+             std::vector<Eigen::Vector3f>* projected) {
+  const Eigen::Matrix3f r = camera.camera_from_hand.linear().cast<float>();
+  const Eigen::Vector3f t = camera.camera_from_hand.translation().cast<float>();
+  const float fx = static_cast<float>(camera.fx), fy = static_cast<float>(camera.fy),
+              cx = static_cast<float>(camera.cx), cy = static_cast<float>(camera.cy);
+  projected->resize(positions.size());
+  for (size_t i = 0; i < positions.size(); ++i) {
+    const Eigen::Vector3f p = r * positions[i] + t;
+    (*projected)[i] = p.z() > kNear
+                          ? Eigen::Vector3f(fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy, p.z())
+                          : Eigen::Vector3f(0, 0, -1);
+  }
+}
+
+// The front faces among `triangles` that cover a row of a mask of `height`
+// rows, into `faces`; returns the rows they cover. Compiled for AVX2 and
+// AVX-512 too: their rounding instructions take the ceilings and floors that
+// the baseline builds from several, to the same bits.
+HANDPOSE_VECTOR_CLONES
+size_t ListFrontFaces(const std::vector<uint32_t>& triangles,
+                      const std::vector<Eigen::Vector3f>& projected, int height,
+                      std::vector<SilhouetteRasterizer::Face>* faces) {
+  faces->clear();
+  size_t rows = 0;
+  for (size_t i = 0; i + 2 < triangles.size(); i += 3) {
+    const Eigen::Vector3f &a = projected[triangles[i]], &b = projected[triangles[i + 1]],
+                          &c = projected[triangles[i + 2]];
     if (a.z() < 0 || b.z() < 0 || c.z() < 0) continue;  // crosses the near plane: not drawn
     if (Cross(a, b, c) >= 0) continue;                  // a back face (or edge-on)
-    FillTriangle(a, b, c, mask);
+    const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({a.y(), b.y(), c.y()}))));
+    const int y1 =
+        std::min(height - 1, static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}))));
+    if (y1 < y0) continue;
+    faces->push_back({static_cast<uint32_t>(i), y0, y1});
+    rows += static_cast<size_t>(y1 - y0 + 1);
   }
+  return rows;
 }
 
 }  // namespace
+
+void SilhouetteRasterizer::Rows::Resize(size_t n) {
+  for (auto* v : {&y, &x0, &x1}) v->resize(n);
+  for (auto* v : {&xmin, &xmax}) v->resize(n);
+  for (auto* planes : {&px, &py, &dx, &dy}) {
+    for (std::vector<float>& v : *planes) v.resize(n);
+  }
+}
 
 void SilhouetteRasterizer::Render(const PosedMesh& mesh, const PinholeCamera& camera,
                                   cv::Mat* mask) {
@@ -101,18 +164,25 @@ void SilhouetteRasterizer::Draw(const PosedMesh& mesh, const std::vector<uint32_
                                 const PinholeCamera& camera, cv::Mat* mask) {
   HANDPOSE_CHECK(mask->type() == CV_8UC1 && mask->rows == camera.height &&
                  mask->cols == camera.width);
-  const Eigen::Matrix3f r = camera.camera_from_hand.linear().cast<float>();
-  const Eigen::Vector3f t = camera.camera_from_hand.translation().cast<float>();
-  const float fx = static_cast<float>(camera.fx), fy = static_cast<float>(camera.fy),
-              cx = static_cast<float>(camera.cx), cy = static_cast<float>(camera.cy);
-  projected_.resize(mesh.positions.size());
-  for (size_t i = 0; i < mesh.positions.size(); ++i) {
-    const Eigen::Vector3f p = r * mesh.positions[i] + t;
-    projected_[i] = p.z() > kNear
-                        ? Eigen::Vector3f(fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy, p.z())
-                        : Eigen::Vector3f(0, 0, -1);
+  Project(mesh.positions, camera, &projected_);
+  const size_t n = ListFrontFaces(triangles, projected_, mask->rows, &faces_);
+  rows_.Resize(n);
+  size_t at = 0;
+  for (const Face& f : faces_) {
+    ListRows(projected_[triangles[f.first]], projected_[triangles[f.first + 1]],
+             projected_[triangles[f.first + 2]], f.y0, f.y1, at, &rows_);
+    at += static_cast<size_t>(f.y1 - f.y0 + 1);
   }
-  FillFrontFaces(triangles, projected_, mask);
+  const auto planes = [](const std::array<std::vector<float>, 3>& v) {
+    return std::array<const float*, 3>{v[0].data(), v[1].data(), v[2].data()};
+  };
+  RowSpans(static_cast<int>(n), mask->cols, rows_.y.data(), rows_.xmin.data(), rows_.xmax.data(),
+           planes(rows_.px), planes(rows_.py), planes(rows_.dx), planes(rows_.dy), rows_.x0.data(),
+           rows_.x1.data());
+  for (size_t i = 0; i < n; ++i) {
+    if (rows_.x0[i] <= rows_.x1[i])
+      SetSpan(mask->ptr<uint8_t>(rows_.y[i]) + rows_.x0[i], rows_.x1[i] - rows_.x0[i] + 1);
+  }
 }
 
 }  // namespace handpose

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -27,8 +28,27 @@ class SilhouetteRasterizer {
   void Draw(const PosedMesh& mesh, const std::vector<uint32_t>& triangles,
             const PinholeCamera& camera, cv::Mat* mask);
 
+  // Draw's working storage, reused between calls: per pixel row of a front
+  // face, its row, the triangle's x range and its three edges (from p, by
+  // dx and dy); then the row's span of pixels, x0 to x1.
+  struct Rows {
+    std::vector<int> y;
+    std::vector<float> xmin, xmax;
+    std::array<std::vector<float>, 3> px, py, dx, dy;
+    std::vector<int> x0, x1;
+    void Resize(size_t n);
+  };
+  // A front face to draw: its first vertex index in the triangle list, and
+  // its first and last pixel rows.
+  struct Face {
+    uint32_t first;
+    int y0, y1;
+  };
+
  private:
   std::vector<Eigen::Vector3f> projected_;  // per vertex: pixel x, y and depth (<= 0: behind)
+  std::vector<Face> faces_;
+  Rows rows_;
 };
 
 }  // namespace handpose
