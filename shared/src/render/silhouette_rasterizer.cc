@@ -23,23 +23,24 @@ inline float Cross(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eig
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
 }
 
-// Sets n > 0 bytes from p to 255. Most spans are a few pixels (a hand mesh
-// has thousands of small triangles): two overlapping stores of 8 or 4 bytes
-// cost less than a call of memset.
-inline void SetSpan(uint8_t* p, int n) {
-  constexpr uint64_t kSet8 = ~uint64_t{0};
-  constexpr uint32_t kSet4 = ~uint32_t{0};
-  if (n >= 8 && n <= 16) {
-    std::memcpy(p, &kSet8, 8);
-    std::memcpy(p + n - 8, &kSet8, 8);
-  } else if (n >= 4 && n < 8) {
-    std::memcpy(p, &kSet4, 4);
-    std::memcpy(p + n - 4, &kSet4, 4);
-  } else if (n < 4) {
-    p[0] = p[n / 2] = p[n - 1] = 255;
-  } else {
-    std::memset(p, 255, static_cast<size_t>(n));
+// Sets the n bytes from p to 255 (none when n <= 0); `end` is the end of p's row.
+// Most spans are a few pixels (a hand mesh has thousands of small triangles),
+// and many rows of a thin triangle hold no pixel centre: where 16 bytes from
+// p are inside the row, they are ORed with n set bytes, without a branch on
+// n (which is random from one row to the next); otherwise memset.
+inline void SetSpan(uint8_t* p, int n, const uint8_t* end) {
+  if (n > 16 || end - p < 16) {
+    if (n > 0) std::memset(p, 255, static_cast<size_t>(n));
+    return;
   }
+  const int k = std::max(n, 0);
+  const uint64_t low = k >= 8 ? ~uint64_t{0} : (uint64_t{1} << (8 * k)) - 1;
+  const uint64_t high = k >= 16 ? ~uint64_t{0} : k <= 8 ? 0 : (uint64_t{1} << (8 * (k - 8))) - 1;
+  uint64_t word[2];
+  std::memcpy(word, p, sizeof word);
+  word[0] |= low;
+  word[1] |= high;
+  std::memcpy(p, word, sizeof word);
 }
 
 // A triangle's rows are filled in three passes over all the triangles drawn:
@@ -51,21 +52,35 @@ inline void SetSpan(uint8_t* p, int n) {
 // the same to the bit as one triangle's rows computed in turn: the same
 // operations on the same floats.
 
-// Rows y0 to y1 of front face (a, b, c) into `rows` from row `at` on.
-void ListRows(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c, int y0,
-              int y1, size_t at, SilhouetteRasterizer::Rows* rows) {
-  const float xmin = std::min({a.x(), b.x(), c.x()}), xmax = std::max({a.x(), b.x(), c.x()});
-  const Eigen::Vector3f* edges[3][2] = {{&a, &b}, {&b, &c}, {&c, &a}};
-  for (int y = y0; y <= y1; ++y, ++at) {
-    rows->y[at] = y;
-    rows->xmin[at] = xmin;
-    rows->xmax[at] = xmax;
+// The planes of SilhouetteRasterizer::Rows::values, each `stride` floats: the
+// triangle's x range, then per edge (from p, by dx and dy) p's x and y, dx, dy.
+enum Plane { kXMin, kXMax, kEdges };
+constexpr int kPerEdge = 4, kPlanes = kEdges + 3 * kPerEdge;
+
+// The rows of `faces` (their triangles' vertices in `projected`) into `y` and
+// the planes of `values`.
+void ListRows(const std::vector<SilhouetteRasterizer::Face>& faces,
+              const std::vector<uint32_t>& triangles, const std::vector<Eigen::Vector3f>& projected,
+              size_t stride, int* __restrict y, float* __restrict values) {
+  size_t at = 0;
+  for (const SilhouetteRasterizer::Face& f : faces) {
+    const Eigen::Vector3f* v[3] = {&projected[triangles[f.first]],
+                                   &projected[triangles[f.first + 1]],
+                                   &projected[triangles[f.first + 2]]};
+    float face[kPlanes];
+    face[kXMin] = std::min({v[0]->x(), v[1]->x(), v[2]->x()});
+    face[kXMax] = std::max({v[0]->x(), v[1]->x(), v[2]->x()});
     for (int e = 0; e < 3; ++e) {
-      const Eigen::Vector3f &p = *edges[e][0], &q = *edges[e][1];
-      rows->px[e][at] = p.x();
-      rows->py[e][at] = p.y();
-      rows->dx[e][at] = q.x() - p.x();
-      rows->dy[e][at] = q.y() - p.y();
+      const Eigen::Vector3f &p = *v[e], &q = *v[(e + 1) % 3];
+      float* edge = face + kEdges + kPerEdge * e;
+      edge[0] = p.x();
+      edge[1] = p.y();
+      edge[2] = q.x() - p.x();
+      edge[3] = q.y() - p.y();
+    }
+    for (int row = f.y0; row <= f.y1; ++row, ++at) {
+      y[at] = row;
+      for (int k = 0; k < kPlanes; ++k) values[k * stride + at] = face[k];
     }
   }
 }
@@ -73,10 +88,14 @@ void ListRows(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::V
 // Every listed row's span of pixel centres inside its triangle, [x0, x1]
 // (empty when x1 < x0), clipped to [0, width).
 HANDPOSE_VECTOR_CLONES
-void RowSpans(int n, int width, const int* __restrict y, const float* __restrict xmin,
-              const float* __restrict xmax, const std::array<const float*, 3>& px,
-              const std::array<const float*, 3>& py, const std::array<const float*, 3>& dx,
-              const std::array<const float*, 3>& dy, int* __restrict x0, int* __restrict x1) {
+void RowSpans(int n, int width, const int* __restrict y, const float* __restrict values,
+              size_t stride, int* __restrict x0, int* __restrict x1) {
+  const float* xmin = values + kXMin * stride;
+  const float* xmax = values + kXMax * stride;
+  const auto plane = [&](int e, int k) { return values + (kEdges + kPerEdge * e + k) * stride; };
+  const std::array<const float*, 3> px{plane(0, 0), plane(1, 0), plane(2, 0)},
+      py{plane(0, 1), plane(1, 1), plane(2, 1)}, dx{plane(0, 2), plane(1, 2), plane(2, 2)},
+      dy{plane(0, 3), plane(1, 3), plane(2, 3)};
   const float right = static_cast<float>(width - 1);
   for (int i = 0; i < n; ++i) {
     const float fy = static_cast<float>(y[i]);
@@ -147,10 +166,7 @@ size_t ListFrontFaces(const std::vector<uint32_t>& triangles,
 
 void SilhouetteRasterizer::Rows::Resize(size_t n) {
   for (auto* v : {&y, &x0, &x1}) v->resize(n);
-  for (auto* v : {&xmin, &xmax}) v->resize(n);
-  for (auto* planes : {&px, &py, &dx, &dy}) {
-    for (std::vector<float>& v : *planes) v.resize(n);
-  }
+  values.resize(n * kPlanes);
 }
 
 void SilhouetteRasterizer::Render(const PosedMesh& mesh, const PinholeCamera& camera,
@@ -167,21 +183,12 @@ void SilhouetteRasterizer::Draw(const PosedMesh& mesh, const std::vector<uint32_
   Project(mesh.positions, camera, &projected_);
   const size_t n = ListFrontFaces(triangles, projected_, mask->rows, &faces_);
   rows_.Resize(n);
-  size_t at = 0;
-  for (const Face& f : faces_) {
-    ListRows(projected_[triangles[f.first]], projected_[triangles[f.first + 1]],
-             projected_[triangles[f.first + 2]], f.y0, f.y1, at, &rows_);
-    at += static_cast<size_t>(f.y1 - f.y0 + 1);
-  }
-  const auto planes = [](const std::array<std::vector<float>, 3>& v) {
-    return std::array<const float*, 3>{v[0].data(), v[1].data(), v[2].data()};
-  };
-  RowSpans(static_cast<int>(n), mask->cols, rows_.y.data(), rows_.xmin.data(), rows_.xmax.data(),
-           planes(rows_.px), planes(rows_.py), planes(rows_.dx), planes(rows_.dy), rows_.x0.data(),
+  ListRows(faces_, triangles, projected_, n, rows_.y.data(), rows_.values.data());
+  RowSpans(static_cast<int>(n), mask->cols, rows_.y.data(), rows_.values.data(), n, rows_.x0.data(),
            rows_.x1.data());
   for (size_t i = 0; i < n; ++i) {
-    if (rows_.x0[i] <= rows_.x1[i])
-      SetSpan(mask->ptr<uint8_t>(rows_.y[i]) + rows_.x0[i], rows_.x1[i] - rows_.x0[i] + 1);
+    uint8_t* row = mask->ptr<uint8_t>(rows_.y[i]);
+    SetSpan(row + rows_.x0[i], rows_.x1[i] - rows_.x0[i] + 1, row + mask->cols);
   }
 }
 

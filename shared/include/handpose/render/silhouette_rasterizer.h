@@ -7,7 +7,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -29,12 +28,11 @@ class SilhouetteRasterizer {
             const PinholeCamera& camera, cv::Mat* mask);
 
   // Draw's working storage, reused between calls: per pixel row of a front
-  // face, its row, the triangle's x range and its three edges (from p, by
-  // dx and dy); then the row's span of pixels, x0 to x1.
+  // face, its row; the triangle's x range and edges, as planes of n floats
+  // (silhouette_rasterizer.cc); the row's span of pixels, x0 to x1.
   struct Rows {
     std::vector<int> y;
-    std::vector<float> xmin, xmax;
-    std::array<std::vector<float>, 3> px, py, dx, dy;
+    std::vector<float> values;
     std::vector<int> x0, x1;
     void Resize(size_t n);
   };
