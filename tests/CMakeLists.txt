@@ -23,6 +23,7 @@ handpose_gtest(shared_tests
   SOURCES shared/hand/hand_pose_test.cc shared/hand/hand_model_test.cc shared/hand/arm_test.cc
           shared/features/feature_extractor_test.cc shared/features/run_pieces_test.cc
           shared/features/chamfer_distance_test.cc shared/features/reference_point_test.cc
+          shared/features/fine_cells_test.cc
           shared/features/forearm_test.cc shared/features/outer_border_test.cc
           shared/features/mask_warp_test.cc
           shared/database/pose_database_test.cc

@@ -95,6 +95,12 @@ cv::Rect SetPixelsBox(const cv::Mat& binary) {
   return {left, top, right - left + 1, bottom - top + 1};
 }
 
+void FindRuns(const cv::Mat& binary, std::vector<PixelRun>* runs) {
+  CV_Assert(binary.type() == CV_8UC1);
+  runs->clear();
+  for (int y = 0; y < binary.rows; ++y) AppendRowRuns(binary.ptr<uint8_t>(y), binary.cols, y, runs);
+}
+
 void FindRunPieces(const cv::Mat& binary, RunPieces* out) {
   CV_Assert(binary.type() == CV_8UC1);
   std::vector<PixelRun>& runs = out->runs;

@@ -36,6 +36,11 @@ struct RunPieces {
 // as finger tips touching at a corner are. `out`'s storage is reused.
 void FindRunPieces(const cv::Mat& binary, RunPieces* out);
 
+// The runs of set pixels (non-zero) of a CV_8UC1 image (any view of a larger
+// one), in raster order and its coordinates, `piece` 0: what FindRunPieces
+// starts from, for a caller that needs no pieces. `runs` is cleared first.
+void FindRuns(const cv::Mat& binary, std::vector<PixelRun>* runs);
+
 // The bounding box of the set pixels of a CV_8UC1 image, as cv::boundingRect
 // gives it (empty when none is set), eight pixels a step.
 cv::Rect SetPixelsBox(const cv::Mat& binary);
