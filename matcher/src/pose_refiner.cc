@@ -113,8 +113,10 @@ void PoseRefiner::BuildMoves() {
         groups_[h].carried_by.push_back(static_cast<int>(g));
     }
   }
-  for (std::vector<cv::Mat>& still : still_)
-    still.resize(groups_.size());  // still_current_: at Refine
+  for (int cam = 0; cam < 2; ++cam) {  // still_current_: at Refine
+    still_[cam].resize(groups_.size());
+    still_content_[cam].resize(groups_.size());
+  }
 }
 
 FineView PoseRefiner::Observe(const cv::Mat& upright, const cv::Rect& cutout) const {
@@ -127,13 +129,24 @@ double PoseRefiner::ViewCost(int cam, int group, Lane* lane) {
   CameraWork& w = lane->work[cam];
   const PinholeCamera& camera = rig_.cameras[cam];
   if (group < 0) {
-    w.rasterizer.Render(lane->mesh, camera, &w.mask);
+    w.content = w.rasterizer.Render(lane->mesh, camera, &w.mask);
   } else {
-    still_[cam][group].copyTo(w.mask);
-    w.rasterizer.Draw(lane->mesh, groups_[group].moving, camera, &w.mask);
+    // The still part over what the last trial drew, then the moving part:
+    // only the boxes they set are cleared, copied and read.
+    if (w.mask.rows != camera.height || w.mask.cols != camera.width) {
+      w.mask = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
+    } else {
+      if (!w.content.empty()) w.mask(w.content).setTo(0);
+    }
+    const cv::Rect& still = still_content_[cam][group];
+    if (!still.empty()) {
+      cv::Mat into = w.mask(still);
+      still_[cam][group](still).copyTo(into);
+    }
+    w.content = still | w.rasterizer.Draw(lane->mesh, groups_[group].moving, camera, &w.mask);
   }
   cv::Rect cutout;
-  if (!features_.Extract(w.mask, &w.upright, &cutout).ok()) {
+  if (!features_.Extract(w.mask, &w.upright, &cutout, w.content).ok()) {
     return std::numeric_limits<double>::infinity();
   }
   FineCells(w.upright, cutout, options_.grid, &w.fine);
@@ -166,7 +179,8 @@ void PoseRefiner::DrawStill(int group, int cam, SilhouetteRasterizer* rasterizer
   cv::Mat& still = still_[cam][group];
   still.create(camera.height, camera.width, CV_8UC1);
   still.setTo(0);
-  rasterizer->Draw(current_mesh_, groups_[group].still, camera, &still);
+  still_content_[cam][group] =
+      rasterizer->Draw(current_mesh_, groups_[group].still, camera, &still);
 }
 
 void PoseRefiner::NextTrials(int next, int lanes, double step, const HandPose& pose,

@@ -77,7 +77,8 @@ TEST_F(RendererTest, TheCoreRasterizerAgreesWithOsMesa) {
 }
 
 // The fit draws a pose's unchanged part once and only the moved part anew:
-// the mesh drawn in parts must be the whole render, bit for bit.
+// the mesh drawn in parts must be the whole render, bit for bit, and the
+// boxes the draws return those of what they set.
 TEST_F(RendererTest, TheCoreRasterizerDrawsAMeshInPartsAsAWhole) {
   std::mt19937 rng(12);
   SilhouetteRasterizer rasterizer;
@@ -94,11 +95,14 @@ TEST_F(RendererTest, TheCoreRasterizerDrawsAMeshInPartsAsAWhole) {
     }
     for (int cam = 0; cam < 2; ++cam) {
       const PinholeCamera& camera = rig_->cameras[cam];
-      rasterizer.Render(mesh, camera, &whole);
+      const cv::Rect drawn = rasterizer.Render(mesh, camera, &whole);
+      EXPECT_EQ(drawn, cv::boundingRect(whole)) << "pose " << i << ", camera " << cam;
       parts = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
-      rasterizer.Draw(mesh, part[0], camera, &parts);
+      const cv::Rect first = rasterizer.Draw(mesh, part[0], camera, &parts);
+      EXPECT_EQ(first, cv::boundingRect(parts));
       EXPECT_LT(cv::countNonZero(parts), cv::countNonZero(whole));
-      rasterizer.Draw(mesh, part[1], camera, &parts);
+      const cv::Rect second = rasterizer.Draw(mesh, part[1], camera, &parts);
+      EXPECT_EQ(first | second, drawn);
       EXPECT_EQ(cv::countNonZero(whole != parts), 0) << "pose " << i << ", camera " << cam;
     }
   }

@@ -68,10 +68,10 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask) const {
 }
 
 HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out,
-                                       cv::Rect* cutout_out) const {
+                                       cv::Rect* cutout_out, const cv::Rect& content) const {
   HandFeatures f;
   f.image_size = mask.size();
-  const HandRegion region = LargestComponent(mask);
+  const HandRegion region = LargestComponent(mask, content);
   if (region.empty()) return f;
   f.component_area = region.area;
   f.component_box = region.box;

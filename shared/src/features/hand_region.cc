@@ -14,19 +14,21 @@ int BorderSides(const cv::Rect& box, cv::Size image_size) {
          (box.y + box.height >= image_size.height ? kBorderBottom : 0);
 }
 
-HandRegion LargestComponent(const cv::Mat& mask) {
+HandRegion LargestComponent(const cv::Mat& mask, const cv::Rect& content) {
   HANDPOSE_CHECK(mask.type() == CV_8UC1);
   HandRegion region;
   region.image_size = mask.size();
   if (mask.empty()) return region;
   // The runs' buffers, kept between calls: the matcher calls this per frame.
   thread_local RunPieces pieces;
-  FindRunPieces(mask, &pieces);
+  const cv::Rect whole({}, mask.size());
+  const cv::Rect area = content.empty() ? whole : content & whole;
+  FindRunPieces(mask(area), &pieces);
   const int best = pieces.Largest();
   if (best < 0) return region;
   cv::Rect box;
   for (const PixelRun& run : pieces.runs) {
-    if (run.piece == best) box |= cv::Rect(run.from, run.y, run.to - run.from, 1);
+    if (run.piece == best) box |= cv::Rect(run.from, run.y, run.to - run.from, 1) + area.tl();
   }
   region.area = pieces.area[best];
   region.box = box;
@@ -34,8 +36,9 @@ HandRegion LargestComponent(const cv::Mat& mask) {
   region.mask = cv::Mat::zeros(box.height + 2, box.width + 2, CV_8UC1);
   for (const PixelRun& run : pieces.runs) {
     if (run.piece != best) continue;
-    uint8_t* row = region.mask.ptr<uint8_t>(run.y - region.offset.y);
-    std::fill(row + run.from - region.offset.x, row + run.to - region.offset.x, 255);
+    const cv::Point from = cv::Point(run.from, run.y) + area.tl() - region.offset;
+    uint8_t* row = region.mask.ptr<uint8_t>(from.y);
+    std::fill(row + from.x, row + from.x + (run.to - run.from), 255);
   }
   return region;
 }

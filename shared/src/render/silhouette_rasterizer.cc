@@ -169,15 +169,15 @@ void SilhouetteRasterizer::Rows::Resize(size_t n) {
   values.resize(n * kPlanes);
 }
 
-void SilhouetteRasterizer::Render(const PosedMesh& mesh, const PinholeCamera& camera,
-                                  cv::Mat* mask) {
+cv::Rect SilhouetteRasterizer::Render(const PosedMesh& mesh, const PinholeCamera& camera,
+                                      cv::Mat* mask) {
   mask->create(camera.height, camera.width, CV_8UC1);
   mask->setTo(0);
-  Draw(mesh, mesh.indices, camera, mask);
+  return Draw(mesh, mesh.indices, camera, mask);
 }
 
-void SilhouetteRasterizer::Draw(const PosedMesh& mesh, const std::vector<uint32_t>& triangles,
-                                const PinholeCamera& camera, cv::Mat* mask) {
+cv::Rect SilhouetteRasterizer::Draw(const PosedMesh& mesh, const std::vector<uint32_t>& triangles,
+                                    const PinholeCamera& camera, cv::Mat* mask) {
   HANDPOSE_CHECK(mask->type() == CV_8UC1 && mask->rows == camera.height &&
                  mask->cols == camera.width);
   Project(mesh.positions, camera, &projected_);
@@ -186,10 +186,19 @@ void SilhouetteRasterizer::Draw(const PosedMesh& mesh, const std::vector<uint32_
   ListRows(faces_, triangles, projected_, n, rows_.y.data(), rows_.values.data());
   RowSpans(static_cast<int>(n), mask->cols, rows_.y.data(), rows_.values.data(), n, rows_.x0.data(),
            rows_.x1.data());
+  // The box of the spans set, without a branch on whether a row's is empty.
+  int left = mask->cols, right = -1, top = mask->rows, bottom = -1;
   for (size_t i = 0; i < n; ++i) {
     uint8_t* row = mask->ptr<uint8_t>(rows_.y[i]);
-    SetSpan(row + rows_.x0[i], rows_.x1[i] - rows_.x0[i] + 1, row + mask->cols);
+    const int x0 = rows_.x0[i], x1 = rows_.x1[i];
+    SetSpan(row + x0, x1 - x0 + 1, row + mask->cols);
+    const bool set = x0 <= x1;
+    left = std::min(left, set ? x0 : left);
+    right = std::max(right, set ? x1 : right);
+    top = std::min(top, set ? rows_.y[i] : top);
+    bottom = std::max(bottom, set ? rows_.y[i] : bottom);
   }
+  return right < left ? cv::Rect() : cv::Rect(left, top, right - left + 1, bottom - top + 1);
 }
 
 }  // namespace handpose

@@ -116,5 +116,25 @@ TEST(FeatureExtractor, LargestComponentWinsOverNoise) {
   EXPECT_EQ(noisy.proportions, clean.proportions);
 }
 
+// A render knows the box it drew: features over that box alone are those of
+// the whole mask.
+TEST(FeatureExtractor, AContentBoxGivesTheFeaturesOfTheWholeMask) {
+  for (const double angle : {0.0, 25.0, -40.0}) {
+    cv::Mat mask = test::SyntheticHand(angle);
+    mask(cv::Rect(30, 30, 9, 9)).setTo(255);  // a second piece, smaller
+    cv::Mat upright, upright_in_box;
+    cv::Rect cutout, cutout_in_box;
+    const HandFeatures whole = Extractor().Extract(mask, &upright, &cutout);
+    const HandFeatures in_box =
+        Extractor().Extract(mask, &upright_in_box, &cutout_in_box, cv::boundingRect(mask));
+    EXPECT_EQ(in_box.component_box, whole.component_box) << angle;
+    EXPECT_EQ(in_box.border_sides, whole.border_sides) << angle;
+    EXPECT_EQ(in_box.reference_point, whole.reference_point) << angle;
+    EXPECT_EQ(in_box.cells, whole.cells) << angle;
+    EXPECT_EQ(cutout_in_box, cutout) << angle;
+    EXPECT_EQ(cv::countNonZero(upright_in_box != upright), 0) << angle;
+  }
+}
+
 }  // namespace
 }  // namespace handpose

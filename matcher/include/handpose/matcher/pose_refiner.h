@@ -91,6 +91,7 @@ class PoseRefiner {
   struct CameraWork {
     SilhouetteRasterizer rasterizer;
     cv::Mat mask, upright;
+    cv::Rect content;  // a box that holds every set pixel of `mask`
     FineView fine;
   };
   // What one trial renders into; two, so that two trials can run at once.
@@ -141,8 +142,9 @@ class PoseRefiner {
   std::vector<Move> moves_;
   std::vector<MoveGroup> groups_;
   // Per camera and group: its still triangles drawn at the current pose, when
-  // still_current_[group].
+  // still_current_[group], and the box of their pixels.
   std::array<std::vector<cv::Mat>, 2> still_;
+  std::array<std::vector<cv::Rect>, 2> still_content_;
   std::vector<bool> still_current_;
   const std::array<FineView, 2>* observed_ = nullptr;  // during Refine
   int evaluations_ = 0;

@@ -29,7 +29,9 @@ class FeatureExtractor {
   // `mask`: CV_8UC1, non-zero = foreground.
   HandFeatures Extract(const cv::Mat& mask) const;
   // Also returns the upright hand mask and its cutout rectangle (for pictures).
-  HandFeatures Extract(const cv::Mat& mask, cv::Mat* upright, cv::Rect* cutout) const;
+  // `content` (LargestComponent's): a box holding every set pixel, or empty.
+  HandFeatures Extract(const cv::Mat& mask, cv::Mat* upright, cv::Rect* cutout,
+                       const cv::Rect& content = {}) const;
   const FeatureOptions& options() const { return options_; }
 
  private:

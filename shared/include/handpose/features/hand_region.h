@@ -27,7 +27,9 @@ int BorderSides(const cv::Rect& box, cv::Size image_size);
 
 // `mask` is CV_8UC1, any non-zero pixel is foreground. Components are 8-connected
 // (a diagonal step joins, as finger tips touching at a corner do). Ties in area go
-// to the component whose first pixel comes first in raster order.
-HandRegion LargestComponent(const cv::Mat& mask);
+// to the component whose first pixel comes first in raster order. `content`,
+// when not empty, is a box that holds every set pixel of the mask (a render
+// knows what it drew): the same region, without scanning the rest.
+HandRegion LargestComponent(const cv::Mat& mask, const cv::Rect& content = {});
 
 }  // namespace handpose

@@ -18,14 +18,16 @@ namespace handpose {
 class SilhouetteRasterizer {
  public:
   // 255 where a front face of the mesh covers a pixel centre, 0 elsewhere
-  // (CV_8UC1 of the camera's size). `mask` is reused between calls.
-  void Render(const PosedMesh& mesh, const PinholeCamera& camera, cv::Mat* mask);
+  // (CV_8UC1 of the camera's size). `mask` is reused between calls. Returns
+  // the box of the pixels set (empty: none).
+  cv::Rect Render(const PosedMesh& mesh, const PinholeCamera& camera, cv::Mat* mask);
   // Sets to 255 the pixels that the front faces among `triangles` (vertex
   // indices into the mesh, three a triangle) cover, over what `mask` holds
   // (CV_8UC1 of the camera's size): drawing the mesh's triangles in parts
-  // onto one mask gives Render()'s mask, bit for bit.
-  void Draw(const PosedMesh& mesh, const std::vector<uint32_t>& triangles,
-            const PinholeCamera& camera, cv::Mat* mask);
+  // onto one mask gives Render()'s mask, bit for bit. Returns the box of the
+  // pixels these triangles set (empty: none).
+  cv::Rect Draw(const PosedMesh& mesh, const std::vector<uint32_t>& triangles,
+                const PinholeCamera& camera, cv::Mat* mask);
 
   // Draw's working storage, reused between calls: per pixel row of a front
   // face, its row; the triangle's x range and edges, as planes of n floats
