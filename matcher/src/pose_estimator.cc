@@ -70,14 +70,15 @@ void PoseEstimator::Reset() {
 }
 
 StoredView PoseEstimator::ViewOf(const cv::Mat& mask, int cam, const ViewEvidence& evidence,
-                                 FeatureStatus* status, ViewCheck* check) {
+                                 FeatureStatus* status, ViewCheck* check, cv::Rect content) {
   const cv::Mat* m = &mask;
   if (options_.mirror[cam]) {
     cv::flip(mask, flipped_[cam], 1);
     m = &flipped_[cam];
+    if (!content.empty()) content.x = mask.cols - content.br().x;
   }
   cv::Rect cutout;
-  const HandFeatures f = features_.Extract(*m, &upright_[cam], &cutout);
+  const HandFeatures f = features_.Extract(*m, &upright_[cam], &cutout, content);
   *status = f.status;
   *check = CheckView(f, evidence, options_.plausibility);
   observed_[cam].clear();
@@ -134,10 +135,11 @@ Estimate PoseEstimator::FromFrames(const std::array<cv::Mat, 2>& frames, double 
     const ExtractionStats stats = ExtractorOf(cam).Extract(frames[cam], &masks_[cam]);
     extract_us[cam] = MicrosSince(t0);
     const auto t1 = std::chrono::steady_clock::now();
-    const ViewEvidence evidence{stats.brightness_ratio, SkinFraction(frames[cam], masks_[cam])};
+    const ViewEvidence evidence{stats.brightness_ratio,
+                                SkinFraction(frames[cam], masks_[cam], stats.content)};
     e.brightness_ratio[cam] = static_cast<float>(evidence.brightness_ratio);
     e.skin_fraction[cam] = static_cast<float>(evidence.skin_fraction);
-    views[cam] = ViewOf(masks_[cam], cam, evidence, &e.status[cam], &e.checks[cam]);
+    views[cam] = ViewOf(masks_[cam], cam, evidence, &e.status[cam], &e.checks[cam], stats.content);
     feature_us[cam] = MicrosSince(t1);
   };
   if (parallel) {

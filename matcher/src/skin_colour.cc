@@ -21,7 +21,7 @@ bool IsSkinColour(const cv::Vec3b& bgr) {
   return hue >= -50 && hue <= 40;
 }
 
-double SkinFraction(const cv::Mat& bgr, const cv::Mat& mask) {
+double SkinFraction(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& content) {
   // Every other pixel of every other row; eight mask bytes a step where none
   // of their four sampled ones is set (most of a frame is background).
   constexpr uint64_t kSampledBytes = 0x00ff00ff00ff00ffull;  // even columns, little-endian
@@ -31,17 +31,20 @@ double SkinFraction(const cv::Mat& bgr, const cv::Mat& mask) {
     ++pixels;
     skin += IsSkinColour(p[x]);
   };
-  for (int y = 0; y < mask.rows; y += 2) {
+  // The box's first even row and column: the samples of the whole frame.
+  const cv::Rect whole({}, mask.size());
+  const cv::Rect area = content.empty() ? whole : content & whole;
+  for (int y = (area.y + 1) & ~1; y < area.br().y; y += 2) {
     const uint8_t* m = mask.ptr<uint8_t>(y);
     const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
-    int x = 0;
-    for (; x + 8 <= mask.cols; x += 8) {
+    int x = (area.x + 1) & ~1;
+    for (; x + 8 <= area.br().x; x += 8) {
       uint64_t bytes;
       std::memcpy(&bytes, m + x, sizeof bytes);
       if ((bytes & kSampledBytes) == 0) continue;
       for (int i = x; i < x + 8; i += 2) sample(m, p, i);
     }
-    for (; x < mask.cols; x += 2) sample(m, p, x);
+    for (; x < area.br().x; x += 2) sample(m, p, x);
   }
   return pixels > 0 ? static_cast<double>(skin) / pixels : 0.0;
 }

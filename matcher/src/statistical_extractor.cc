@@ -695,6 +695,9 @@ ExtractionStats StatisticalExtractor::Extract(const cv::Mat& bgr, cv::Mat* mask)
   ExtractionStats stats;
   // Green weighs most in brightness; the gate (view_plausibility.h) reads this.
   stats.brightness_ratio = 0.11 * gain[0] + 0.59 * gain[1] + 0.3 * gain[2];
+  // The mask is zero outside the region, and the kept pieces' box holds what
+  // the trim left and what the bridge closed between them.
+  stats.content = kept_box_;
   return stats;
 }
 

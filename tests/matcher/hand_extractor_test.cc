@@ -95,6 +95,12 @@ TEST_P(EveryExtractor, RefusesAFrameOfAnotherSize) {
 INSTANTIATE_TEST_SUITE_P(HandExtractor, EveryExtractor,
                          testing::Values(ExtractionMethod::kStatistical, ExtractionMethod::kHsv));
 
+// What reads the mask next reads only the box the extractor says holds it.
+void ExpectContentHoldsTheMask(const ExtractionStats& stats, const cv::Mat& mask) {
+  const cv::Rect set = cv::boundingRect(mask);
+  EXPECT_EQ(set & stats.content, set) << "content " << stats.content << ", mask " << set;
+}
+
 // Once it has found a hand the statistical extractor works round it; that
 // must only save time: over a sequence of hands, the masks are those of an
 // extractor that sees each frame afresh, whole.
@@ -108,10 +114,11 @@ void ExpectTheWholeFrameMasks(const std::vector<cv::Mat>& hands) {
   cv::Mat tracked, fresh;
   for (size_t i = 0; i < hands.size(); ++i) {
     const cv::Mat frame = Frame(bg, hands[i], 1.0);
-    tracking->Extract(frame, &tracked);
+    const ExtractionStats stats = tracking->Extract(frame, &tracked);
     HandExtractor::Create(o, model)->Extract(frame, &fresh);
     ASSERT_GT(IoU(tracked, hands[i]), 0.97) << "frame " << i;
     EXPECT_EQ(cv::norm(tracked, fresh, cv::NORM_L1), 0) << "frame " << i;
+    ExpectContentHoldsTheMask(stats, tracked);
   }
 }
 
@@ -172,9 +179,10 @@ TEST(StatisticalExtractor, JoinsAHandToItsForearmAcrossACamouflagedWrist) {
   const cv::Rect wrist(0, 168, 320, 8);  // below the wrist point: the forearm only
   bg(wrist).copyTo(frame(wrist));
   cv::Mat mask;
-  HandExtractor::Create({}, model)->Extract(frame, &mask);
+  const ExtractionStats stats = HandExtractor::Create({}, model)->Extract(frame, &mask);
   EXPECT_EQ(LargestPieceBox(mask).br().y, 240);
   EXPECT_GT(IoU(mask, hand), 0.95);
+  ExpectContentHoldsTheMask(stats, mask);  // what the bridge closed too
 
   cv::Mat apart = bg.clone(), shapes = cv::Mat::zeros(bg.size(), CV_8UC1);
   cv::circle(shapes, {160, 80}, 40, cv::Scalar(255), cv::FILLED);

@@ -139,8 +139,10 @@ try:
     dump = os.path.join(work, "root.xwd")
     with open(dump, "wb") as f:
         subprocess.run(["xwd", "-root", "-silent"], env=env, stdout=f, check=True)
+    # Soon enough that q comes before the paced run's 3 seconds are over on a
+    # loaded machine (ctest -j2), late enough apart to be two frames' keys.
     for key in ("b", "q"):
-        time.sleep(0.7)
+        time.sleep(0.3)
         subprocess.run(["xdotool", "search", "--name", "^handmatch$", "key", key], env=env,
                        capture_output=True, check=True)
     _, err = p.communicate(timeout=60)

@@ -89,8 +89,11 @@ TEST(ViewPlausibility, SkinFractionSamplesEveryOtherPixelOfEveryOtherRow) {
         skin += IsSkinColour(frame.at<cv::Vec3b>(y, x));
       }
     }
-    EXPECT_EQ(SkinFraction(frame, mask), pixels > 0 ? static_cast<double>(skin) / pixels : 0.0)
-        << "trial " << trial;
+    const double expected = pixels > 0 ? static_cast<double>(skin) / pixels : 0.0;
+    EXPECT_EQ(SkinFraction(frame, mask), expected) << "trial " << trial;
+    // Within a box that holds every set pixel: the same samples.
+    const cv::Rect box = cv::boundingRect(mask);
+    EXPECT_EQ(SkinFraction(frame, mask, box), expected) << "trial " << trial << ", " << box;
   }
 }
 

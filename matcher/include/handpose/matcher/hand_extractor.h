@@ -73,6 +73,9 @@ struct ExtractionStats {
   // The frame's brightness over the background's, away from the mask: about 1
   // while the lighting is as when the background was taken.
   double brightness_ratio = 1;
+  // A box that holds every set pixel of the mask (empty: anywhere), so that
+  // what reads the mask next need not scan the rest of the frame.
+  cv::Rect content;
 };
 
 class HandExtractor {

@@ -121,8 +121,10 @@ class PoseEstimator {
   // The refinement of e->raw, when on and both views have a hand.
   void Refine(bool parallel, Estimate* e);
   HandExtractor& ExtractorOf(int cam);  // InputError before SetBackground
+  // The query view of camera `cam`'s mask; `content`: a box holding every set
+  // pixel of the mask (ExtractionStats::content), or empty.
   StoredView ViewOf(const cv::Mat& mask, int cam, const ViewEvidence& evidence,
-                    FeatureStatus* status, ViewCheck* check);
+                    FeatureStatus* status, ViewCheck* check, cv::Rect content = {});
   // Why the views do not make an estimate, or "" when they do.
   std::string RefuseViews(const Estimate& e) const;
   float Confidence(const QueryViews& views, const Neighbor& best, float* area_ratio) const;

@@ -14,7 +14,8 @@ namespace handpose {
 bool IsSkinColour(const cv::Vec3b& bgr);
 
 // The share of the mask's pixels (every 2nd of every 2nd row) with a skin-like
-// colour in the frame; 0 for an empty mask.
-double SkinFraction(const cv::Mat& bgr, const cv::Mat& mask);
+// colour in the frame; 0 for an empty mask. `content`, when not empty, is a
+// box that holds every set pixel of the mask: the same share, sooner.
+double SkinFraction(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& content = {});
 
 }  // namespace handpose
