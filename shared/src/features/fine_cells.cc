@@ -55,9 +55,10 @@ void FineCells(const cv::Mat& upright, const cv::Rect& cutout, int grid, std::ve
       AddRun(static_cast<float>(runs[r].from), static_cast<float>(runs[r].to), columns,
              row_cells.data());
     }
-    // The rows of cells that pixel row [y, y + 1) overlaps, with its share of each.
+    // The rows of cells that pixel row [y, y + 1) overlaps, with its share of
+    // each; from the one before the quotient's, which rounding may overshoot.
     const float top = static_cast<float>(y), bottom = top + 1;
-    for (int i = std::min(static_cast<int>(top / cell_h), grid - 1); i < grid; ++i) {
+    for (int i = std::clamp(static_cast<int>(top / cell_h) - 1, 0, grid - 1); i < grid; ++i) {
       const float cell_top = static_cast<float>(i) * cell_h;
       if (cell_top >= bottom) break;
       const float cell_bottom =
