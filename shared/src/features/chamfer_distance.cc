@@ -1,7 +1,7 @@
 #include "handpose/features/chamfer_distance.h"
 
 #include <algorithm>
-#include <climits>
+#include <cstdint>
 
 #include "handpose/core/error.h"
 #include "handpose/core/vector_clones.h"

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "handpose/core/error.h"
-#include "handpose/core/vector_clones.h"
 #include "handpose/features/run_pieces.h"
 
 namespace handpose {
@@ -20,12 +19,6 @@ void AddRun(float from, float to, const std::vector<float>& edges, float* cells)
   for (; j < grid && edges[j] < to; ++j) {
     cells[j] += std::min(to, edges[j + 1]) - std::max(from, edges[j]);
   }
-}
-
-// cells += share x row, n of them.
-HANDPOSE_VECTOR_CLONES
-void AddScaled(int n, float share, const float* __restrict row, float* __restrict cells) {
-  for (int j = 0; j < n; ++j) cells[j] += share * row[j];
 }
 
 }  // namespace
@@ -65,7 +58,8 @@ void FineCells(const cv::Mat& upright, const cv::Rect& cutout, int grid, std::ve
           i + 1 == grid ? static_cast<float>(cutout.height) : cell_top + cell_h;
       const float share = std::min(bottom, cell_bottom) - std::max(top, cell_top);
       if (share <= 0) continue;
-      AddScaled(grid, share, row_cells.data(), out->data() + static_cast<size_t>(i) * grid);
+      float* cells = out->data() + static_cast<size_t>(i) * grid;
+      for (int j = 0; j < grid; ++j) cells[j] += share * row_cells[j];
     }
   }
   const float per_area = 1.0f / (cell_w * cell_h);
