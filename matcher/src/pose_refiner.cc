@@ -89,6 +89,9 @@ void PoseRefiner::BuildMoves() {
     moves_.push_back({a, b, b_sign, it->second});
   }
   groups_.resize(group_vertices.size());
+  for (const auto& [part, g] : group_of_part) {
+    groups_[g].keeps_frame = part != "wrist" && part != "forearm";
+  }
   for (size_t g = 0; g < groups_.size(); ++g) {
     const std::vector<bool>& moved = group_vertices[g];
     for (size_t v = 0; v < moved.size(); ++v) {
@@ -145,10 +148,17 @@ double PoseRefiner::ViewCost(int cam, int group, Lane* lane) {
     }
     w.content = still | w.rasterizer.Draw(lane->mesh, groups_[group].moving, camera, &w.mask);
   }
+  const bool keeps_frame = group >= 0 && groups_[group].keeps_frame;
+  return MaskCost(cam, keeps_frame ? &current_frames_[cam] : nullptr, &w);
+}
+
+double PoseRefiner::MaskCost(int cam, const HandFrame* frame, CameraWork* work) {
+  CameraWork& w = *work;
   cv::Rect cutout;
-  if (!features_.Extract(w.mask, &w.upright, &cutout, w.content).ok()) {
-    return std::numeric_limits<double>::infinity();
-  }
+  const HandFeatures f =
+      frame != nullptr ? features_.ExtractInFrame(w.mask, *frame, &w.upright, &cutout, w.content)
+                       : features_.Extract(w.mask, &w.upright, &cutout, w.content, &w.frame);
+  if (!f.ok()) return std::numeric_limits<double>::infinity();
   FineCells(w.upright, cutout, options_.grid, &w.fine);
   const FineView& seen = (*observed_)[cam];
   double sum = 0;
@@ -166,12 +176,24 @@ double PoseRefiner::Cost(const HandPose& pose, const HandPose& start, int group,
     lane->mesh.positions = current_mesh_.positions;
     model_.PosePositions(pose, hand_, groups_[group].vertices, &lane->mesh);
   }
-  double prior = 0;
+  return ViewCost(0, group, lane) + ViewCost(1, group, lane) + Prior(pose, start);
+}
+
+double PoseRefiner::Prior(const HandPose& pose, const HandPose& start) const {
+  double sum = 0;
   for (int d = 0; d < kNumDofs; ++d) {
     const double z = (pose.deg[d] - start.deg[d]) / kPriorScaleDeg;
-    prior += z * z;
+    sum += z * z;
   }
-  return ViewCost(0, group, lane) + ViewCost(1, group, lane) + options_.prior_weight * prior;
+  return options_.prior_weight * sum;
+}
+
+double PoseRefiner::Reframe(const HandPose& pose, const HandPose& start, Lane* lane) {
+  double cost = Prior(pose, start);
+  for (int cam = 0; cam < 2; ++cam) {
+    cost += MaskCost(cam, nullptr, &lane->work[cam]);
+  }
+  return cost;
 }
 
 void PoseRefiner::DrawStill(int group, int cam, SilhouetteRasterizer* rasterizer) {
@@ -267,7 +289,10 @@ void PoseRefiner::Descend(double step, const HandPose& start, bool parallel, Han
         next = 2 * t.move + (t.sign > 0 ? 1 : 2);
         const int group = moves_[t.move].group;
         if (!t.at_limit && t.cost < *best) {
-          *best = t.cost;
+          // A finger's trial was costed in the frame of the pose it moved
+          // from: the next ones compare with the kept pose in its own.
+          *best = groups_[group].keeps_frame ? Reframe(t.pose, start, &lanes_[t.lane]) : t.cost;
+          for (int cam = 0; cam < 2; ++cam) current_frames_[cam] = lanes_[t.lane].work[cam].frame;
           *pose = t.pose;
           std::swap(current_mesh_.positions, lanes_[t.lane].mesh.positions);
           for (const int h : groups_[group].unsettles) still_current_[h] = false;
@@ -294,6 +319,7 @@ RefineResult PoseRefiner::Refine(const std::array<FineView, 2>& observed, const 
   RefineResult r;
   const HandPose start = from.Clamped();
   double best = Cost(start, start, -1, &lanes_[0]);
+  for (int cam = 0; cam < 2; ++cam) current_frames_[cam] = lanes_[0].work[cam].frame;
   evaluations_ = 1;
   current_mesh_ = lanes_[0].mesh;
   r.cost_before = best;

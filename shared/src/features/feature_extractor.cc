@@ -68,7 +68,20 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask) const {
 }
 
 HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out,
-                                       cv::Rect* cutout_out, const cv::Rect& content) const {
+                                       cv::Rect* cutout_out, const cv::Rect& content,
+                                       HandFrame* frame) const {
+  return ExtractFrom(mask, nullptr, upright_out, cutout_out, content, frame);
+}
+
+HandFeatures FeatureExtractor::ExtractInFrame(const cv::Mat& mask, const HandFrame& frame,
+                                              cv::Mat* upright_out, cv::Rect* cutout_out,
+                                              const cv::Rect& content) const {
+  return ExtractFrom(mask, &frame, upright_out, cutout_out, content, nullptr);
+}
+
+HandFeatures FeatureExtractor::ExtractFrom(const cv::Mat& mask, const HandFrame* given,
+                                           cv::Mat* upright_out, cv::Rect* cutout_out,
+                                           const cv::Rect& content, HandFrame* found) const {
   HandFeatures f;
   f.image_size = mask.size();
   const HandRegion region = LargestComponent(mask, content);
@@ -80,7 +93,8 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out
   if (region.area < options_.min_component_area) return f;
 
   // Forearm: inclination, then cut it off at the wrist line.
-  const ForearmInclination forearm = EstimateForearmInclination(region, options_.forearm);
+  const ForearmInclination forearm =
+      given != nullptr ? given->forearm : EstimateForearmInclination(region, options_.forearm);
   f.forearm_found = forearm.found;
   f.inclination_deg = forearm.angle_deg;
   f.s = forearm.s;
@@ -102,16 +116,28 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out
     hand.offset += padded.tl();
   }
 
-  const ReferencePoint ref = FindReferencePoint(hand.mask);
+  const ReferencePoint ref = given != nullptr
+                                 ? ReferencePoint{given->reference - hand.offset, given->radius}
+                                 : FindReferencePoint(hand.mask);
   f.reference_point = cv::Point2d(ref.point + hand.offset);
   f.reference_radius = ref.radius;
+  if (found != nullptr) *found = {forearm, ref.point + hand.offset, ref.radius};
+  const bool rotate = forearm.found && std::abs(forearm.angle_deg) >= options_.min_correction_deg;
+  UprightFeatures(hand.mask, rotate, forearm.angle_deg, ref.point, ref.radius, &f, upright_out,
+                  cutout_out);
+  return f;
+}
 
+void FeatureExtractor::UprightFeatures(const cv::Mat& hand, bool rotate, double angle_deg,
+                                       cv::Point reference, double radius, HandFeatures* out,
+                                       cv::Mat* upright_out, cv::Rect* cutout_out) const {
+  HandFeatures& f = *out;
   // The upright hand: rotate about the reference point so the forearm points down.
   cv::Mat upright;
-  cv::Point2d r(ref.point);
-  if (forearm.found && std::abs(forearm.angle_deg) >= options_.min_correction_deg) {
-    cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(ref.point), forearm.angle_deg, 1.0);
-    const double w = hand.mask.cols, h = hand.mask.rows;
+  cv::Point2d r(reference);
+  if (rotate) {
+    cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(reference), angle_deg, 1.0);
+    const double w = hand.cols, h = hand.rows;
     double min_x = 1e9, min_y = 1e9, max_x = -1e9, max_y = -1e9;
     for (const cv::Point2d c :
          {cv::Point2d(0, 0), cv::Point2d(w, 0), cv::Point2d(0, h), cv::Point2d(w, h)}) {
@@ -124,25 +150,24 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out
     m.at<double>(1, 2) -= std::floor(min_y) - 1;
     const cv::Size size(static_cast<int>(std::ceil(max_x) - std::floor(min_x)) + 2,
                         static_cast<int>(std::ceil(max_y) - std::floor(min_y)) + 2);
-    WarpMaskNearest(hand.mask, m, size, &upright);
-    r = {m.at<double>(0, 0) * ref.point.x + m.at<double>(0, 1) * ref.point.y + m.at<double>(0, 2),
-         m.at<double>(1, 0) * ref.point.x + m.at<double>(1, 1) * ref.point.y + m.at<double>(1, 2)};
+    WarpMaskNearest(hand, m, size, &upright);
+    r = {m.at<double>(0, 0) * reference.x + m.at<double>(0, 1) * reference.y + m.at<double>(0, 2),
+         m.at<double>(1, 0) * reference.x + m.at<double>(1, 1) * reference.y + m.at<double>(1, 2)};
   } else {
-    upright = hand.mask;
+    upright = hand;
   }
 
   // The cutout: top, left and right ends of the hand; bottom N below the reference point.
   const cv::Rect full = SetPixelsBox(upright);
-  if (full.empty()) return f;
+  if (full.empty()) return;
   const int top = full.y;
-  const int bottom =
-      std::min(full.y + full.height - 1, static_cast<int>(std::floor(r.y + ref.radius)));
-  if (bottom < top) return f;
+  const int bottom = std::min(full.y + full.height - 1, static_cast<int>(std::floor(r.y + radius)));
+  if (bottom < top) return;
   const cv::Rect band = SetPixelsBox(upright.rowRange(top, bottom + 1));
   const cv::Rect cutout(band.x, top, band.width, bottom - top + 1);
   f.cutout_size = cutout.size();
   if (cutout.width < options_.min_cutout_size || cutout.height < options_.min_cutout_size) {
-    return f;
+    return;
   }
   const double H = cutout.height, W = cutout.width;
   f.proportions[0] = static_cast<float>(H / (H + W));
@@ -177,7 +202,6 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out
   f.status = FeatureStatus::kOk;
   if (upright_out != nullptr) *upright_out = upright;
   if (cutout_out != nullptr) *cutout_out = cutout;
-  return f;
 }
 
 }  // namespace handpose

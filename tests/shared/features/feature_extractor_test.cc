@@ -136,5 +136,35 @@ TEST(FeatureExtractor, AContentBoxGivesTheFeaturesOfTheWholeMask) {
   }
 }
 
+// A fit's finger trial is featured in the frame of the pose it moved from: in
+// the mask's own frame that is Extract, and the frame given is the one used.
+TEST(FeatureExtractor, InTheFrameItFoundItGivesTheSameFeatures) {
+  for (const double angle : {0.0, 25.0, -40.0}) {
+    const cv::Mat mask = test::SyntheticHand(angle);
+    HandFrame frame;
+    cv::Mat upright, upright_in_frame;
+    cv::Rect cutout, cutout_in_frame;
+    const HandFeatures own = Extractor().Extract(mask, &upright, &cutout, {}, &frame);
+    ASSERT_TRUE(own.ok()) << angle;
+    EXPECT_EQ(cv::Point2d(frame.reference), own.reference_point) << angle;
+    EXPECT_EQ(frame.forearm.angle_deg, own.inclination_deg) << angle;
+    const HandFeatures given =
+        Extractor().ExtractInFrame(mask, frame, &upright_in_frame, &cutout_in_frame);
+    EXPECT_EQ(given.cells, own.cells) << angle;
+    EXPECT_EQ(given.proportions, own.proportions) << angle;
+    EXPECT_EQ(cutout_in_frame, cutout) << angle;
+    EXPECT_EQ(cv::countNonZero(upright_in_frame != upright), 0) << angle;
+
+    // The reference point 6 pixels nearer the fingers: the cutout's bottom with it.
+    HandFrame moved = frame;
+    moved.reference +=
+        cv::Point(cvRound(6 * frame.forearm.direction.x), cvRound(6 * frame.forearm.direction.y));
+    const HandFeatures shifted = Extractor().ExtractInFrame(mask, moved, nullptr, nullptr);
+    ASSERT_TRUE(shifted.ok()) << angle;
+    EXPECT_EQ(shifted.reference_point, cv::Point2d(moved.reference)) << angle;
+    EXPECT_NEAR(shifted.cutout_size.height, own.cutout_size.height - 6, 1) << angle;
+  }
+}
+
 }  // namespace
 }  // namespace handpose

@@ -4,7 +4,10 @@
 // upright cutouts with the observed ones on a fine grid (FineCells, through the
 // same FeatureExtractor), with a weak pull towards the start. A move redraws
 // only the part of the hand it turns over the rest, drawn once for the pose it
-// moves from (the same masks as drawing the whole). The lookup can only
+// moves from (the same masks as drawing the whole); a finger's move is
+// featured in the frame (forearm line, reference point) of the pose it moves
+// from, which it leaves where it was, and a kept one is featured again in its
+// own: the comparisons are within one frame. The lookup can only
 // return poses the database holds; the fit moves between them. docs/matcher.md
 // has its figures and what limits it (two outlines admit many hands).
 #pragma once
@@ -86,12 +89,16 @@ class PoseRefiner {
     std::vector<uint32_t> moving, still;
     std::vector<int> unsettles;
     std::vector<int> carried_by;
+    // A finger's: its trials are featured in the frame of the pose they move
+    // from (current_frames_), the forearm and palm being where they were.
+    bool keeps_frame = false;
   };
   // One camera's renderer and buffers.
   struct CameraWork {
     SilhouetteRasterizer rasterizer;
     cv::Mat mask, upright;
     cv::Rect content;  // a box that holds every set pixel of `mask`
+    HandFrame frame;   // the frame `mask` was featured in
     FineView fine;
   };
   // What one trial renders into; two, so that two trials can run at once.
@@ -116,8 +123,15 @@ class PoseRefiner {
   // `group` >= 0: `pose` differs from the current one by a move of that group,
   // so only its moving triangles are drawn anew (over still_).
   double Cost(const HandPose& pose, const HandPose& start, int group, Lane* lane);
+  double Prior(const HandPose& pose, const HandPose& start) const;  // the pull towards `start`
   // One camera's squared difference of the render of lane->mesh (or +infinity).
   double ViewCost(int cam, int group, Lane* lane);
+  // The squared difference of w->mask's fine cells from the observed ones, in
+  // `frame`, or (null) in the mask's own, then w->frame (+infinity: no hand).
+  double MaskCost(int cam, const HandFrame* frame, CameraWork* w);
+  // The objective of the kept trial in `lane` (its pose `pose`) in its own
+  // frames (into the lane's CameraWork::frame).
+  double Reframe(const HandPose& pose, const HandPose& start, Lane* lane);
   // Draws the group's still triangles at the current pose into still_[cam].
   void DrawStill(int group, int cam, SilhouetteRasterizer* rasterizer);
   // A coordinate descent at one step size: sweeps over the moves, up to
@@ -136,7 +150,8 @@ class PoseRefiner {
   CameraRig rig_;
   Handedness hand_;
   FeatureExtractor features_;
-  PosedMesh current_mesh_;  // the pose the moves start from
+  PosedMesh current_mesh_;                   // the pose the moves start from
+  std::array<HandFrame, 2> current_frames_;  // and its frames, per camera
   std::array<Lane, 2> lanes_;
   std::vector<Trial> trials_;  // NextTrials's
   std::vector<Move> moves_;

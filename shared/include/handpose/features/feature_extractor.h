@@ -23,6 +23,14 @@ struct FeatureOptions {
   std::string ToJson() const;  // saved into databases
 };
 
+// Where the hand lies in a view: the forearm's line and the reference point
+// (image coordinates), which set the upright cutout's rotation and bottom.
+struct HandFrame {
+  ForearmInclination forearm;
+  cv::Point reference;  // image coordinates
+  double radius = 0;    // N, the reference point's distance to the outline
+};
+
 class FeatureExtractor {
  public:
   explicit FeatureExtractor(const FeatureOptions& options = {});
@@ -30,11 +38,26 @@ class FeatureExtractor {
   HandFeatures Extract(const cv::Mat& mask) const;
   // Also returns the upright hand mask and its cutout rectangle (for pictures).
   // `content` (LargestComponent's): a box holding every set pixel, or empty.
+  // `frame`, when given, is set to the frame the hand was found in.
   HandFeatures Extract(const cv::Mat& mask, cv::Mat* upright, cv::Rect* cutout,
-                       const cv::Rect& content = {}) const;
+                       const cv::Rect& content = {}, HandFrame* frame = nullptr) const;
+  // As Extract, in a given frame instead of the mask's own: no forearm line or
+  // reference point is looked for. A fit's trial that moves a finger leaves
+  // the forearm and the palm where they were, and this skips the costliest
+  // half of the step.
+  HandFeatures ExtractInFrame(const cv::Mat& mask, const HandFrame& frame, cv::Mat* upright,
+                              cv::Rect* cutout, const cv::Rect& content = {}) const;
   const FeatureOptions& options() const { return options_; }
 
  private:
+  // From the largest component on: the frame found (`given` null) or given.
+  HandFeatures ExtractFrom(const cv::Mat& mask, const HandFrame* given, cv::Mat* upright,
+                           cv::Rect* cutout, const cv::Rect& content, HandFrame* found) const;
+  // The upright hand and its cutout's features, into `f`, for the hand's
+  // region (forearm cut off, cropped) and the reference point in it.
+  void UprightFeatures(const cv::Mat& hand, bool rotate, double angle_deg, cv::Point reference,
+                       double radius, HandFeatures* f, cv::Mat* upright, cv::Rect* cutout) const;
+
   FeatureOptions options_;
 };
 
