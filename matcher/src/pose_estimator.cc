@@ -235,10 +235,28 @@ HandPose PoseEstimator::Blend(const std::vector<Neighbor>& best) const {
   return pose;
 }
 
-void PoseEstimator::Refine(bool parallel, Estimate* e) {
+PullUnits PoseEstimator::PullOf(const std::vector<Neighbor>& best) const {
+  const size_t n = std::min<size_t>(best.size(), options_.refine.prior_neighbours);
+  if (n < 2) return UniformPull();
+  PullUnits pull;
+  for (int d = 0; d < kNumDofs; ++d) {
+    double sum = 0, sum2 = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const double a = db_.angles()[static_cast<size_t>(best[i].entry) * kNumDofs + d];
+      sum += a;
+      sum2 += a * a;
+    }
+    const double mean = sum / n;
+    const double sd = std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+    pull[d] = std::clamp(sd, kMinPullDeg, kMaxPullDeg);
+  }
+  return pull;
+}
+
+void PoseEstimator::Refine(bool parallel, const std::vector<Neighbor>& best, Estimate* e) {
   if (refiner_ == nullptr || observed_[0].empty() || observed_[1].empty()) return;
   const auto t0 = std::chrono::steady_clock::now();
-  const RefineResult r = refiner_->Refine(observed_, e->raw, parallel);
+  const RefineResult r = refiner_->Refine(observed_, e->raw, parallel, PullOf(best));
   e->raw.deg = r.deg;
   e->fit_before = r.cost_before;
   e->fit_after = r.cost_after;
@@ -277,7 +295,7 @@ Estimate PoseEstimator::Finish(const QueryViews& views, double time_s, bool para
   }
   e.raw = Result(views, &best);
   e.times.filter_us = MicrosSince(t1);
-  Refine(parallel, &e);
+  Refine(parallel, best, &e);
   const auto t2 = std::chrono::steady_clock::now();
   e.pose = filter_.Filter(e.raw, time_s);
   // A non-finite angle (from a database that was not checked, or a filter fed

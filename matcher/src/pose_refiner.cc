@@ -13,8 +13,6 @@
 namespace handpose {
 namespace {
 
-constexpr double kPriorScaleDeg = 10.0;  // the prior's angle unit (RefineOptions::prior_weight)
-
 // The single and coupled moves, as (a, b, b_sign). Two views cannot tell some
 // joints apart (a finger bent at the MCP or at the PIP, the thumb's joints from
 // the side), so moving one alone climbs out of a valley that moving both
@@ -49,6 +47,12 @@ std::string PartOf(int dof) {
 
 }  // namespace
 
+PullUnits UniformPull() {
+  PullUnits units;
+  units.fill(10.0);
+  return units;
+}
+
 void RefineOptions::Check() const {
   if (grid < 2 || grid > 128) throw InputError("--refine-grid", "must be in [2, 128]");
   if (steps_deg.empty()) throw InputError("--refine-steps", "needs at least one step");
@@ -58,6 +62,9 @@ void RefineOptions::Check() const {
   if (sweeps < 1) throw InputError("--refine-sweeps", "must be at least 1");
   if (!(scale >= 0.25 && scale <= 1)) throw InputError("--refine-scale", "must be in [0.25, 1]");
   if (!(prior_weight >= 0)) throw InputError("--refine-prior", "must not be negative");
+  if (prior_neighbours < 0) {
+    throw InputError("--refine-prior-neighbours", "must not be negative");
+  }
 }
 
 PoseRefiner::PoseRefiner(const RefineOptions& options, const HandModel& model, const CameraRig& rig,
@@ -182,7 +189,7 @@ double PoseRefiner::Cost(const HandPose& pose, const HandPose& start, int group,
 double PoseRefiner::Prior(const HandPose& pose, const HandPose& start) const {
   double sum = 0;
   for (int d = 0; d < kNumDofs; ++d) {
-    const double z = (pose.deg[d] - start.deg[d]) / kPriorScaleDeg;
+    const double z = (pose.deg[d] - start.deg[d]) / pull_[d];
     sum += z * z;
   }
   return options_.prior_weight * sum;
@@ -310,10 +317,11 @@ void PoseRefiner::Descend(double step, const HandPose& start, bool parallel, Han
 }
 
 RefineResult PoseRefiner::Refine(const std::array<FineView, 2>& observed, const HandPose& from,
-                                 bool parallel) {
+                                 bool parallel, const PullUnits& pull) {
   HANDPOSE_CHECK(observed[0].size() == observed[1].size() &&
                  observed[0].size() == static_cast<size_t>(options_.grid * options_.grid));
   observed_ = &observed;
+  pull_ = pull;
   evaluations_ = 0;
   still_current_.assign(groups_.size(), false);
   RefineResult r;

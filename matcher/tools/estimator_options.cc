@@ -57,6 +57,9 @@ void AddRefineOptions(CLI::App* cmd, RefineOptions* r) {
       ->capture_default_str();
   cmd->add_option("--refine-prior", r->prior_weight, "refine: pull towards the lookup's pose")
       ->capture_default_str();
+  cmd->add_option("--refine-prior-neighbours", r->prior_neighbours,
+                  "refine: the pull's unit per angle is its spread over this many nearest entries")
+      ->capture_default_str();
   cmd->add_option("--refine-scale", r->scale,
                   "refine: render resolution, a fraction of the database's (0.25 to 1)")
       ->capture_default_str();

@@ -123,6 +123,38 @@ TEST_F(PoseRefinerTest, FindsThePoseFromAStartNearIt) {
   EXPECT_LT(after, 0.8 * before) << "finger MAE " << before << " -> " << after;
 }
 
+TEST_F(PoseRefinerTest, AFirmerPullHoldsItsAnglesNearerTheStart) {
+  // The pull's unit per DOF: the DOFs given a small unit (half a degree: a
+  // pull 400 times the uniform one's) stay near where the fit started.
+  const HandModel model = HandModel::Load(test::MeshPath());
+  const CameraRig rig = CameraRig::Load(test::RigPath());
+  PoseRefiner refiner(RefineOptions{}, model, rig, Handedness::kRight, FeatureOptions{});
+  PullUnits firm_index = UniformPull();
+  const std::array<int, 3> index{static_cast<int>(Dof::kIndexMcpFlexion),
+                                 static_cast<int>(Dof::kIndexPipFlexion),
+                                 static_cast<int>(Dof::kIndexSpread)};
+  for (const int d : index) firm_index[d] = 0.5;
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> offset(-8, 8);
+  double moved_uniform = 0, moved_firm = 0;
+  for (const Case& c : *cases_) {
+    std::array<FineView, 2> observed;
+    ASSERT_NO_FATAL_FAILURE(Observe(refiner, c.masks, &observed));
+    HandPose start = c.truth;
+    for (int d = 0; d < kNumFingerDofs; ++d) start.deg[d] += offset(random);
+    start = start.Clamped();
+    const RefineResult uniform = refiner.Refine(observed, start, false);
+    const RefineResult firm = refiner.Refine(observed, start, false, firm_index);
+    for (const int d : index) {
+      moved_uniform += std::abs(uniform.deg[d] - start.deg[d]);
+      moved_firm += std::abs(firm.deg[d] - start.deg[d]);
+    }
+  }
+  EXPECT_GT(moved_uniform, 0);
+  EXPECT_LT(moved_firm, 0.5 * moved_uniform)
+      << "index moved " << moved_uniform << " -> " << moved_firm << " degrees in all";
+}
+
 TEST_F(PoseRefinerTest, TwoThreadsGiveTheAnswerOfOne) {
   // With `parallel` a second trial renders while the first does, as if the
   // first failed; what the descent keeps must be what one thread keeps.

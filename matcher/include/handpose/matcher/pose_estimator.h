@@ -118,8 +118,12 @@ class PoseEstimator {
 
  private:
   Estimate Finish(const QueryViews& views, double time_s, bool parallel, Estimate e);
-  // The refinement of e->raw, when on and both views have a hand.
-  void Refine(bool parallel, Estimate* e);
+  // The refinement of e->raw, when on and both views have a hand; `best`,
+  // the lookup's candidates, set the pull's units (PullOf).
+  void Refine(bool parallel, const std::vector<Neighbor>& best, Estimate* e);
+  // Per DOF, the spread of the angle over the nearest candidates
+  // (RefineOptions::prior_neighbours), within the pull's bounds.
+  PullUnits PullOf(const std::vector<Neighbor>& best) const;
   HandExtractor& ExtractorOf(int cam);  // InputError before SetBackground
   // The query view of camera `cam`'s mask; `content`: a box holding every set
   // pixel of the mask (ExtractionStats::content), or empty.

@@ -41,16 +41,30 @@ struct RefineOptions {
   std::vector<double> steps_deg{3, 1.5};
   int sweeps = 4;
   // The pull towards the lookup's pose: this weight x the sum over DOFs of
-  // ((angle - start) / 10 degrees)^2, in units of the squared fine-cell
-  // difference (summed over both cameras' grid x grid cells). It holds the DOFs
-  // the outlines barely show (spreads, the palm's arch) where the lookup put them.
+  // ((angle - start) / unit)^2, in units of the squared fine-cell difference
+  // (summed over both cameras' grid x grid cells). It holds the DOFs the
+  // outlines barely show (spreads, the palm's arch) where the lookup put them.
   double prior_weight = 0.1;
+  // The pull's unit per DOF: the spread (standard deviation) of that angle
+  // over the lookup's nearest `prior_neighbours` database entries, within
+  // [kMinPullDeg, kMaxPullDeg], so that the angles the neighbours agree on
+  // are held more firmly than those they do not (tuning seed, 120 and 360
+  // frame pairs: 5.73 -> 5.64 and 6.14 -> 6.05 degrees with 10 against one
+  // unit of 10 degrees; 5 and 20 neighbours within 0.04 of 10). Fewer than
+  // 2: 10 degrees for every DOF.
+  int prior_neighbours = 10;
   std::string mesh_path;  // empty: the bundled mesh (it must be the database's)
   void Check() const;     // throws InputError
 };
 
 // The observed side of the fit: one camera's fine cells (empty: not usable).
 using FineView = std::vector<float>;
+
+// The pull's angle unit per DOF (RefineOptions::prior_neighbours), degrees.
+using PullUnits = std::array<double, kNumDofs>;
+inline constexpr double kMinPullDeg = 3, kMaxPullDeg = 30;
+// 10 degrees for every DOF.
+PullUnits UniformPull();
 
 struct RefineResult {
   std::array<double, kNumDofs> deg{};      // the refined angles
@@ -68,10 +82,11 @@ class PoseRefiner {
   // The observed fine cells of a view whose features are kOk.
   FineView Observe(const cv::Mat& upright, const cv::Rect& cutout) const;
   // From `start` towards the poses whose renders match `observed` (both
-  // cameras). With `parallel`, two trials render at once on two threads (the
-  // second as if the first failed): the same answer as without, to the bit.
-  RefineResult Refine(const std::array<FineView, 2>& observed, const HandPose& start,
-                      bool parallel);
+  // cameras), pulled towards it in units of `pull`. With `parallel`, two
+  // trials render at once on two threads (the second as if the first
+  // failed): the same answer as without, to the bit.
+  RefineResult Refine(const std::array<FineView, 2>& observed, const HandPose& start, bool parallel,
+                      const PullUnits& pull = UniformPull());
   const RefineOptions& options() const { return options_; }
 
  private:
@@ -162,6 +177,7 @@ class PoseRefiner {
   std::array<std::vector<cv::Rect>, 2> still_content_;
   std::vector<bool> still_current_;
   const std::array<FineView, 2>* observed_ = nullptr;  // during Refine
+  PullUnits pull_{};                                   // during Refine
   int evaluations_ = 0;
 };
 
