@@ -34,6 +34,14 @@ void Observe(const PoseRefiner& refiner, const std::array<cv::Mat, 2>& masks,
   }
 }
 
+// The true pose put off by up to 8 degrees a finger DOF: a start near it.
+HandPose PutOff(const HandPose& truth, std::mt19937* random) {
+  std::uniform_real_distribution<double> offset(-8, 8);
+  HandPose start = truth;
+  for (int d = 0; d < kNumFingerDofs; ++d) start.deg[d] += offset(*random);
+  return start.Clamped();
+}
+
 // The small database, and OSMesa masks of poses from the second natural-motion
 // model (not the database's generator), as a camera would give them.
 class PoseRefinerTest : public ::testing::Test {
@@ -107,14 +115,11 @@ TEST_F(PoseRefinerTest, FindsThePoseFromAStartNearIt) {
   const CameraRig rig = CameraRig::Load(test::RigPath());
   PoseRefiner refiner(RefineOptions{}, model, rig, Handedness::kRight, FeatureOptions{});
   std::mt19937 random(7);
-  std::uniform_real_distribution<double> offset(-8, 8);
   double before = 0, after = 0;
   for (const Case& c : *cases_) {
     std::array<FineView, 2> observed;
     ASSERT_NO_FATAL_FAILURE(Observe(refiner, c.masks, &observed));
-    HandPose start = c.truth;
-    for (int d = 0; d < kNumFingerDofs; ++d) start.deg[d] += offset(random);
-    start = start.Clamped();
+    const HandPose start = PutOff(c.truth, &random);
     HandPose refined;
     refined.deg = refiner.Refine(observed, start, /*parallel=*/false).deg;
     before += FingerMae(start, c.truth);
@@ -135,14 +140,11 @@ TEST_F(PoseRefinerTest, AFirmerPullHoldsItsAnglesNearerTheStart) {
                                  static_cast<int>(Dof::kIndexSpread)};
   for (const int d : index) firm_index[d] = 0.5;
   std::mt19937 random(11);
-  std::uniform_real_distribution<double> offset(-8, 8);
   double moved_uniform = 0, moved_firm = 0;
   for (const Case& c : *cases_) {
     std::array<FineView, 2> observed;
     ASSERT_NO_FATAL_FAILURE(Observe(refiner, c.masks, &observed));
-    HandPose start = c.truth;
-    for (int d = 0; d < kNumFingerDofs; ++d) start.deg[d] += offset(random);
-    start = start.Clamped();
+    const HandPose start = PutOff(c.truth, &random);
     const RefineResult uniform = refiner.Refine(observed, start, false);
     const RefineResult firm = refiner.Refine(observed, start, false, firm_index);
     for (const int d : index) {
