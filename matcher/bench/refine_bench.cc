@@ -27,11 +27,12 @@ namespace {
 struct Setting {
   bool refine = false;
   double scale = 1;
-  int sweeps = 4;
+  int sweeps = RefineOptions{}.sweeps;
   std::vector<double> steps_deg = RefineOptions{}.steps_deg;
+  double finger_search_deg = RefineOptions{}.finger_search_deg;
   std::string Label() const {
-    return refine ? fmt::format("scale {:g}, steps {}, sweeps {}", scale, fmt::join(steps_deg, "/"),
-                                sweeps)
+    return refine ? fmt::format("scale {:g}, steps {}, sweeps {}, search {:g}", scale,
+                                fmt::join(steps_deg, "/"), sweeps, finger_search_deg)
                   : "lookup alone";
   }
 };
@@ -48,11 +49,12 @@ int main(int argc, char** argv) {
   return cli::RunReportingErrors("bench_refine", [&] {
     const PoseDatabase db = PoseDatabase::Open(db_path);
     // From the cheapest fit to the default (the last).
-    const std::vector<Setting> settings{{false},           {true, 0.5, 1}, {true, 0.5, 4},
-                                        {true, 1, 4, {3}}, {true, 1, 1},   {true, 1, 2},
-                                        {true, 1, 4}};
+    const std::vector<double> steps = RefineOptions{}.steps_deg;
+    const std::vector<Setting> settings{{false},           {true, 0.5, 1}, {true, 0.5, 2},
+                                        {true, 1, 2, {3}}, {true, 1, 1},   {true, 1, 2, steps, 0},
+                                        {true, 1, 4},      {true, 1, 2}};
     std::vector<LabelledPoint> points;
-    std::printf("%-32s %10s %12s %12s %12s\n", "setting", "finger MAE", "pairs/s", "paper MAE",
+    std::printf("%-44s %10s %12s %12s %12s\n", "setting", "finger MAE", "pairs/s", "paper MAE",
                 "oracle MAE");
     for (const Setting& s : settings) {
       EstimatorOptions o;
@@ -60,13 +62,14 @@ int main(int argc, char** argv) {
       o.refine.scale = s.scale;
       o.refine.sweeps = s.sweeps;
       o.refine.steps_deg = s.steps_deg;
+      o.refine.finger_search_deg = s.finger_search_deg;
       const Evaluation ev = Evaluate(db, db_path, testset, o, {false, false});
       const ClipEvaluation* headline = Headline(ev);
       if (headline == nullptr) {
         throw InputError(testset, "has neither a synergy nor a natural set to measure on");
       }
       const double mae = headline->ours.FingerMae();
-      std::printf("%-32s %10.2f %12.1f %12.2f %12.2f\n", s.Label().c_str(), mae, ev.fps(),
+      std::printf("%-44s %10.2f %12.1f %12.2f %12.2f\n", s.Label().c_str(), mae, ev.fps(),
                   headline->paper.FingerMae(), headline->oracle.FingerMae());
       std::fflush(stdout);
       points.push_back({s.Label(), ev.fps(), mae});

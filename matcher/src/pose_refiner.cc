@@ -65,6 +65,14 @@ void RefineOptions::Check() const {
   if (prior_neighbours < 0) {
     throw InputError("--refine-prior-neighbours", "must not be negative");
   }
+  if (!(finger_search_deg >= 0 && finger_search_deg <= 45)) {
+    throw InputError("--refine-finger-search", "must be in [0, 45] degrees");
+  }
+  if (finger_search_deg > 0 &&
+      !(finger_search_step_deg > 0 && finger_search_deg / finger_search_step_deg <= 10)) {
+    throw InputError("--refine-finger-search-step",
+                     "must be positive, and the search at most 10 steps either way");
+  }
 }
 
 PoseRefiner::PoseRefiner(const RefineOptions& options, const HandModel& model, const CameraRig& rig,
@@ -121,6 +129,20 @@ void PoseRefiner::BuildMoves() {
         groups_[g].unsettles.push_back(static_cast<int>(h));
       if (std::all_of(other.vertices.begin(), other.vertices.end(), turned_by_g))
         groups_[h].carried_by.push_back(static_cast<int>(g));
+    }
+  }
+  for (const auto& [mcp, pip] : {std::pair{Dof::kIndexMcpFlexion, Dof::kIndexPipFlexion},
+                                 std::pair{Dof::kMiddleMcpFlexion, Dof::kMiddlePipFlexion},
+                                 std::pair{Dof::kRingMcpFlexion, Dof::kRingPipFlexion},
+                                 std::pair{Dof::kLittleMcpFlexion, Dof::kLittlePipFlexion}}) {
+    finger_grids_.push_back({group_of_part.at(PartOf(static_cast<int>(mcp))), static_cast<int>(mcp),
+                             static_cast<int>(pip)});
+  }
+  const double reach = options_.finger_search_deg, step = options_.finger_search_step_deg;
+  const int n = reach > 0 ? static_cast<int>(std::floor(reach / step + 1e-9)) : 0;
+  for (int i = -n; i <= n; ++i) {
+    for (int j = -n; j <= n; ++j) {
+      if (i != 0 || j != 0) search_offsets_.push_back({j * step, i * step});
     }
   }
   for (int cam = 0; cam < 2; ++cam) {  // still_current_: at Refine
@@ -296,13 +318,7 @@ void PoseRefiner::Descend(double step, const HandPose& start, bool parallel, Han
         next = 2 * t.move + (t.sign > 0 ? 1 : 2);
         const int group = moves_[t.move].group;
         if (!t.at_limit && t.cost < *best) {
-          // A finger's trial was costed in the frame of the pose it moved
-          // from: the next ones compare with the kept pose in its own.
-          *best = groups_[group].keeps_frame ? Reframe(t.pose, start, &lanes_[t.lane]) : t.cost;
-          for (int cam = 0; cam < 2; ++cam) current_frames_[cam] = lanes_[t.lane].work[cam].frame;
-          *pose = t.pose;
-          std::swap(current_mesh_.positions, lanes_[t.lane].mesh.positions);
-          for (const int h : groups_[group].unsettles) still_current_[h] = false;
+          Keep(t.pose, t.cost, group, start, &lanes_[t.lane], pose, best);
           kept_at[group] = ++clock;
           failed_at[t.move] = -1;
           moved = true;
@@ -313,6 +329,61 @@ void PoseRefiner::Descend(double step, const HandPose& start, bool parallel, Han
       }
     }
     if (!moved) break;
+  }
+}
+
+void PoseRefiner::Keep(const HandPose& trial, double cost, int group, const HandPose& start,
+                       Lane* lane, HandPose* pose, double* best) {
+  // A finger's trial was costed in the frame of the pose it moved from: the
+  // next ones compare with the kept pose in its own.
+  *best = groups_[group].keeps_frame ? Reframe(trial, start, lane) : cost;
+  for (int cam = 0; cam < 2; ++cam) current_frames_[cam] = lane->work[cam].frame;
+  *pose = trial;
+  std::swap(current_mesh_.positions, lane->mesh.positions);
+  for (const int h : groups_[group].unsettles) still_current_[h] = false;
+}
+
+void PoseRefiner::SearchFingers(const HandPose& start, bool parallel, HandPose* pose,
+                                double* best) {
+  std::vector<HandPose> trials;
+  std::vector<double> costs;
+  for (const FingerGrid& finger : finger_grids_) {
+    trials.clear();
+    for (const auto& [mcp, pip] : search_offsets_) {
+      HandPose trial = *pose;
+      trial.deg[finger.mcp] += mcp;
+      trial.deg[finger.pip] += pip;
+      trial = trial.Clamped();
+      if (trial.deg != pose->deg) trials.push_back(trial);
+    }
+    if (trials.empty()) continue;
+    if (!still_current_[finger.group]) {
+      for (int cam = 0; cam < 2; ++cam) {
+        DrawStill(finger.group, cam, &lanes_[0].work[cam].rasterizer);
+      }
+      still_current_[finger.group] = true;
+    }
+    // Two at a time on two threads, each in its own lane: the costs do not
+    // depend on the lane, so the one chosen (the first of the lowest) does
+    // not either.
+    costs.assign(trials.size(), 0);
+    const auto cost = [&](size_t i, Lane* lane) {
+      costs[i] = Cost(trials[i], start, finger.group, lane);
+    };
+    for (size_t i = 0; i < trials.size(); i += parallel ? 2 : 1) {
+      if (parallel && i + 1 < trials.size()) {
+        tbb::parallel_invoke([&] { cost(i, &lanes_[0]); }, [&] { cost(i + 1, &lanes_[1]); });
+      } else {
+        cost(i, &lanes_[0]);
+      }
+    }
+    evaluations_ += static_cast<int>(trials.size());
+    const size_t chosen = std::min_element(costs.begin(), costs.end()) - costs.begin();
+    if (!(costs[chosen] < *best)) continue;
+    // Drawn again, as the lane's last render was another trial.
+    Cost(trials[chosen], start, finger.group, &lanes_[0]);
+    ++evaluations_;
+    Keep(trials[chosen], costs[chosen], finger.group, start, &lanes_[0], pose, best);
   }
 }
 
@@ -332,6 +403,7 @@ RefineResult PoseRefiner::Refine(const std::array<FineView, 2>& observed, const 
   current_mesh_ = lanes_[0].mesh;
   r.cost_before = best;
   HandPose pose = start;
+  if (!search_offsets_.empty()) SearchFingers(start, parallel, &pose, &best);
   for (const double step : options_.steps_deg) Descend(step, start, parallel, &pose, &best);
   observed_ = nullptr;
   r.deg = pose.deg;

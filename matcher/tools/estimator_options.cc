@@ -55,6 +55,12 @@ void AddRefineOptions(CLI::App* cmd, RefineOptions* r) {
       ->capture_default_str();
   cmd->add_option("--refine-sweeps", r->sweeps, "refine: sweeps over the DOFs per step")
       ->capture_default_str();
+  cmd->add_option("--refine-finger-search", r->finger_search_deg,
+                  "refine: each finger's MCP and PIP searched this far either way first (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--refine-finger-search-step", r->finger_search_step_deg,
+                  "refine: the finger search's step in degrees")
+      ->capture_default_str();
   cmd->add_option("--refine-prior", r->prior_weight, "refine: pull towards the lookup's pose")
       ->capture_default_str();
   cmd->add_option("--refine-prior-neighbours", r->prior_neighbours,

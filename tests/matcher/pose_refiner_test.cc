@@ -110,22 +110,69 @@ TEST_F(PoseRefinerTest, BringsTheLookupCloserToPosesTheDatabaseDoesNotHold) {
 TEST_F(PoseRefinerTest, FindsThePoseFromAStartNearIt) {
   // The fit as a local method: from the true pose put off by up to 8 degrees a
   // finger DOF, against the OSMesa masks, the CPU renders must lead back
-  // towards it (3.4 -> 2.5 degrees here).
+  // towards it: the descent alone 3.4 -> 2.4 degrees here. The finger search
+  // first still gains, less (to 3.1): with every DOF off, a finger's grid
+  // point that makes up for the others' errors can beat its true angles, and
+  // the descent then stays there; from the lookup's starts on the test sets
+  // it gains (docs/matcher.md).
   const HandModel model = HandModel::Load(test::MeshPath());
   const CameraRig rig = CameraRig::Load(test::RigPath());
-  PoseRefiner refiner(RefineOptions{}, model, rig, Handedness::kRight, FeatureOptions{});
+  RefineOptions descent_alone;
+  descent_alone.finger_search_deg = 0;
+  PoseRefiner descent(descent_alone, model, rig, Handedness::kRight, FeatureOptions{});
+  PoseRefiner searched(RefineOptions{}, model, rig, Handedness::kRight, FeatureOptions{});
   std::mt19937 random(7);
-  double before = 0, after = 0;
+  double before = 0, after_descent = 0, after_search = 0;
   for (const Case& c : *cases_) {
     std::array<FineView, 2> observed;
-    ASSERT_NO_FATAL_FAILURE(Observe(refiner, c.masks, &observed));
+    ASSERT_NO_FATAL_FAILURE(Observe(descent, c.masks, &observed));
     const HandPose start = PutOff(c.truth, &random);
-    HandPose refined;
-    refined.deg = refiner.Refine(observed, start, /*parallel=*/false).deg;
+    HandPose refined = start, refined_searched = start;
+    refined.deg = descent.Refine(observed, start, /*parallel=*/false).deg;
+    refined_searched.deg = searched.Refine(observed, start, /*parallel=*/false).deg;
     before += FingerMae(start, c.truth);
-    after += FingerMae(refined, c.truth);
+    after_descent += FingerMae(refined, c.truth);
+    after_search += FingerMae(refined_searched, c.truth);
   }
-  EXPECT_LT(after, 0.8 * before) << "finger MAE " << before << " -> " << after;
+  EXPECT_LT(after_descent, 0.8 * before) << "finger MAE " << before << " -> " << after_descent;
+  EXPECT_LT(after_search, 0.97 * before) << "finger MAE " << before << " -> " << after_search;
+}
+
+TEST_F(PoseRefinerTest, TheFingerSearchReachesFartherThanTheDescent) {
+  // The index finger put 10 degrees off at the MCP and the PIP, and a descent
+  // that can move each DOF 1.5 degrees: the search's grid (10 degrees either
+  // way in steps of 5) holds the true angles, the descent alone cannot get
+  // there.
+  const HandModel model = HandModel::Load(test::MeshPath());
+  const CameraRig rig = CameraRig::Load(test::RigPath());
+  RefineOptions short_steps;
+  short_steps.steps_deg = {1.5};
+  short_steps.sweeps = 1;
+  RefineOptions no_search = short_steps;
+  no_search.finger_search_deg = 0;
+  PoseRefiner with(short_steps, model, rig, Handedness::kRight, FeatureOptions{});
+  PoseRefiner without(no_search, model, rig, Handedness::kRight, FeatureOptions{});
+  const std::array<int, 2> index{static_cast<int>(Dof::kIndexMcpFlexion),
+                                 static_cast<int>(Dof::kIndexPipFlexion)};
+  double off_with = 0, off_without = 0;
+  int n = 0;
+  for (const Case& c : *cases_) {
+    std::array<FineView, 2> observed;
+    ASSERT_NO_FATAL_FAILURE(Observe(with, c.masks, &observed));
+    HandPose start = c.truth;
+    for (const int d : index) start.deg[d] += 10;
+    start = start.Clamped();
+    const RefineResult a = with.Refine(observed, start, /*parallel=*/true);
+    const RefineResult b = without.Refine(observed, start, /*parallel=*/true);
+    for (const int d : index) {
+      off_with += std::abs(a.deg[d] - c.truth.deg[d]);
+      off_without += std::abs(b.deg[d] - c.truth.deg[d]);
+      ++n;
+    }
+  }
+  off_with /= n, off_without /= n;
+  EXPECT_GT(off_without, 6) << "the descent alone came back " << 10 - off_without << " degrees";
+  EXPECT_LT(off_with, 4) << "index MCP and PIP " << off_with << " degrees off";
 }
 
 TEST_F(PoseRefinerTest, AFirmerPullHoldsItsAnglesNearerTheStart) {
@@ -216,6 +263,12 @@ TEST_F(PoseRefinerTest, RefusesAMeshThatIsNotTheDatabases) {
   EXPECT_THROW(PoseEstimator(*db_, o), InputError);
   o.refine.grid = 32;
   o.refine.scale = 0.1;
+  EXPECT_THROW(PoseEstimator(*db_, o), InputError);
+  o.refine.scale = 1;
+  o.refine.finger_search_step_deg = 0.5;  // 20 steps either way
+  EXPECT_THROW(PoseEstimator(*db_, o), InputError);
+  o.refine.finger_search_step_deg = 5;
+  o.refine.finger_search_deg = -1;
   EXPECT_THROW(PoseEstimator(*db_, o), InputError);
 }
 

@@ -37,9 +37,22 @@ struct RefineOptions {
   // The descent's step sizes in degrees, largest first; each is swept over the
   // moves up to `sweeps` times. Small steps: the database's start is near, and
   // from 8 or 4 degrees down the fit went astray more often than from 3; a
-  // third step of half the second added nothing (tuning seed).
+  // third step of half the second added nothing (tuning seed). After the
+  // finger search, 2 sweeps did as well as 4 in less time (tuning seed, 360
+  // and 1,440 frame pairs: 5.91 and 6.16 degrees against 5.96 and 6.16).
   std::vector<double> steps_deg{3, 1.5};
-  int sweeps = 4;
+  int sweeps = 2;
+  // Before the descent, each finger's MCP and PIP flexion (index to little)
+  // are set together to the best of a grid of offsets from the start, up to
+  // `finger_search_deg` either way in steps of `finger_search_step_deg` (0:
+  // no search). The descent's small steps stop in the first valley they
+  // meet; a finger the lookup put 10 degrees off is often past one. Tuning
+  // seed: 10 and 5 took the finger error from 6.05 to 5.96 (360 frame pairs)
+  // and from 6.24 to 6.16 (1,440) for a seventh more time; 5 either way
+  // (steps of 5) or 6 (steps of 3) did worse than none, and the thumb's CM
+  // and MCP flexion on a grid as well did not help.
+  double finger_search_deg = 10;
+  double finger_search_step_deg = 5;
   // The pull towards the lookup's pose: this weight x the sum over DOFs of
   // ((angle - start) / unit)^2, in units of the squared fine-cell difference
   // (summed over both cameras' grid x grid cells). It holds the DOFs the
@@ -157,6 +170,12 @@ class PoseRefiner {
   // no kept move changed since they failed (failed_at, kept_at: Descend's).
   void NextTrials(int next, int lanes, double step, const HandPose& pose,
                   const std::vector<int>& failed_at, const std::vector<int>& kept_at);
+  // RefineOptions::finger_search_deg's grid, finger after finger, from `pose`.
+  void SearchFingers(const HandPose& start, bool parallel, HandPose* pose, double* best);
+  // Makes `trial` (of a move of `group`, rendered last in `lane` at `cost`)
+  // the current pose: its frames, its mesh, the still parts it unsettles.
+  void Keep(const HandPose& trial, double cost, int group, const HandPose& start, Lane* lane,
+            HandPose* pose, double* best);
   // Renders the trials (those not at a limit) into their costs, on as many threads.
   void RenderTrials(const HandPose& start);
 
@@ -171,6 +190,13 @@ class PoseRefiner {
   std::vector<Trial> trials_;  // NextTrials's
   std::vector<Move> moves_;
   std::vector<MoveGroup> groups_;
+  // SearchFingers's: per finger, its group and its MCP and PIP DOFs; the
+  // grid's offsets (MCP, PIP) in degrees, but the origin.
+  struct FingerGrid {
+    int group, mcp, pip;
+  };
+  std::vector<FingerGrid> finger_grids_;
+  std::vector<std::pair<double, double>> search_offsets_;
   // Per camera and group: its still triangles drawn at the current pose, when
   // still_current_[group], and the box of their pixels.
   std::array<std::vector<cv::Mat>, 2> still_;
