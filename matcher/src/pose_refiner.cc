@@ -3,6 +3,7 @@
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <string>
@@ -81,6 +82,7 @@ PoseRefiner::PoseRefiner(const RefineOptions& options, const HandModel& model, c
   options_.Check();
   for (PinholeCamera& c : rig_.cameras) c = Scaled(c, options_.scale);
   BuildMoves();
+  BuildFingerSearch();
 }
 
 void PoseRefiner::BuildMoves() {
@@ -131,12 +133,23 @@ void PoseRefiner::BuildMoves() {
         groups_[h].carried_by.push_back(static_cast<int>(g));
     }
   }
+  for (int cam = 0; cam < 2; ++cam) {  // still_current_: at Refine
+    still_[cam].resize(groups_.size());
+    still_content_[cam].resize(groups_.size());
+  }
+}
+
+void PoseRefiner::BuildFingerSearch() {
+  const auto group_of = [&](Dof dof) {
+    const auto m = std::find_if(moves_.begin(), moves_.end(),
+                                [&](const Move& move) { return move.a == static_cast<int>(dof); });
+    return m->group;  // every DOF has a single move
+  };
   for (const auto& [mcp, pip] : {std::pair{Dof::kIndexMcpFlexion, Dof::kIndexPipFlexion},
                                  std::pair{Dof::kMiddleMcpFlexion, Dof::kMiddlePipFlexion},
                                  std::pair{Dof::kRingMcpFlexion, Dof::kRingPipFlexion},
                                  std::pair{Dof::kLittleMcpFlexion, Dof::kLittlePipFlexion}}) {
-    finger_grids_.push_back({group_of_part.at(PartOf(static_cast<int>(mcp))), static_cast<int>(mcp),
-                             static_cast<int>(pip)});
+    finger_grids_.push_back({group_of(mcp), static_cast<int>(mcp), static_cast<int>(pip)});
   }
   const double reach = options_.finger_search_deg, step = options_.finger_search_step_deg;
   const int n = reach > 0 ? static_cast<int>(std::floor(reach / step + 1e-9)) : 0;
@@ -144,10 +157,6 @@ void PoseRefiner::BuildMoves() {
     for (int j = -n; j <= n; ++j) {
       if (i != 0 || j != 0) search_offsets_.push_back({j * step, i * step});
     }
-  }
-  for (int cam = 0; cam < 2; ++cam) {  // still_current_: at Refine
-    still_[cam].resize(groups_.size());
-    still_content_[cam].resize(groups_.size());
   }
 }
 

@@ -146,6 +146,8 @@ class PoseRefiner {
   };
   // moves_ and groups_ from the model's skinning (once; the mesh's order is the model's).
   void BuildMoves();
+  // finger_grids_ and search_offsets_ from moves_ and the options (once).
+  void BuildFingerSearch();
   // The objective of `pose`: the fine cells' squared differences over both
   // cameras plus the pull towards `start`; +infinity when a render has no hand.
   // `group` >= 0: `pose` differs from the current one by a move of that group,
