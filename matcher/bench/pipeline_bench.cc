@@ -3,14 +3,20 @@
 // search and filter, single-threaded and with the two cameras on two threads,
 // without and with the refinement (--refine), and single-threaded without the
 // local regression (the blend of the k best); then extraction alone, for each
-// extractor, in the same run.
+// extractor, in the same run. With --testset instead of --clip: extraction
+// alone on every clip of a test set, a row each, and the worst (issue 12's
+// target is for every clip).
 //   build/bin/handdb clip --out CLIP --frames 300
 //   build/bin/bench_pipeline --db DB.h5 --clip CLIP [--repeat 5] [--refine-repeat 1]
+//   build/bin/bench_pipeline --testset TS [--repeat 5]
+#include <nlohmann/json.hpp>
+
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 #include "handpose/matcher/hand_extractor.h"
@@ -52,15 +58,20 @@ void PrintPipelineRows(const PoseDatabase& db, const std::vector<std::array<cv::
   }
 }
 
-// Extraction alone: both cameras of every pair, one thread, each method. The
-// methods take turns, a pass over the clip each with extractors made afresh,
-// and each keeps its fastest pass: what ran just before (another method's
-// buffers, the machine's other work) otherwise moves a row by 10-20%.
-void PrintExtractionRows(const std::vector<std::array<cv::Mat, 2>>& frames,
-                         const std::array<BackgroundModel, 2>& background, int repeat) {
-  const std::array<std::pair<const char*, ExtractionMethod>, 2> methods = {
-      std::pair{"statistical (default)", ExtractionMethod::kStatistical},
-      std::pair{"hsv (the paper's)", ExtractionMethod::kHsv}};
+// The extractors timed, in this order.
+const std::array<std::pair<const char*, ExtractionMethod>, 2> kMethods = {
+    std::pair{"statistical (default)", ExtractionMethod::kStatistical},
+    std::pair{"hsv (the paper's)", ExtractionMethod::kHsv}};
+
+// Extraction alone, microseconds a frame pair per method of kMethods: both
+// cameras of every pair, one thread. The methods take turns, a pass over the
+// clip each with extractors made afresh, and each keeps its fastest pass:
+// what ran just before (another method's buffers, the machine's other work)
+// otherwise moves a row by 10-20%.
+std::array<double, 2> ExtractionMicros(const std::vector<std::array<cv::Mat, 2>>& frames,
+                                       const std::array<BackgroundModel, 2>& background,
+                                       int repeat) {
+  const auto& methods = kMethods;
   std::array<double, 2> best_us = {1e300, 1e300};
   for (int r = 0; r < repeat; ++r) {
     for (size_t m = 0; m < methods.size(); ++m) {
@@ -79,6 +90,13 @@ void PrintExtractionRows(const std::vector<std::array<cv::Mat, 2>>& frames,
       best_us[m] = std::min(best_us[m], us);
     }
   }
+  return best_us;
+}
+
+void PrintExtractionRows(const std::vector<std::array<cv::Mat, 2>>& frames,
+                         const std::array<BackgroundModel, 2>& background, int repeat) {
+  const std::array<double, 2> best_us = ExtractionMicros(frames, background, repeat);
+  const auto& methods = kMethods;
   for (size_t m = 0; m < methods.size(); ++m) {
     std::printf("extraction alone, %-22s %6.0f us per frame pair (fastest of %d passes)\n",
                 methods[m].first, best_us[m], repeat);
@@ -86,12 +104,73 @@ void PrintExtractionRows(const std::vector<std::array<cv::Mat, 2>>& frames,
   std::printf("extraction alone, statistical / hsv      %6.2f\n", best_us[0] / best_us[1]);
 }
 
+// A clip's frame pairs after its first `background_frames`, decoded into
+// memory, and the background as handmatch run takes it by default: the
+// streams' first frames.
+std::vector<std::array<cv::Mat, 2>> DecodeClip(const std::string& clip, int background_frames,
+                                               std::array<BackgroundModel, 2>* background) {
+  CameraSourceOptions source_options;
+  source_options.background_frames = background_frames;
+  CameraStereoSource camera(clip + "/cam0.avi", clip + "/cam1.avi", source_options);
+  *background = camera.background();
+  std::vector<std::array<cv::Mat, 2>> frames;
+  for (StereoFrame f; camera.Next(&f);) {  // not paced: realtime is off
+    if (f.usable) frames.push_back({f.images[0].clone(), f.images[1].clone()});
+  }
+  if (frames.empty()) throw InputError(clip, "no frame pair after the background frames");
+  return frames;
+}
+
+// --testset: extraction alone on every clip of the set, a row each; then each
+// method's mean over the clips and its worst clip.
+void PrintTestSetRows(const std::string& testset, int repeat) {
+  const std::string index_path = testset + "/testset.json";
+  std::ifstream in(index_path);
+  if (!in) {
+    throw InputError(index_path, "cannot open (is this a folder written by handdb testset?)");
+  }
+  const nlohmann::json index = nlohmann::json::parse(in, nullptr, false);
+  if (index.is_discarded() || !index.contains("clips") || !index["clips"].is_array() ||
+      index["clips"].empty()) {
+    throw InputError(index_path, "not a handpose test set index");
+  }
+  std::printf("extraction alone, us per frame pair (fastest of %d passes), one thread\n", repeat);
+  std::printf("%-28s %22s %18s\n", "clip", kMethods[0].first, kMethods[1].first);
+  std::array<double, 2> sum{}, worst{};
+  std::array<std::string, 2> worst_clip;
+  for (const nlohmann::json& clip : index["clips"]) {
+    if (!clip.is_object() || !clip.contains("dir") || !clip["dir"].is_string() ||
+        !clip.value("background_frames", nlohmann::json(10)).is_number_integer()) {
+      throw InputError(index_path, "a clip without its folder (dir) or background_frames");
+    }
+    const std::string dir = clip["dir"].get<std::string>();
+    std::array<BackgroundModel, 2> background;
+    const auto frames =
+        DecodeClip(testset + "/" + dir, clip.value("background_frames", 10), &background);
+    const std::array<double, 2> us = ExtractionMicros(frames, background, repeat);
+    std::printf("%-28s %22.0f %18.0f\n", dir.c_str(), us[0], us[1]);
+    for (size_t m = 0; m < us.size(); ++m) {
+      sum[m] += us[m];
+      if (us[m] > worst[m]) worst[m] = us[m], worst_clip[m] = dir;
+    }
+  }
+  const double clips = static_cast<double>(index["clips"].size());
+  for (size_t m = 0; m < kMethods.size(); ++m) {
+    std::printf("%-22s mean %4.0f us over %.0f clips, worst %4.0f us (%s)\n", kMethods[m].first,
+                sum[m] / clips, clips, worst[m], worst_clip[m].c_str());
+  }
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"bench_pipeline: frames to angles"};
-  std::string db_path, clip;
+  std::string db_path, clip, testset;
   int repeat = 5;
-  app.add_option("--db", db_path)->required();
-  app.add_option("--clip", clip, "folder written by handdb clip")->required();
+  CLI::Option* db_option = app.add_option("--db", db_path);
+  CLI::Option* clip_option =
+      app.add_option("--clip", clip, "folder written by handdb clip")->needs(db_option);
+  app.add_option("--testset", testset,
+                 "folder written by handdb testset: extraction alone, clip by clip")
+      ->excludes(clip_option);
   app.add_option("--repeat", repeat, "passes over the clip")->capture_default_str();
   int refine_repeat = 1;
   app.add_option("--refine-repeat", refine_repeat, "passes with --refine (0: none)")
@@ -101,21 +180,22 @@ int main(int argc, char** argv) {
                  "the streams' first frames taken as the background (handdb clip writes 10)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (clip.empty() && testset.empty()) {
+    std::fprintf(stderr, "bench_pipeline: give --clip (and --db) or --testset\n");
+    return 2;
+  }
   try {
-    const PoseDatabase db = PoseDatabase::Open(db_path);
-    // The background as handmatch run takes it by default: the streams' first frames.
-    CameraSourceOptions source_options;
-    source_options.background_frames = background_frames;
-    CameraStereoSource camera(clip + "/cam0.avi", clip + "/cam1.avi", source_options);
-    const std::array<BackgroundModel, 2> background = camera.background();
-    std::vector<std::array<cv::Mat, 2>> frames;
-    for (StereoFrame f; camera.Next(&f);) {  // not paced: realtime is off
-      if (f.usable) frames.push_back({f.images[0].clone(), f.images[1].clone()});
+    cv::setNumThreads(1);
+    if (!testset.empty()) {
+      PrintTestSetRows(testset, repeat);
+      return 0;
     }
-    if (frames.empty()) throw InputError(clip, "no frame pair after the background frames");
+    const PoseDatabase db = PoseDatabase::Open(db_path);
+    std::array<BackgroundModel, 2> background;
+    const std::vector<std::array<cv::Mat, 2>> frames =
+        DecodeClip(clip, background_frames, &background);
     std::printf("%zu frame pairs of %dx%d, database %llu entries\n", frames.size(),
                 frames[0][0].cols, frames[0][0].rows, static_cast<unsigned long long>(db.size()));
-    cv::setNumThreads(1);
     const HandModel model = LoadDatabaseHand(db.header(), DefaultMeshPath(), db_path);
     const EstimatorOptions defaults;
     PrintPipelineRows(db, frames, background, model, defaults, "", repeat, true);
