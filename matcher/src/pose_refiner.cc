@@ -207,14 +207,32 @@ double PoseRefiner::MaskCost(int cam, const HandFrame* frame, CameraWork* work) 
   return sum;
 }
 
-double PoseRefiner::Cost(const HandPose& pose, const HandPose& start, int group, Lane* lane) {
+namespace {
+
+// f(0) and f(1), the two cameras' work, on two threads when `apart`.
+template <typename F>
+void ForCameras(bool apart, const F& f) {
+  if (apart) {
+    tbb::parallel_invoke([&] { f(0); }, [&] { f(1); });
+  } else {
+    f(0);
+    f(1);
+  }
+}
+
+}  // namespace
+
+double PoseRefiner::Cost(const HandPose& pose, const HandPose& start, int group, Lane* lane,
+                         bool cameras_apart) {
   if (group < 0) {
     model_.Pose(pose, hand_, &lane->mesh);
   } else {
     lane->mesh.positions = current_mesh_.positions;
     model_.PosePositions(pose, hand_, groups_[group].vertices, &lane->mesh);
   }
-  return ViewCost(0, group, lane) + ViewCost(1, group, lane) + Prior(pose, start);
+  std::array<double, 2> view{};
+  ForCameras(cameras_apart, [&](int cam) { view[cam] = ViewCost(cam, group, lane); });
+  return view[0] + view[1] + Prior(pose, start);
 }
 
 double PoseRefiner::Prior(const HandPose& pose, const HandPose& start) const {
@@ -226,11 +244,12 @@ double PoseRefiner::Prior(const HandPose& pose, const HandPose& start) const {
   return options_.prior_weight * sum;
 }
 
-double PoseRefiner::Reframe(const HandPose& pose, const HandPose& start, Lane* lane) {
+double PoseRefiner::Reframe(const HandPose& pose, const HandPose& start, Lane* lane,
+                            bool cameras_apart) {
+  std::array<double, 2> view{};
+  ForCameras(cameras_apart, [&](int cam) { view[cam] = MaskCost(cam, nullptr, &lane->work[cam]); });
   double cost = Prior(pose, start);
-  for (int cam = 0; cam < 2; ++cam) {
-    cost += MaskCost(cam, nullptr, &lane->work[cam]);
-  }
+  for (const double v : view) cost += v;
   return cost;
 }
 
@@ -265,7 +284,7 @@ void PoseRefiner::NextTrials(int next, int lanes, double step, const HandPose& p
   }
 }
 
-void PoseRefiner::RenderTrials(const HandPose& start) {
+void PoseRefiner::RenderTrials(const HandPose& start, bool parallel) {
   std::array<Trial*, 2> rendered{};
   int n = 0;
   for (Trial& t : trials_) {
@@ -286,12 +305,15 @@ void PoseRefiner::RenderTrials(const HandPose& start) {
                          [&] { DrawStill(group(0), 1, &lanes_[1].work[1].rasterizer); });
     settle[0] = false;
   }
+  // A trial alone (its pair at a limit, or the sweep's last) has its cameras
+  // on the two threads.
+  const bool apart = parallel && n == 1;
   const auto render = [&](int i) {
     Lane& lane = lanes_[i];
     if (settle[i]) {
-      for (int cam = 0; cam < 2; ++cam) DrawStill(group(i), cam, &lane.work[cam].rasterizer);
+      ForCameras(apart, [&](int cam) { DrawStill(group(i), cam, &lane.work[cam].rasterizer); });
     }
-    rendered[i]->cost = Cost(rendered[i]->pose, start, group(i), &lane);
+    rendered[i]->cost = Cost(rendered[i]->pose, start, group(i), &lane, apart);
   };
   if (n == 2) {
     tbb::parallel_invoke([&] { render(0); }, [&] { render(1); });
@@ -320,14 +342,14 @@ void PoseRefiner::Descend(double step, const HandPose& start, bool parallel, Han
     int next = 0;  // the sweep's next trial: move next / 2, + when even
     for (NextTrials(next, lanes, step, *pose, failed_at, kept_at); !trials_.empty();
          NextTrials(next, lanes, step, *pose, failed_at, kept_at)) {
-      RenderTrials(start);
+      RenderTrials(start, parallel);
       // In order, up to the first that is kept: those after it were tried
       // from a pose that is no longer the current one.
       for (const Trial& t : trials_) {
         next = 2 * t.move + (t.sign > 0 ? 1 : 2);
         const int group = moves_[t.move].group;
         if (!t.at_limit && t.cost < *best) {
-          Keep(t.pose, t.cost, group, start, &lanes_[t.lane], pose, best);
+          Keep(t.pose, t.cost, group, start, &lanes_[t.lane], parallel, pose, best);
           kept_at[group] = ++clock;
           failed_at[t.move] = -1;
           moved = true;
@@ -342,10 +364,10 @@ void PoseRefiner::Descend(double step, const HandPose& start, bool parallel, Han
 }
 
 void PoseRefiner::Keep(const HandPose& trial, double cost, int group, const HandPose& start,
-                       Lane* lane, HandPose* pose, double* best) {
+                       Lane* lane, bool parallel, HandPose* pose, double* best) {
   // A finger's trial was costed in the frame of the pose it moved from: the
   // next ones compare with the kept pose in its own.
-  *best = groups_[group].keeps_frame ? Reframe(trial, start, lane) : cost;
+  *best = groups_[group].keeps_frame ? Reframe(trial, start, lane, parallel) : cost;
   for (int cam = 0; cam < 2; ++cam) current_frames_[cam] = lane->work[cam].frame;
   *pose = trial;
   std::swap(current_mesh_.positions, lane->mesh.positions);
@@ -367,9 +389,8 @@ void PoseRefiner::SearchFingers(const HandPose& start, bool parallel, HandPose* 
     }
     if (trials.empty()) continue;
     if (!still_current_[finger.group]) {
-      for (int cam = 0; cam < 2; ++cam) {
-        DrawStill(finger.group, cam, &lanes_[0].work[cam].rasterizer);
-      }
+      ForCameras(parallel,
+                 [&](int cam) { DrawStill(finger.group, cam, &lanes_[0].work[cam].rasterizer); });
       still_current_[finger.group] = true;
     }
     // Two at a time on two threads, each in its own lane: the costs do not
@@ -383,16 +404,16 @@ void PoseRefiner::SearchFingers(const HandPose& start, bool parallel, HandPose* 
       if (parallel && i + 1 < trials.size()) {
         tbb::parallel_invoke([&] { cost(i, &lanes_[0]); }, [&] { cost(i + 1, &lanes_[1]); });
       } else {
-        cost(i, &lanes_[0]);
+        costs[i] = Cost(trials[i], start, finger.group, &lanes_[0], parallel);
       }
     }
     evaluations_ += static_cast<int>(trials.size());
     const size_t chosen = std::min_element(costs.begin(), costs.end()) - costs.begin();
     if (!(costs[chosen] < *best)) continue;
     // Drawn again, as the lane's last render was another trial.
-    Cost(trials[chosen], start, finger.group, &lanes_[0]);
+    Cost(trials[chosen], start, finger.group, &lanes_[0], parallel);
     ++evaluations_;
-    Keep(trials[chosen], costs[chosen], finger.group, start, &lanes_[0], pose, best);
+    Keep(trials[chosen], costs[chosen], finger.group, start, &lanes_[0], parallel, pose, best);
   }
 }
 
@@ -406,7 +427,7 @@ RefineResult PoseRefiner::Refine(const std::array<FineView, 2>& observed, const 
   still_current_.assign(groups_.size(), false);
   RefineResult r;
   const HandPose start = from.Clamped();
-  double best = Cost(start, start, -1, &lanes_[0]);
+  double best = Cost(start, start, -1, &lanes_[0], parallel);
   for (int cam = 0; cam < 2; ++cam) current_frames_[cam] = lanes_[0].work[cam].frame;
   evaluations_ = 1;
   current_mesh_ = lanes_[0].mesh;

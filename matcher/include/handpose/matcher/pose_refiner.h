@@ -97,7 +97,8 @@ class PoseRefiner {
   // From `start` towards the poses whose renders match `observed` (both
   // cameras), pulled towards it in units of `pull`. With `parallel`, two
   // trials render at once on two threads (the second as if the first
-  // failed): the same answer as without, to the bit.
+  // failed), and one pose alone has a camera a thread: the same answer as
+  // without, to the bit.
   RefineResult Refine(const std::array<FineView, 2>& observed, const HandPose& start, bool parallel,
                       const PullUnits& pull = UniformPull());
   const RefineOptions& options() const { return options_; }
@@ -151,8 +152,10 @@ class PoseRefiner {
   // The objective of `pose`: the fine cells' squared differences over both
   // cameras plus the pull towards `start`; +infinity when a render has no hand.
   // `group` >= 0: `pose` differs from the current one by a move of that group,
-  // so only its moving triangles are drawn anew (over still_).
-  double Cost(const HandPose& pose, const HandPose& start, int group, Lane* lane);
+  // so only its moving triangles are drawn anew (over still_). With
+  // `cameras_apart`, the two cameras on two threads (a trial alone).
+  double Cost(const HandPose& pose, const HandPose& start, int group, Lane* lane,
+              bool cameras_apart = false);
   double Prior(const HandPose& pose, const HandPose& start) const;  // the pull towards `start`
   // One camera's squared difference of the render of lane->mesh (or +infinity).
   double ViewCost(int cam, int group, Lane* lane);
@@ -160,8 +163,8 @@ class PoseRefiner {
   // `frame`, or (null) in the mask's own, then w->frame (+infinity: no hand).
   double MaskCost(int cam, const HandFrame* frame, CameraWork* w);
   // The objective of the kept trial in `lane` (its pose `pose`) in its own
-  // frames (into the lane's CameraWork::frame).
-  double Reframe(const HandPose& pose, const HandPose& start, Lane* lane);
+  // frames (into the lane's CameraWork::frame); the cameras as in Cost.
+  double Reframe(const HandPose& pose, const HandPose& start, Lane* lane, bool cameras_apart);
   // Draws the group's still triangles at the current pose into still_[cam].
   void DrawStill(int group, int cam, SilhouetteRasterizer* rasterizer);
   // A coordinate descent at one step size: sweeps over the moves, up to
@@ -176,10 +179,12 @@ class PoseRefiner {
   void SearchFingers(const HandPose& start, bool parallel, HandPose* pose, double* best);
   // Makes `trial` (of a move of `group`, rendered last in `lane` at `cost`)
   // the current pose: its frames, its mesh, the still parts it unsettles.
+  // With `parallel`, its cameras are featured on two threads.
   void Keep(const HandPose& trial, double cost, int group, const HandPose& start, Lane* lane,
-            HandPose* pose, double* best);
-  // Renders the trials (those not at a limit) into their costs, on as many threads.
-  void RenderTrials(const HandPose& start);
+            bool parallel, HandPose* pose, double* best);
+  // Renders the trials (those not at a limit) into their costs, on as many
+  // threads; with `parallel`, a trial alone has its cameras on two.
+  void RenderTrials(const HandPose& start, bool parallel);
 
   RefineOptions options_;
   const HandModel& model_;
