@@ -71,12 +71,11 @@ const std::array<std::pair<const char*, ExtractionMethod>, 2> kMethods = {
 std::array<double, 2> ExtractionMicros(const std::vector<std::array<cv::Mat, 2>>& frames,
                                        const std::array<BackgroundModel, 2>& background,
                                        int repeat) {
-  const auto& methods = kMethods;
   std::array<double, 2> best_us = {1e300, 1e300};
   for (int r = 0; r < repeat; ++r) {
-    for (size_t m = 0; m < methods.size(); ++m) {
+    for (size_t m = 0; m < kMethods.size(); ++m) {
       ExtractorOptions o;
-      o.method = methods[m].second;
+      o.method = kMethods[m].second;
       std::array<std::unique_ptr<HandExtractor>, 2> extractors{
           HandExtractor::Create(o, background[0]), HandExtractor::Create(o, background[1])};
       cv::Mat mask;
@@ -96,10 +95,9 @@ std::array<double, 2> ExtractionMicros(const std::vector<std::array<cv::Mat, 2>>
 void PrintExtractionRows(const std::vector<std::array<cv::Mat, 2>>& frames,
                          const std::array<BackgroundModel, 2>& background, int repeat) {
   const std::array<double, 2> best_us = ExtractionMicros(frames, background, repeat);
-  const auto& methods = kMethods;
-  for (size_t m = 0; m < methods.size(); ++m) {
+  for (size_t m = 0; m < kMethods.size(); ++m) {
     std::printf("extraction alone, %-22s %6.0f us per frame pair (fastest of %d passes)\n",
-                methods[m].first, best_us[m], repeat);
+                kMethods[m].first, best_us[m], repeat);
   }
   std::printf("extraction alone, statistical / hsv      %6.2f\n", best_us[0] / best_us[1]);
 }
@@ -139,14 +137,15 @@ void PrintTestSetRows(const std::string& testset, int repeat) {
   std::array<double, 2> sum{}, worst{};
   std::array<std::string, 2> worst_clip;
   for (const nlohmann::json& clip : index["clips"]) {
+    const nlohmann::json background_frames =
+        clip.is_object() ? clip.value("background_frames", nlohmann::json(10)) : nullptr;
     if (!clip.is_object() || !clip.contains("dir") || !clip["dir"].is_string() ||
-        !clip.value("background_frames", nlohmann::json(10)).is_number_integer()) {
+        !background_frames.is_number_integer()) {
       throw InputError(index_path, "a clip without its folder (dir) or background_frames");
     }
     const std::string dir = clip["dir"].get<std::string>();
     std::array<BackgroundModel, 2> background;
-    const auto frames =
-        DecodeClip(testset + "/" + dir, clip.value("background_frames", 10), &background);
+    const auto frames = DecodeClip(testset + "/" + dir, background_frames.get<int>(), &background);
     const std::array<double, 2> us = ExtractionMicros(frames, background, repeat);
     std::printf("%-28s %22.0f %18.0f\n", dir.c_str(), us[0], us[1]);
     for (size_t m = 0; m < us.size(); ++m) {

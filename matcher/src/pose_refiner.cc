@@ -396,15 +396,18 @@ void PoseRefiner::SearchFingers(const HandPose& start, bool parallel, HandPose* 
     // Two at a time on two threads, each in its own lane: the costs do not
     // depend on the lane, so the one chosen (the first of the lowest) does
     // not either.
+    // A trial alone (one thread, or the last of an odd number) has its
+    // cameras on the two threads when there are two.
     costs.assign(trials.size(), 0);
-    const auto cost = [&](size_t i, Lane* lane) {
-      costs[i] = Cost(trials[i], start, finger.group, lane);
+    const auto cost = [&](size_t i, Lane* lane, bool cameras_apart) {
+      costs[i] = Cost(trials[i], start, finger.group, lane, cameras_apart);
     };
     for (size_t i = 0; i < trials.size(); i += parallel ? 2 : 1) {
       if (parallel && i + 1 < trials.size()) {
-        tbb::parallel_invoke([&] { cost(i, &lanes_[0]); }, [&] { cost(i + 1, &lanes_[1]); });
+        tbb::parallel_invoke([&] { cost(i, &lanes_[0], false); },
+                             [&] { cost(i + 1, &lanes_[1], false); });
       } else {
-        costs[i] = Cost(trials[i], start, finger.group, &lanes_[0], parallel);
+        cost(i, &lanes_[0], parallel);
       }
     }
     evaluations_ += static_cast<int>(trials.size());
