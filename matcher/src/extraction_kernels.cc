@@ -1,6 +1,7 @@
 #include "extraction_kernels.h"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 #include <limits>
 #include <numeric>
@@ -303,16 +304,14 @@ void OutlinePixels(const cv::Mat& mask, const cv::Rect& box, std::vector<cv::Poi
       OutlineRow(to - from, up + from - 1, m + from - 1, down + from - 1, e + from - 1);
     }
     for (int x = std::max(to, box.x); x < box.br().x; ++x) e[x] = OnOutline(mask, {x, y});
-    // Most of a row is no outline: eight bytes at a time past it.
-    for (int x = box.x; x < box.br().x;) {
+    // Eight bytes at a time, a set byte (1 or 255) found by its lowest bit: most
+    // of a row is no outline, and a byte at a time mispredicts at every
+    // outline pixel. The bytes past the box's end are zero (edge's padding).
+    for (int x = box.x; x < box.br().x; x += 8) {
       uint64_t word;
       std::memcpy(&word, e + x, sizeof word);
-      if (word == 0) {
-        x += 8;
-        continue;
-      }
-      for (const int end = std::min(x + 8, box.br().x); x < end; ++x) {
-        if (e[x]) out->emplace_back(x, y);
+      for (word &= 0x0101010101010101; word != 0; word &= word - 1) {
+        out->emplace_back(x + std::countr_zero(word) / 8, y);
       }
     }
   }
