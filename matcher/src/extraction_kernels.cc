@@ -413,30 +413,33 @@ void DownColumnsMin5(int n, const uint8_t* __restrict in, int stride, uint8_t* _
 }
 
 HANDPOSE_VECTOR_CLONES
-void DownColumnsSum5(int n, const uint64_t* __restrict in, int stride, uint64_t* __restrict out) {
+void DownColumnsSum5(int n, const uint16_t* __restrict in, int stride, uint16_t* __restrict out) {
   for (int i = 0; i < n; ++i) {
-    uint64_t sum = in[i];
+    uint16_t sum = in[i];
     for (int d = 1; d < 5; ++d) sum += in[i + d * stride];
     out[i] = sum;
   }
 }
 
 // A box row's pixels (CoreWindowSums) from the core's row and the frame's:
-// 1, blue, green and red in 16-bit lanes where the core is set, 0 elsewhere.
+// 1, blue, green and red where the core is set, 0 elsewhere, four lanes a
+// pixel. Written lane by lane: GCC makes byte shuffles of it, and of the
+// same word built by shifts a chain of widenings that costs twice as much.
 [[gnu::always_inline]] inline void CorePixelsFrom(int at, int n, const uint8_t* __restrict bgr,
                                                   const uint8_t* __restrict core,
-                                                  uint64_t* __restrict pixels) {
+                                                  uint16_t* __restrict pixels) {
   for (int x = at; x < at + n; ++x) {
-    const uint64_t in = core[x] >> 7;  // 255 -> 1
-    const uint64_t word = 1 | static_cast<uint64_t>(bgr[3 * x]) << 16 |
-                          static_cast<uint64_t>(bgr[3 * x + 1]) << 32 |
-                          static_cast<uint64_t>(bgr[3 * x + 2]) << 48;
-    pixels[x] = word * in;
+    const uint16_t in = core[x] >> 7;  // 255 -> 1
+    const uint16_t keep = -in;
+    pixels[4 * x] = in;
+    pixels[4 * x + 1] = bgr[3 * x] & keep;
+    pixels[4 * x + 2] = bgr[3 * x + 1] & keep;
+    pixels[4 * x + 3] = bgr[3 * x + 2] & keep;
   }
 }
 
 HANDPOSE_VECTOR_CLONES
-void CorePixelsRow(int n, const uint8_t* bgr, const uint8_t* core, uint64_t* pixels) {
+void CorePixelsRow(int n, const uint8_t* bgr, const uint8_t* core, uint16_t* pixels) {
   InOverlappingBlocks(n, [&](int at, int count) { CorePixelsFrom(at, count, bgr, core, pixels); });
 }
 
@@ -490,23 +493,24 @@ void WindowMax7x7::Compute(const cv::Mat& src, const cv::Rect& area) {
 void CoreWindowSums::Reserve(cv::Size most) {
   const size_t n = static_cast<size_t>(most.height + 2 * kRadius) * (most.width + 2 * kRadius);
   for (auto* v : {&padded_, &rows_, &core_}) v->resize(n);
-  for (auto* v : {&pixels_, &columns_}) v->resize(n);
+  for (auto* v : {&pixels_, &columns_}) v->resize(kLanes * n);
 }
 
 void CoreWindowSums::Compute(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& box) {
   box_ = box;
   Erode(mask);
-  const int w = box.width, h = box.height, r = kRadius, stride = stride_;
+  const int w = box.width, h = box.height, r = kRadius, stride = kLanes * stride_;
   const size_t n = static_cast<size_t>(h) * stride;
   pixels_.resize(n);
   columns_.resize(n);
   for (int y = 0; y < h; ++y) {
-    uint64_t* row = &pixels_[y * stride];
-    std::fill_n(row, r, 0);  // the padding; the box's pixels between
-    std::fill_n(row + r + w, r, 0);
-    CorePixelsRow(w, bgr.ptr<uint8_t>(box.y + y) + 3 * box.x, &core_[y * stride], row + r);
+    uint16_t* row = &pixels_[y * stride];
+    std::fill_n(row, kLanes * r, 0);  // the padding; the box's pixels between
+    std::fill_n(row + kLanes * (r + w), kLanes * r, 0);
+    CorePixelsRow(w, bgr.ptr<uint8_t>(box.y + y) + 3 * box.x, &core_[y * stride_],
+                  row + kLanes * r);
   }
-  // Down the columns, the padding's zeros with them.
+  // Down the columns, lane by lane, the padding's zeros with them.
   ByRows(
       h, r,
       [&](int y, int rows) {
@@ -514,7 +518,7 @@ void CoreWindowSums::Compute(const cv::Mat& bgr, const cv::Mat& mask, const cv::
       },
       [&](int y) {
         const int from = std::max(y - r, 0), to = std::min(y + r + 1, h);
-        uint64_t* o = &columns_[y * stride];
+        uint16_t* o = &columns_[y * stride];
         std::fill_n(o, stride, 0);
         for (int k = from; k < to; ++k) {
           for (int x = 0; x < stride; ++x) o[x] += pixels_[k * stride + x];

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <span>
@@ -175,12 +176,13 @@ class WindowMax7x7 {
 // pixels and colour sums in the 5x5 window round each of about a thousand
 // outline pixels a frame, inside the box; the box's column sums once (the 5
 // rows round each pixel) make a window 5 columns' sums. The four sums of a
-// pixel are 16-bit lanes of one 64-bit word (a window holds at most 25 x 255,
-// so no lane carries into the next), and a window is 5 words added. Integer
-// sums: the same as pixel by pixel, bit for bit.
+// pixel are four 16-bit lanes side by side (a window holds at most 25 x 255,
+// so no lane carries into the next), read as one 64-bit word, and a window
+// is 5 words added. Integer sums: the same as pixel by pixel, bit for bit.
 class CoreWindowSums {
  public:
   static constexpr int kRadius = 2;  // the window's half side
+  static constexpr int kLanes = 4;   // a pixel's sums: the core's pixels, blue, green, red
 
   // Room for boxes up to `most` (a frame), as WindowMax7x7::Reserve.
   void Reserve(cv::Size most);
@@ -194,8 +196,14 @@ class CoreWindowSums {
   // box), and the sums of their blue, green and red.
   cv::Vec4i Window(cv::Point p) const {
     // The columns past the box's sides are zero: the window is cut there.
-    const uint64_t* c = &columns_[static_cast<size_t>(p.y - box_.y) * stride_ + (p.x - box_.x)];
-    const uint64_t sums = c[0] + c[1] + c[2] + c[3] + c[4];
+    const uint16_t* c =
+        &columns_[kLanes * (static_cast<size_t>(p.y - box_.y) * stride_ + (p.x - box_.x))];
+    uint64_t sums = 0;
+    for (int i = 0; i < 2 * kRadius + 1; ++i) {
+      uint64_t word;
+      std::memcpy(&word, c + kLanes * i, sizeof word);
+      sums += word;
+    }
     return {static_cast<int>(sums & 0xffff), static_cast<int>((sums >> 16) & 0xffff),
             static_cast<int>((sums >> 32) & 0xffff), static_cast<int>(sums >> 48)};
   }
@@ -211,11 +219,12 @@ class CoreWindowSums {
   // minima along the rows; then down the columns (the core over the box, from
   // each row's first element).
   std::vector<uint8_t> padded_, rows_, core_;
-  // Per pixel of the box, from each row's kRadius-th element (zero in the
-  // padding): 1 and its blue, green and red if in the core (0 otherwise), as
-  // the 16-bit lanes of a word from the lowest; then their sums over the
-  // window's rows (column sums), in the same layout.
-  std::vector<uint64_t> pixels_, columns_;
+  // Per pixel of the box, from each row's kRadius-th pixel (zero in the
+  // padding), kLanes lanes: 1 and its blue, green and red if in the core (0
+  // otherwise); then their sums over the window's rows (column sums), in the
+  // same layout. In memory the lanes of a pixel are a little-endian word's
+  // 16-bit lanes from the lowest.
+  std::vector<uint16_t> pixels_, columns_;
 };
 
 }  // namespace handpose
