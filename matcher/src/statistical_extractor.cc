@@ -17,12 +17,13 @@
 //     dropped, small holes filled;
 //  4. the outline trimmed to where the hand covers half a pixel;
 //  5. the background follows slow change outside the hand's box.
-// Once a hand is found, steps 2-4 work in its box grown by a reach (Reach():
-// the hand's last move twice over, between kMinReach and kMaxReach pixels): a
-// hand and forearm fill about a third of the frame, so this is three to five
-// times less work. When the hand reaches the region's edge (it moved fast, or
-// something joined it), the region round what was found, grown by kMaxReach,
-// is done; when the hand reaches that one's edge too, or nothing is found, the
+// Once a hand is found, steps 2-4 work in its box grown by a reach a side
+// (Tracked(): the side's last move outwards twice over, between kMinReach and
+// kMaxReach pixels; a side that moved in or stayed needs the least): a hand
+// and forearm fill about a third of the frame, so this is three to five times
+// less work. When the hand reaches the region's edge (it moved fast, or
+// something joined it), the region with those sides moved kMaxReach past what
+// was found is done; when the hand reaches that one's edge too, or nothing is found, the
 // frame is done again whole. Every kFullFrameEvery frames it is done whole
 // anyway, so that the hand is found again wherever it went. A last hand
 // whose box touches no border of the frame has lost its forearm (a gap at
@@ -52,12 +53,12 @@ cv::Rect Grown(const cv::Rect& r, int by) {
   return r + cv::Size(2 * by, 2 * by) - cv::Point(by, by);
 }
 
-// The largest move of a side from box `from` to box `to`; large when either is
-// empty (nothing to go by).
-int Move(const cv::Rect& from, const cv::Rect& to) {
-  if (from.empty() || to.empty()) return std::numeric_limits<int>::max() / 4;
-  return std::max({std::abs(to.x - from.x), std::abs(to.y - from.y),
-                   std::abs(to.br().x - from.br().x), std::abs(to.br().y - from.br().y)});
+// How far each side (left, top, right, bottom) of box `from` moved outwards
+// to box `to` (negative: inwards); large when either is empty (nothing to
+// go by, `none`).
+std::array<int, 4> OutwardMoves(const cv::Rect& from, const cv::Rect& to, int none) {
+  if (from.empty() || to.empty()) return {none, none, none, none};
+  return {from.x - to.x, from.y - to.y, to.br().x - from.br().x, to.br().y - from.br().y};
 }
 
 // The top-left `size` of a frame-sized buffer: the regions worked on change
@@ -109,11 +110,17 @@ class StatisticalExtractor : public HandExtractor {
   float HandShare(const cv::Mat& bgr, const cv::Vec3f& inverse_gain, cv::Point p) const;
   // The band of the kept box that row y is in (TrimRim's windows).
   int TrimBand(int y) const { return (y - kept_box_.y) >> band_shift_; }
-  void TrimBands();          // into trim_bands_ and band_shift_
-  bool ReachesEdge() const;  // the hand comes near an inner edge of region_
-  // The margin round last_box_ worked on: twice the largest move of a side of
-  // the hand's box between the last two frames, within [kMinReach, kMaxReach].
-  int Reach() const { return std::clamp(2 * last_move_ + kMinReach, kMinReach, kMaxReach); }
+  void TrimBands();  // into trim_bands_ and band_shift_
+  // Per side (left, top, right, bottom): the hand comes near that inner edge of region_.
+  std::array<bool, 4> ReachedSides() const;
+  bool ReachesEdge() const {
+    const std::array<bool, 4> r = ReachedSides();
+    return r[0] || r[1] || r[2] || r[3];
+  }
+  cv::Rect Outgrown() const;  // region_, every side the hand reached kMaxReach past it
+  // The region round last_box_ worked on: each side grown by twice its last
+  // move outwards, within [kMinReach, kMaxReach].
+  cv::Rect Tracked() const;
   void Adapt(const cv::Mat& bgr, const cv::Vec3f& inverse_gain);  // away from last_box_
   int GainColumns() const { return (size_.width + gain_stride_ / 2 - 1) / gain_stride_; }
 
@@ -190,9 +197,10 @@ class StatisticalExtractor : public HandExtractor {
   cv::Mat near_hole_;                // HandColouredHole's (frame-sized)
   cv::Rect hand_box_, kept_box_;     // the largest kept piece's box; that of all kept
   cv::Rect last_box_;                // hand_box_ of the last frame (empty: none)
-  int last_move_ = kMaxReach;        // pixels a side of the hand's box moved last (Reach())
-  int phase_ = 0;                    // the first row Adapt updates next
-  int frames_since_full_ = 0;        // frames since one was segmented whole
+  // Pixels each side of the hand's box moved outwards last (Tracked()).
+  std::array<int, 4> last_moves_ = {kMaxReach, kMaxReach, kMaxReach, kMaxReach};
+  int phase_ = 0;              // the first row Adapt updates next
+  int frames_since_full_ = 0;  // frames since one was segmented whole
 };
 
 StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
@@ -326,8 +334,7 @@ void StatisticalExtractor::TextureChanged() {
   // evidence of the hand even where the colour says "a shadow" (a dark hand
   // over a light surface of its own hue). Near the last hand only (its
   // shadow is there too), and over the whole region while there is none.
-  const cv::Rect near =
-      (last_box_.empty() ? region_ : Grown(last_box_, Reach()) & region_) & textured_box_;
+  const cv::Rect near = (last_box_.empty() ? region_ : Tracked() & region_) & textured_box_;
   if (near.empty()) return;
   WindowSums window(brightness_, bg_lum_, near, work_);
   const float per_pixel = 1.0f / ((2 * kTextureRadius + 1) * (2 * kTextureRadius + 1));
@@ -488,15 +495,35 @@ bool StatisticalExtractor::HandColouredHole(const cv::Mat& bgr, const cv::Mat& m
   return around_count > 0 && cv::norm(in / in_count - around / around_count) < kHoleColourMatch;
 }
 
-bool StatisticalExtractor::ReachesEdge() const {
+std::array<bool, 4> StatisticalExtractor::ReachedSides() const {
   // Sides of the region on the frame's border do not count: the forearm enters there.
   const cv::Rect& box = hand_box_;
-  if (box.empty()) return false;
+  if (box.empty()) return {};
   const int left = region_.x > 0 ? region_.x + kEdgeClearance : 0;
   const int top = region_.y > 0 ? region_.y + kEdgeClearance : 0;
   const int right = region_.br().x - (region_.br().x < size_.width ? kEdgeClearance : 0);
   const int bottom = region_.br().y - (region_.br().y < size_.height ? kEdgeClearance : 0);
-  return box.x < left || box.y < top || box.br().x > right || box.br().y > bottom;
+  return {box.x<left, box.y<top, box.br().x> right, box.br().y> bottom};
+}
+
+cv::Rect StatisticalExtractor::Tracked() const {
+  std::array<int, 4> reach;
+  for (int i = 0; i < 4; ++i) {
+    reach[i] = std::clamp(2 * last_moves_[i] + kMinReach, kMinReach, kMaxReach);
+  }
+  const cv::Point from = last_box_.tl() - cv::Point(reach[0], reach[1]);
+  const cv::Point to = last_box_.br() + cv::Point(reach[2], reach[3]);
+  return cv::Rect(from, to) & cv::Rect({}, size_);
+}
+
+cv::Rect StatisticalExtractor::Outgrown() const {
+  const std::array<bool, 4> reached = ReachedSides();
+  const cv::Rect& box = hand_box_;
+  const int left = reached[0] ? box.x - kMaxReach : region_.x;
+  const int top = reached[1] ? box.y - kMaxReach : region_.y;
+  const int right = reached[2] ? box.br().x + kMaxReach : region_.br().x;
+  const int bottom = reached[3] ? box.br().y + kMaxReach : region_.br().y;
+  return cv::Rect(cv::Point(left, top), cv::Point(right, bottom)) & cv::Rect({}, size_);
 }
 
 void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::Mat* mask) {
@@ -673,13 +700,13 @@ ExtractionStats StatisticalExtractor::Extract(const cv::Mat& bgr, cv::Mat* mask)
   const cv::Rect frame({}, size_);
   const bool track =
       !last_box_.empty() && OnFrameBorder(last_box_) && ++frames_since_full_ < kFullFrameEvery;
-  Segment(bgr, inverse, track ? Grown(last_box_, Reach()) & frame : frame, mask);
+  Segment(bgr, inverse, track ? Tracked() : frame, mask);
   if (track && !hand_box_.empty() && ReachesEdge()) {
     // The hand outgrew its region, mostly by a few pixels (fingers opening
     // faster than the last move said): the region round what was found
     // first, before the whole frame. The tests made are kept.
     const cv::Rect done = work_;  // a copy: Segment sets work_
-    Segment(bgr, inverse, (Grown(hand_box_, kMaxReach) | region_) & frame, mask, done);
+    Segment(bgr, inverse, Outgrown(), mask, done);
   }
   if (track && (hand_box_.empty() || ReachesEdge())) {
     // The tracked region's tests are this frame's: only the rest is tested.
@@ -689,7 +716,7 @@ ExtractionStats StatisticalExtractor::Extract(const cv::Mat& bgr, cv::Mat* mask)
   if (region_ == frame) frames_since_full_ = 0;
   TrimRim(bgr, inverse, mask);
   BridgeToForearm(mask);
-  last_move_ = Move(last_box_, hand_box_);
+  last_moves_ = OutwardMoves(last_box_, hand_box_, kMaxReach);
   last_box_ = hand_box_;
   Adapt(bgr, inverse);
   ExtractionStats stats;

@@ -156,6 +156,18 @@ TEST(StatisticalExtractor, FollowsAHandThatOutgrewItsRegion) {
   ExpectTheWholeFrameMasks(hands);
 }
 
+// The region reaches least behind a hand moving sideways (its trailing side
+// moved in): a hand that turns back at the same speed moves past that side's
+// reach, and is found in the region grown on that side.
+TEST(StatisticalExtractor, FollowsAHandThatTurnsBack) {
+  std::vector<cv::Mat> hands;
+  for (int step = 0; step < 16; ++step) {  // right 7 pixels a frame, then left
+    const int x = step < 8 ? 7 * step : 7 * (16 - step);
+    hands.push_back(test::SyntheticHand(0, {320, 240}, cv::Point2d(100.0 + x, 165)));
+  }
+  ExpectTheWholeFrameMasks(hands);
+}
+
 // The box of the largest piece of a mask, as the features take it.
 cv::Rect LargestPieceBox(const cv::Mat& mask) {
   RunPieces pieces;
