@@ -52,14 +52,13 @@ if(HANDPOSE_BUILD_MATCHER)
     # frames against garbage (the gates and the minimum confidence); the search
     # against FAISS and hnswlib (they render their queries with the builder).
     add_executable(bench_pipeline bench/pipeline_bench.cc)
-    target_link_libraries(bench_pipeline PRIVATE handpose_matcher CLI11::CLI11 fmt::fmt
+    target_link_libraries(bench_pipeline PRIVATE handpose_eval CLI11::CLI11 fmt::fmt
                           handpose_warnings)
     add_executable(bench_refine bench/refine_bench.cc)
     target_link_libraries(bench_refine PRIVATE handpose_eval CLI11::CLI11 fmt::fmt
                           opencv_imgcodecs handpose_warnings)
     add_executable(bench_confidence bench/confidence_bench.cc)
-    target_link_libraries(bench_confidence PRIVATE handpose_matcher CLI11::CLI11
-                          nlohmann_json::nlohmann_json handpose_warnings)
+    target_link_libraries(bench_confidence PRIVATE handpose_eval CLI11::CLI11 handpose_warnings)
     if(HANDPOSE_BUILD_BUILDER)
       add_executable(bench_search bench/search_bench.cc)
       target_link_libraries(bench_search PRIVATE handpose_matcher handpose_builder CLI11::CLI11

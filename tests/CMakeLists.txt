@@ -90,6 +90,7 @@ if(HANDPOSE_BUILD_MATCHER)
             matcher/arm_pose_test.cc matcher/extraction_kernels_test.cc
             matcher/local_regression_test.cc
     LIBS handpose_matcher)
+  handpose_gtest(eval_tests SOURCES matcher/eval/test_set_index_test.cc LIBS handpose_eval)
   # frame_source_test reads the pattern parser and extraction_kernels_test the
   # extractor's kernels, internal to the matcher.
   target_include_directories(matcher_tests PRIVATE ${CMAKE_SOURCE_DIR}/matcher/src)

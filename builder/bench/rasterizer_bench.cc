@@ -10,6 +10,7 @@
 
 #include "handpose/builder/natural_pose_prior.h"
 #include "handpose/builder/offscreen_renderer.h"
+#include "handpose/core/cli_main.h"
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 #include "handpose/render/silhouette_rasterizer.h"
@@ -35,8 +36,7 @@ int main(int argc, char** argv) {
   CLI::App app{"bench_rasterizer: CPU silhouettes against OSMesa"};
   int poses = 200;
   app.add_option("--poses", poses, "natural poses drawn (seed 5)")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
-  try {
+  return cli::RunProgram("bench_rasterizer", app, argc, argv, [&] {
     const HandModel model = HandModel::Load(DefaultMeshPath());
     const CameraRig rig = CameraRig::Load(DefaultRigPath());
     OffscreenRenderer osmesa(rig.cameras[0].width, rig.cameras[0].height);
@@ -75,12 +75,6 @@ int main(int argc, char** argv) {
         1e6 * t_cpu / n, mean / n, worst);
     std::printf("CPU rasterizer, half   %6.0f us per silhouette\n", 1e6 * t_half / n);
     std::printf("posing the mesh        %6.0f us per pose\n", 1e6 * t_pose / poses);
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "bench_rasterizer: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const EnvironmentError& e) {
-    std::fprintf(stderr, "bench_rasterizer: %s\n", e.what());
-    return kExitEnvironment;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -6,18 +6,18 @@
 // that the default minimum confidence can sit between good and garbage.
 //   build/bin/handdb testset --out TS --seed 1      (the tuning seed)
 //   build/bin/bench_confidence --db DB.h5 --testset TS
-#include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <vector>
 
+#include "handpose/core/cli_main.h"
 #include "handpose/core/error.h"
+#include "handpose/eval/test_set_index.h"
 #include "handpose/matcher/frame_source.h"
 #include "handpose/matcher/pose_estimator.h"
 
@@ -90,11 +90,9 @@ int main(int argc, char** argv) {
   app.add_option("--testset", testset, "folder written by handdb testset (tuning seed)")
       ->required();
   app.add_option("--clips", max_clips, "use at most this many clips")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
-  try {
+  return cli::RunProgram("bench_confidence", app, argc, argv, [&] {
     const PoseDatabase db = PoseDatabase::Open(db_path);
-    nlohmann::json index;
-    std::ifstream(testset + "/testset.json") >> index;
+    const std::vector<TestSetClip> index = ReadTestSetIndex(testset);
     EstimatorOptions options;
     const double threshold = options.min_confidence;
     options.min_confidence = 0;  // see every confidence; the threshold is applied below
@@ -102,10 +100,10 @@ int main(int argc, char** argv) {
     std::map<std::string, Kind> kinds;
     cv::RNG rng(12345);
     int clips = 0;
-    for (const auto& c : index["clips"]) {
+    for (const TestSetClip& c : index) {
       if (clips++ >= max_clips) break;
-      const std::string dir = testset + "/" + c["dir"].get<std::string>();
-      const int k = c.value("background_frames", 10);
+      const std::string dir = testset + "/" + c.dir;
+      const int k = c.background_frames;
       FrameSource s0(dir + "/cam0.avi"), s1(dir + "/cam1.avi");
       std::vector<Pair> frames;
       Pair p;
@@ -140,7 +138,7 @@ int main(int argc, char** argv) {
           out[cam] = bad;
           return out;
         };
-        run("good (" + c.value("condition", std::string("?")) + ")", f);
+        run("good (" + (c.condition.empty() ? std::string("?") : c.condition) + ")", f);
         run("lens cap, one camera", one(black));
         run("lens cap, both", {black, black});
         run("glare, one camera", one(white));
@@ -179,9 +177,6 @@ int main(int argc, char** argv) {
                     100.0 * above / std::max(1, r.frames));
       }
     }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_confidence: %s\n", e.what());
-    return 2;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -9,16 +9,16 @@
 //   build/bin/handdb clip --out CLIP --frames 300
 //   build/bin/bench_pipeline --db DB.h5 --clip CLIP [--repeat 5] [--refine-repeat 1]
 //   build/bin/bench_pipeline --testset TS [--repeat 5]
-#include <nlohmann/json.hpp>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
+#include "handpose/core/cli_main.h"
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
+#include "handpose/eval/test_set_index.h"
 #include "handpose/matcher/hand_extractor.h"
 #include "handpose/matcher/pipeline.h"
 #include "handpose/matcher/stereo_source.h"
@@ -122,41 +122,25 @@ std::vector<std::array<cv::Mat, 2>> DecodeClip(const std::string& clip, int back
 // --testset: extraction alone on every clip of the set, a row each; then each
 // method's mean over the clips and its worst clip.
 void PrintTestSetRows(const std::string& testset, int repeat) {
-  const std::string index_path = testset + "/testset.json";
-  std::ifstream in(index_path);
-  if (!in) {
-    throw InputError(index_path, "cannot open (is this a folder written by handdb testset?)");
-  }
-  const nlohmann::json index = nlohmann::json::parse(in, nullptr, false);
-  if (index.is_discarded() || !index.contains("clips") || !index["clips"].is_array() ||
-      index["clips"].empty()) {
-    throw InputError(index_path, "not a handpose test set index");
-  }
+  const std::vector<TestSetClip> clips = ReadTestSetIndex(testset);
   std::printf("extraction alone, us per frame pair (fastest of %d passes), one thread\n", repeat);
   std::printf("%-28s %22s %18s\n", "clip", kMethods[0].first, kMethods[1].first);
   std::array<double, 2> sum{}, worst{};
   std::array<std::string, 2> worst_clip;
-  for (const nlohmann::json& clip : index["clips"]) {
-    const nlohmann::json background_frames =
-        clip.is_object() ? clip.value("background_frames", nlohmann::json(10)) : nullptr;
-    if (!clip.is_object() || !clip.contains("dir") || !clip["dir"].is_string() ||
-        !background_frames.is_number_integer()) {
-      throw InputError(index_path, "a clip without its folder (dir) or background_frames");
-    }
-    const std::string dir = clip["dir"].get<std::string>();
+  for (const TestSetClip& clip : clips) {
     std::array<BackgroundModel, 2> background;
-    const auto frames = DecodeClip(testset + "/" + dir, background_frames.get<int>(), &background);
+    const auto frames = DecodeClip(testset + "/" + clip.dir, clip.background_frames, &background);
     const std::array<double, 2> us = ExtractionMicros(frames, background, repeat);
-    std::printf("%-28s %22.0f %18.0f\n", dir.c_str(), us[0], us[1]);
+    std::printf("%-28s %22.0f %18.0f\n", clip.dir.c_str(), us[0], us[1]);
     for (size_t m = 0; m < us.size(); ++m) {
       sum[m] += us[m];
-      if (us[m] > worst[m]) worst[m] = us[m], worst_clip[m] = dir;
+      if (us[m] > worst[m]) worst[m] = us[m], worst_clip[m] = clip.dir;
     }
   }
-  const double clips = static_cast<double>(index["clips"].size());
   for (size_t m = 0; m < kMethods.size(); ++m) {
-    std::printf("%-22s mean %4.0f us over %.0f clips, worst %4.0f us (%s)\n", kMethods[m].first,
-                sum[m] / clips, clips, worst[m], worst_clip[m].c_str());
+    std::printf("%-22s mean %4.0f us over %zu clips, worst %4.0f us (%s)\n", kMethods[m].first,
+                sum[m] / static_cast<double>(clips.size()), clips.size(), worst[m],
+                worst_clip[m].c_str());
   }
 }
 
@@ -178,12 +162,11 @@ int main(int argc, char** argv) {
   app.add_option("--background", background_frames,
                  "the streams' first frames taken as the background (handdb clip writes 10)")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
-  if (clip.empty() && testset.empty()) {
-    std::fprintf(stderr, "bench_pipeline: give --clip (and --db) or --testset\n");
-    return 2;
-  }
-  try {
+  return cli::RunProgram("bench_pipeline", app, argc, argv, [&] {
+    if (clip.empty() && testset.empty()) {
+      return cli::ReportFailure("bench_pipeline",
+                                "give --clip (and --db) or --testset (see --help)", kExitBadInput);
+    }
     cv::setNumThreads(1);
     if (!testset.empty()) {
       PrintTestSetRows(testset, repeat);
@@ -208,9 +191,6 @@ int main(int argc, char** argv) {
       PrintPipelineRows(db, frames, background, model, refined, ", refined", refine_repeat, true);
     }
     PrintExtractionRows(frames, background, repeat);
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "bench_pipeline: %s\n", e.what());
-    return 2;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -45,8 +45,7 @@ int main(int argc, char** argv) {
   app.add_option("--db", db_path, "pose database")->required();
   app.add_option("--testset", testset, "folder written by handdb testset")->required();
   app.add_option("--png", png, "the trade-off's picture");
-  CLI11_PARSE(app, argc, argv);
-  return cli::RunReportingErrors("bench_refine", [&] {
+  return cli::RunProgram("bench_refine", app, argc, argv, [&] {
     const PoseDatabase db = PoseDatabase::Open(db_path);
     // From the cheapest fit to the default (the last).
     const std::vector<double> steps = RefineOptions{}.steps_deg;

@@ -22,6 +22,7 @@
 
 #include "handpose/builder/entry_renderer.h"
 #include "handpose/builder/natural_pose_prior.h"
+#include "handpose/core/cli_main.h"
 #include "handpose/core/default_paths.h"
 #include "handpose/core/error.h"
 #include "handpose/database/cell_index.h"
@@ -183,8 +184,7 @@ int main(int argc, char** argv) {
   app.add_option("--min-candidates", min_candidates)->capture_default_str();
   app.add_option("--threshold", threshold, "stage-1 threshold on each proportion")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
-  try {
+  return cli::RunProgram("bench_search", app, argc, argv, [&] {
 #ifdef HANDPOSE_WITH_FAISS
     omp_set_num_threads(1);
 #endif
@@ -320,9 +320,6 @@ int main(int argc, char** argv) {
 #endif
     }
     Print(rows, baseline);
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "bench_search: %s\n", e.what());
-    return 2;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -16,6 +16,7 @@
 #include "handpose/core/image_io.h"
 #include "handpose/core/log.h"
 #include "handpose/eval/plots.h"
+#include "handpose/eval/test_set_index.h"
 #include "handpose/matcher/pipeline.h"
 #include "handpose/matcher/placement.h"
 
@@ -173,19 +174,7 @@ double Evaluation::fps() const {
 Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
                     const std::string& testset_dir, const EstimatorOptions& options,
                     const EvaluationOptions& evaluation) {
-  const std::string index_path = testset_dir + "/testset.json";
-  std::ifstream in(index_path);
-  if (!in)
-    throw InputError(index_path, "cannot open (is this a folder written by handdb testset?)");
-  nlohmann::json index;
-  try {
-    in >> index;
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(index_path, "not JSON");
-  }
-  if (index.value("format", "") != "handpose-testset" || !index.contains("clips")) {
-    throw InputError(index_path, "not a handpose test set index");
-  }
+  const std::vector<TestSetClip> index = ReadTestSetIndex(testset_dir);
   // The pipeline passes on the joints of each estimate; the angles are what is judged.
   const HandModel model =
       HandModel::Load(DefaultMeshPath(), HandShape::FromJson(db.header().hand_shape, db_path));
@@ -205,14 +194,14 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
   paper.blend = false;  // and so no regression
   paper.filter.enabled = false;
   paper.refine.enabled = false;  // the paper has no fit
-  for (const auto& c : index["clips"]) {
+  for (const TestSetClip& c : index) {
     ClipEvaluation clip;
-    clip.dir = c.value("dir", "");
-    clip.set = c.value("set", "");
-    clip.subject = c.value("subject", "");
-    clip.condition = c.value("condition", "");
+    clip.dir = c.dir;
+    clip.set = c.set;
+    clip.subject = c.subject;
+    clip.condition = c.condition;
     const std::string dir = testset_dir + "/" + clip.dir;
-    const int k = c.value("background_frames", 10);
+    const int k = c.background_frames;
     const auto truth = ReadGroundTruth(dir + "/ground_truth.jsonl");
     const bool undistort = evaluation.undistort;
     const ClipRecorder ours =
@@ -253,7 +242,6 @@ Evaluation Evaluate(const PoseDatabase& db, const std::string& db_path,
     }
     ev.clips.push_back(std::move(clip));
   }
-  if (ev.clips.empty()) throw InputError(index_path, "the test set has no clips");
   return ev;
 }
 

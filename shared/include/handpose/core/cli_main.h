@@ -1,6 +1,6 @@
-// The main of every handpose tool (handdb, handmatch, handrobot-sim): one
-// subcommand a call, and the error tiers' last step — every error becomes one
-// line on stderr and the exit code of docs/exit-codes.md.
+// The main of every handpose tool (handdb, handmatch, handrobot-sim, the
+// benchmarks): one subcommand a call, and the error tiers' last step — every
+// error becomes one line on stderr and the exit code of docs/exit-codes.md.
 // Header-only, so that the shared library does not depend on CLI11; the tools do.
 #pragma once
 
@@ -12,6 +12,7 @@
 #include <initializer_list>
 #include <map>
 #include <new>
+#include <optional>
 
 #include "handpose/core/error.h"
 #include "handpose/core/log.h"
@@ -45,6 +46,28 @@ inline int RunReportingErrors(const char* name, const Action& action) {
   }
 }
 
+// Parses the command line into `app`'s options: nothing when the program is
+// to go on; otherwise its exit code, after --help or --version (0) or a
+// wrong command line (one line, kExitBadInput).
+inline std::optional<int> ParseCommandLine(const char* name, CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
+  } catch (const CLI::ParseError& e) {
+    return ReportFailure(name, std::string(e.what()) + " (see --help)", kExitBadInput);
+  }
+  return std::nullopt;
+}
+
+// A program without subcommands (the benchmarks): the command line parsed
+// into `app`, then `action` run as RunReportingErrors runs it.
+inline int RunProgram(const char* name, CLI::App& app, int argc, char** argv,
+                      const Action& action) {
+  if (const std::optional<int> code = ParseCommandLine(name, app, argc, argv)) return *code;
+  return RunReportingErrors(name, action);
+}
+
 // Runs the action chosen on the command line. `top_level`, when given, registers
 // options on the tool itself and runs when no subcommand is named.
 inline int RunTool(const char* name, const char* description,
@@ -72,13 +95,7 @@ inline int RunTool(const char* name, const char* description,
   } else {
     app.require_subcommand(1);
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);  // --help, --version
-  } catch (const CLI::ParseError& e) {
-    return ReportFailure(name, std::string(e.what()) + " (see --help)", kExitBadInput);
-  }
+  if (const std::optional<int> code = ParseCommandLine(name, app, argc, argv)) return *code;
   return RunReportingErrors(name, [&]() {
     for (auto& [command, action] : actions) {
       if (command->parsed()) return action();
