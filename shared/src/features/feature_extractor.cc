@@ -101,20 +101,11 @@ HandFeatures FeatureExtractor::ExtractFrom(const cv::Mat& mask, const HandFrame*
   f.s_end = forearm.s_end;
   f.e = forearm.e;
   f.e_end = forearm.e_end;
-  HandRegion hand{region.mask.clone(), region.offset, region.image_size, region.box, region.area};
-  RemoveForearm(forearm, &hand);
-  if (hand.area < options_.min_component_area) {
-    // A wrist line that leaves (almost) nothing is wrong: keep the whole region.
-    hand.mask = region.mask.clone();
-    hand.area = region.area;
-  } else if (forearm.found) {
-    // Crop to what is left (with the 1-pixel background border): the distance
-    // transform then works on the hand alone, half the pixels.
-    const cv::Rect kept = SetPixelsBox(hand.mask);
-    const cv::Rect padded(kept.x - 1, kept.y - 1, kept.width + 2, kept.height + 2);
-    hand.mask = hand.mask(padded & cv::Rect(0, 0, hand.mask.cols, hand.mask.rows));
-    hand.offset += padded.tl();
-  }
+  // A wrist line that leaves (almost) nothing is wrong: the whole region then.
+  // Otherwise the hand alone, cropped: the distance transform then works on
+  // half the pixels.
+  HandRegion hand = CutAtWrist(forearm, region);
+  if (hand.area < options_.min_component_area) hand = region;
 
   const ReferencePoint ref = given != nullptr
                                  ? ReferencePoint{given->reference - hand.offset, given->radius}

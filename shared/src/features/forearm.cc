@@ -191,31 +191,63 @@ ForearmInclination EstimateForearmInclination(const HandRegion& region,
   return out;
 }
 
-void RemoveForearm(const ForearmInclination& forearm, HandRegion* region) {
-  if (!forearm.found) return;
+HandRegion CutAtWrist(const ForearmInclination& forearm, const HandRegion& region) {
+  if (!forearm.found) return region;
   const cv::Point2d d = forearm.direction;
-  const cv::Point2d w = forearm.wrist_point - cv::Point2d(region->offset);
-  const int cols = region->mask.cols;
-  int removed = 0;
-  for (int y = 0; y < region->mask.rows; ++y) {
-    // (x - w.x) * d.x + (y - w.y) * d.y < 0  <=>  forearm side. Along a row
-    // the test changes once at most (x * d.x is monotonic in x, and so is its
-    // rounding), so the side is a run from one end, found by bisection with
-    // the same test.
+  const cv::Point2d w = forearm.wrist_point - cv::Point2d(region.offset);
+  const cv::Mat& mask = region.mask;
+  const int cols = mask.cols;
+  // Per row, the columns on the hand side, [from, to). Along a row the test
+  // (x - w.x) * d.x + (y - w.y) * d.y < 0 (forearm side) changes once at most
+  // (x * d.x is monotonic in x, and so is its rounding), so the forearm side
+  // is a run from one end, found by bisection with the same test.
+  thread_local std::vector<cv::Vec2i> hand_side;  // the fit asks this thousands of times a frame
+  hand_side.resize(mask.rows);
+  const auto columns = std::views::iota(0, cols);
+  HandRegion hand;
+  hand.image_size = region.image_size;
+  int left = cols, right = -1, top = -1, bottom = -1;
+  for (int y = 0; y < mask.rows; ++y) {
     const double base = (y - w.y) * d.y - w.x * d.x;
     const auto forearm_side = [&](int x) { return base + x * d.x < 0; };
-    const auto columns = std::views::iota(0, cols);
-    int from = 0, to = cols;  // the run [from, to)
+    int from = 0, to = cols;
     if (d.x >= 0) {
-      to = *std::ranges::partition_point(columns, forearm_side);
+      from = *std::ranges::partition_point(columns, forearm_side);
     } else {
-      from = *std::ranges::partition_point(columns, std::not_fn(forearm_side));
+      to = *std::ranges::partition_point(columns, std::not_fn(forearm_side));
     }
-    uint8_t* row = region->mask.ptr<uint8_t>(y);
-    for (int x = from; x < to; ++x) removed += row[x] != 0;
-    std::fill(row + from, row + to, 0);
+    hand_side[y] = {from, to};
+    const uint8_t* row = mask.ptr<uint8_t>(y);
+    int count = 0;
+    for (int x = from; x < to; ++x) count += row[x] != 0;
+    if (count == 0) continue;
+    hand.area += count;
+    if (top < 0) top = y;
+    bottom = y;
+    left =
+        std::min(left, static_cast<int>(std::find_if(row + from, row + to, std::identity()) - row));
+    for (int x = to - 1; x > right; --x) {
+      if (row[x] != 0) {
+        right = x;
+        break;
+      }
+    }
   }
-  region->area -= removed;
+  if (hand.area == 0) return hand;
+  // The hand side cropped to its pixels with a border of background, inside the region's mask.
+  const cv::Rect kept(left, top, right - left + 1, bottom - top + 1);
+  const cv::Rect padded = (kept + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect({}, mask.size());
+  hand.mask = cv::Mat::zeros(padded.size(), CV_8UC1);
+  for (int y = padded.y; y < padded.br().y; ++y) {
+    const int from = std::max(hand_side[y][0], padded.x),
+              to = std::min(hand_side[y][1], padded.br().x);
+    if (to > from)
+      std::copy(mask.ptr<uint8_t>(y) + from, mask.ptr<uint8_t>(y) + to,
+                hand.mask.ptr<uint8_t>(y - padded.y) + (from - padded.x));
+  }
+  hand.offset = region.offset + padded.tl();
+  hand.box = kept + region.offset;
+  return hand;
 }
 
 }  // namespace handpose

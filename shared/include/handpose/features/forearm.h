@@ -46,10 +46,12 @@ struct ForearmInclination {
 ForearmInclination EstimateForearmInclination(const HandRegion& region,
                                               const ForearmOptions& options);
 
-// Clears, in region.mask, the forearm side of the wrist line. The wrist line is
-// perpendicular to the forearm direction through whichever of S' and E' is nearer
-// the border, so a late S' or E' (an outline that runs on straight into the hand)
-// never cuts into the hand.
-void RemoveForearm(const ForearmInclination& forearm, HandRegion* region);
+// The hand side of the wrist line: `region` without the forearm side, cropped
+// to what is left with a 1-pixel border of background (empty, area 0, when
+// nothing is); `region` itself when no forearm was found. The wrist line is
+// perpendicular to the forearm direction through whichever of S' and E' is
+// nearer the border, so a late S' or E' (an outline that runs on straight into
+// the hand) never cuts into the hand.
+HandRegion CutAtWrist(const ForearmInclination& forearm, const HandRegion& region);
 
 }  // namespace handpose
