@@ -194,8 +194,9 @@ double PoseRefiner::MaskCost(int cam, const HandFrame* frame, CameraWork* work) 
   CameraWork& w = *work;
   cv::Rect cutout;
   const HandFeatures f =
-      frame != nullptr ? features_.ExtractInFrame(w.mask, *frame, &w.upright, &cutout, w.content)
-                       : features_.Extract(w.mask, &w.upright, &cutout, w.content, &w.frame);
+      frame != nullptr
+          ? features_.ExtractInFrame(w.mask, *frame, &w.upright, &cutout, w.content, false)
+          : features_.Extract(w.mask, &w.upright, &cutout, w.content, &w.frame, false);
   if (!f.ok()) return std::numeric_limits<double>::infinity();
   FineCells(w.upright, cutout, options_.grid, &w.fine);
   const FineView& seen = (*observed_)[cam];

@@ -69,19 +69,20 @@ HandFeatures FeatureExtractor::Extract(const cv::Mat& mask) const {
 
 HandFeatures FeatureExtractor::Extract(const cv::Mat& mask, cv::Mat* upright_out,
                                        cv::Rect* cutout_out, const cv::Rect& content,
-                                       HandFrame* frame) const {
-  return ExtractFrom(mask, nullptr, upright_out, cutout_out, content, frame);
+                                       HandFrame* frame, bool cells) const {
+  return ExtractFrom(mask, nullptr, upright_out, cutout_out, content, frame, cells);
 }
 
 HandFeatures FeatureExtractor::ExtractInFrame(const cv::Mat& mask, const HandFrame& frame,
                                               cv::Mat* upright_out, cv::Rect* cutout_out,
-                                              const cv::Rect& content) const {
-  return ExtractFrom(mask, &frame, upright_out, cutout_out, content, nullptr);
+                                              const cv::Rect& content, bool cells) const {
+  return ExtractFrom(mask, &frame, upright_out, cutout_out, content, nullptr, cells);
 }
 
 HandFeatures FeatureExtractor::ExtractFrom(const cv::Mat& mask, const HandFrame* given,
                                            cv::Mat* upright_out, cv::Rect* cutout_out,
-                                           const cv::Rect& content, HandFrame* found) const {
+                                           const cv::Rect& content, HandFrame* found,
+                                           bool cells) const {
   HandFeatures f;
   f.image_size = mask.size();
   const HandRegion region = LargestComponent(mask, content);
@@ -114,14 +115,15 @@ HandFeatures FeatureExtractor::ExtractFrom(const cv::Mat& mask, const HandFrame*
   f.reference_radius = ref.radius;
   if (found != nullptr) *found = {forearm, ref.point + hand.offset, ref.radius};
   const bool rotate = forearm.found && std::abs(forearm.angle_deg) >= options_.min_correction_deg;
-  UprightFeatures(hand.mask, rotate, forearm.angle_deg, ref.point, ref.radius, &f, upright_out,
-                  cutout_out);
+  UprightFeatures(hand.mask, rotate, forearm.angle_deg, ref.point, ref.radius, cells, &f,
+                  upright_out, cutout_out);
   return f;
 }
 
 void FeatureExtractor::UprightFeatures(const cv::Mat& hand, bool rotate, double angle_deg,
-                                       cv::Point reference, double radius, HandFeatures* out,
-                                       cv::Mat* upright_out, cv::Rect* cutout_out) const {
+                                       cv::Point reference, double radius, bool cells,
+                                       HandFeatures* out, cv::Mat* upright_out,
+                                       cv::Rect* cutout_out) const {
   HandFeatures& f = *out;
   // The upright hand: rotate about the reference point so the forearm points down.
   cv::Mat upright;
@@ -165,6 +167,15 @@ void FeatureExtractor::UprightFeatures(const cv::Mat& hand, bool rotate, double 
   f.proportions[1] = static_cast<float>(std::clamp((r.y - cutout.y) / H, 0.0, 1.0));
   f.proportions[2] = static_cast<float>(std::clamp((cutout.x + W - 1 - r.x) / W, 0.0, 1.0));
 
+  f.status = FeatureStatus::kOk;
+  if (upright_out != nullptr) *upright_out = upright;
+  if (cutout_out != nullptr) *cutout_out = cutout;
+  if (cells) CountCells(upright, cutout, &f);
+}
+
+void FeatureExtractor::CountCells(const cv::Mat& upright, const cv::Rect& cutout,
+                                  HandFeatures* out) {
+  HandFeatures& f = *out;
   // Cells: row i spans [top + floor(i H / 8), top + floor((i + 1) H / 8)), and alike
   // for columns, so every pixel of the cutout is in exactly one cell.
   // Counted a row at a time: 64 calls of cv::countNonZero on views cost more
@@ -190,9 +201,6 @@ void FeatureExtractor::UprightFeatures(const cv::Mat& hand, bool rotate, double 
       f.hand_area += counts[j];
     }
   }
-  f.status = FeatureStatus::kOk;
-  if (upright_out != nullptr) *upright_out = upright;
-  if (cutout_out != nullptr) *cutout_out = cutout;
 }
 
 }  // namespace handpose

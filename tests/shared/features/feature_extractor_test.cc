@@ -166,5 +166,28 @@ TEST(FeatureExtractor, InTheFrameItFoundItGivesTheSameFeatures) {
   }
 }
 
+// A fit asks for the upright cutout alone: the same cutout, frame and
+// proportions, the cells not counted.
+TEST(FeatureExtractor, WithoutCellsTheRestIsTheSame) {
+  for (const double angle : {0.0, -40.0}) {
+    const cv::Mat mask = test::SyntheticHand(angle);
+    HandFrame frame, frame_alone;
+    cv::Mat upright, upright_alone;
+    cv::Rect cutout, cutout_alone;
+    const HandFeatures all = Extractor().Extract(mask, &upright, &cutout, {}, &frame);
+    const HandFeatures alone =
+        Extractor().Extract(mask, &upright_alone, &cutout_alone, {}, &frame_alone, false);
+    ASSERT_TRUE(all.ok() && alone.ok()) << angle;
+    EXPECT_GT(all.hand_area, 0) << angle;
+    EXPECT_EQ(alone.hand_area, 0) << angle;
+    EXPECT_EQ(alone.cells, decltype(alone.cells){}) << angle;
+    EXPECT_EQ(alone.proportions, all.proportions) << angle;
+    EXPECT_EQ(alone.reference_point, all.reference_point) << angle;
+    EXPECT_EQ(frame_alone.reference, frame.reference) << angle;
+    EXPECT_EQ(cutout_alone, cutout) << angle;
+    EXPECT_EQ(cv::countNonZero(upright_alone != upright), 0) << angle;
+  }
+}
+
 }  // namespace
 }  // namespace handpose

@@ -38,25 +38,33 @@ class FeatureExtractor {
   HandFeatures Extract(const cv::Mat& mask) const;
   // Also returns the upright hand mask and its cutout rectangle (for pictures).
   // `content` (LargestComponent's): a box holding every set pixel, or empty.
-  // `frame`, when given, is set to the frame the hand was found in.
+  // `frame`, when given, is set to the frame the hand was found in. Without
+  // `cells` the 64 cells and the hand's area in the cutout are left zero: a
+  // fit compares the upright cutout on a finer grid of its own.
   HandFeatures Extract(const cv::Mat& mask, cv::Mat* upright, cv::Rect* cutout,
-                       const cv::Rect& content = {}, HandFrame* frame = nullptr) const;
+                       const cv::Rect& content = {}, HandFrame* frame = nullptr,
+                       bool cells = true) const;
   // As Extract, in a given frame instead of the mask's own: no forearm line or
   // reference point is looked for. A fit's trial that moves a finger leaves
   // the forearm and the palm where they were, and this skips the costliest
   // half of the step.
   HandFeatures ExtractInFrame(const cv::Mat& mask, const HandFrame& frame, cv::Mat* upright,
-                              cv::Rect* cutout, const cv::Rect& content = {}) const;
+                              cv::Rect* cutout, const cv::Rect& content = {},
+                              bool cells = true) const;
   const FeatureOptions& options() const { return options_; }
 
  private:
   // From the largest component on: the frame found (`given` null) or given.
   HandFeatures ExtractFrom(const cv::Mat& mask, const HandFrame* given, cv::Mat* upright,
-                           cv::Rect* cutout, const cv::Rect& content, HandFrame* found) const;
+                           cv::Rect* cutout, const cv::Rect& content, HandFrame* found,
+                           bool cells) const;
   // The upright hand and its cutout's features, into `f`, for the hand's
   // region (forearm cut off, cropped) and the reference point in it.
   void UprightFeatures(const cv::Mat& hand, bool rotate, double angle_deg, cv::Point reference,
-                       double radius, HandFeatures* f, cv::Mat* upright, cv::Rect* cutout) const;
+                       double radius, bool cells, HandFeatures* f, cv::Mat* upright,
+                       cv::Rect* cutout) const;
+  // The 64 cells of the cutout and the hand's area in it, into `f`.
+  static void CountCells(const cv::Mat& upright, const cv::Rect& cutout, HandFeatures* f);
 
   FeatureOptions options_;
 };
