@@ -136,6 +136,7 @@ void PoseRefiner::BuildMoves() {
   for (int cam = 0; cam < 2; ++cam) {  // still_current_: at Refine
     still_[cam].resize(groups_.size());
     still_content_[cam].resize(groups_.size());
+    still_version_[cam].assign(groups_.size(), 0);
   }
 }
 
@@ -171,20 +172,33 @@ double PoseRefiner::ViewCost(int cam, int group, Lane* lane) {
   const PinholeCamera& camera = rig_.cameras[cam];
   if (group < 0) {
     w.content = w.rasterizer.Render(lane->mesh, camera, &w.mask);
+    w.drawn_group = -1;
   } else {
     // The still part over what the last trial drew, then the moving part:
-    // only the boxes they set are cleared, copied and read.
+    // only the boxes they set are cleared, copied and read; when the last
+    // trial drew this same still part, only its moving part's box is put back.
+    const cv::Rect& still = still_content_[cam][group];
+    const cv::Mat& still_mask = still_[cam][group];
     if (w.mask.rows != camera.height || w.mask.cols != camera.width) {
       w.mask = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
+      w.drawn_group = -1;
+    }
+    if (w.drawn_group == group && w.drawn_version == still_version_[cam][group]) {
+      if (!w.moving.empty()) {
+        cv::Mat into = w.mask(w.moving);
+        still_mask(w.moving).copyTo(into);
+      }
     } else {
       if (!w.content.empty()) w.mask(w.content).setTo(0);
+      if (!still.empty()) {
+        cv::Mat into = w.mask(still);
+        still_mask(still).copyTo(into);
+      }
     }
-    const cv::Rect& still = still_content_[cam][group];
-    if (!still.empty()) {
-      cv::Mat into = w.mask(still);
-      still_[cam][group](still).copyTo(into);
-    }
-    w.content = still | w.rasterizer.Draw(lane->mesh, groups_[group].moving, camera, &w.mask);
+    w.moving = w.rasterizer.Draw(lane->mesh, groups_[group].moving, camera, &w.mask);
+    w.content = still | w.moving;
+    w.drawn_group = group;
+    w.drawn_version = still_version_[cam][group];
   }
   const bool keeps_frame = group >= 0 && groups_[group].keeps_frame;
   return MaskCost(cam, keeps_frame ? &current_frames_[cam] : nullptr, &w);
@@ -261,6 +275,7 @@ void PoseRefiner::DrawStill(int group, int cam, SilhouetteRasterizer* rasterizer
   still.setTo(0);
   still_content_[cam][group] =
       rasterizer->Draw(current_mesh_, groups_[group].still, camera, &still);
+  ++still_version_[cam][group];
 }
 
 void PoseRefiner::NextTrials(int next, int lanes, double step, const HandPose& pose,

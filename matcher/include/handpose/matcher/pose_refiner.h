@@ -129,6 +129,13 @@ class PoseRefiner {
     cv::Rect content;  // a box that holds every set pixel of `mask`
     HandFrame frame;   // the frame `mask` was featured in
     FineView fine;
+    // When `mask` is a group's still part (drawn_group; -1: not) as of
+    // still_version_ drawn_version, and over it that group's moving part,
+    // which set the pixels of `moving` only: the next trial of the group
+    // puts back that box alone.
+    int drawn_group = -1;
+    uint64_t drawn_version = 0;
+    cv::Rect moving;
   };
   // What one trial renders into; two, so that two trials can run at once.
   struct Lane {
@@ -208,6 +215,7 @@ class PoseRefiner {
   // still_current_[group], and the box of their pixels.
   std::array<std::vector<cv::Mat>, 2> still_;
   std::array<std::vector<cv::Rect>, 2> still_content_;
+  std::array<std::vector<uint64_t>, 2> still_version_;  // DrawStill's calls, per still_ image
   std::vector<bool> still_current_;
   const std::array<FineView, 2>* observed_ = nullptr;  // during Refine
   PullUnits pull_{};                                   // during Refine
