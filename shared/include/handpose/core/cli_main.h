@@ -46,6 +46,16 @@ inline int RunReportingErrors(const char* name, const Action& action) {
   }
 }
 
+// What the libraries have to say comes out under the program's name, and
+// OpenCV's own log is silenced: errors are reported once, as one line naming
+// the file, and OpenCV's would repeat them.
+inline void SpeakAs(const char* name) {
+  SetLogSink([name](LogLevel, std::string_view message) {
+    std::fprintf(stderr, "%s: %.*s\n", name, static_cast<int>(message.size()), message.data());
+  });
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+}
+
 // Parses the command line into `app`'s options: nothing when the program is
 // to go on; otherwise its exit code, after --help or --version (0) or a
 // wrong command line (one line, kExitBadInput).
@@ -60,10 +70,11 @@ inline std::optional<int> ParseCommandLine(const char* name, CLI::App& app, int 
   return std::nullopt;
 }
 
-// A program without subcommands (the benchmarks): the command line parsed
-// into `app`, then `action` run as RunReportingErrors runs it.
+// A program without subcommands (the benchmarks): speaking as `name`, the
+// command line parsed into `app`, then `action` run as RunReportingErrors runs it.
 inline int RunProgram(const char* name, CLI::App& app, int argc, char** argv,
                       const Action& action) {
+  SpeakAs(name);
   if (const std::optional<int> code = ParseCommandLine(name, app, argc, argv)) return *code;
   return RunReportingErrors(name, action);
 }
@@ -76,12 +87,7 @@ inline int RunTool(const char* name, const char* description,
   CLI::App app{description, name};
   app.set_version_flag(
       "--version", fmt::format("{} {} (commit {})", name, HANDPOSE_VERSION, HANDPOSE_GIT_COMMIT));
-  // What the libraries have to say comes out under this tool's name.
-  SetLogSink([name](LogLevel, std::string_view message) {
-    std::fprintf(stderr, "%s: %.*s\n", name, static_cast<int>(message.size()), message.data());
-  });
-  // Errors are reported once, as one line naming the file; OpenCV's own log would repeat them.
-  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  SpeakAs(name);
   std::map<CLI::App*, Action> actions;
   for (AddCommand add : commands) {
     const size_t before = app.get_subcommands({}).size();
