@@ -23,9 +23,9 @@
 // and forearm fill about a third of the frame, so this is three to five times
 // less work. When the hand reaches the region's edge (it moved fast, or
 // something joined it), the region with those sides moved kMaxReach past what
-// was found is done; when the hand reaches that one's edge too, or nothing is found, the
-// frame is done again whole. Every kFullFrameEvery frames it is done whole
-// anyway, so that the hand is found again wherever it went. A last hand
+// was found is done; when the hand reaches that one's edge too, or nothing is
+// found, the frame is done again whole. Every kFullFrameEvery frames it is
+// done whole anyway, so that the hand is found again wherever it went. A last hand
 // whose box touches no border of the frame has lost its forearm (a gap at
 // the wrist, a sleeve of the background's colour): the region round it would
 // never take the forearm back, so the next frame is done whole too.
