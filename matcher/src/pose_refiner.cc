@@ -114,11 +114,16 @@ void PoseRefiner::BuildMoves() {
     for (size_t v = 0; v < moved.size(); ++v) {
       if (moved[v]) groups_[g].vertices.push_back(static_cast<uint32_t>(v));
     }
+    std::vector<bool> drawn(moved.size(), false);  // a vertex of a moving triangle
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
       const uint32_t* tri = &mesh.indices[t];
       const bool moves = moved[tri[0]] || moved[tri[1]] || moved[tri[2]];
       std::vector<uint32_t>& part = moves ? groups_[g].moving : groups_[g].still;
       part.insert(part.end(), tri, tri + 3);
+      for (int k = 0; k < 3 && moves; ++k) drawn[tri[k]] = true;
+    }
+    for (size_t v = 0; v < drawn.size(); ++v) {
+      if (drawn[v]) groups_[g].moving_vertices.push_back(static_cast<uint32_t>(v));
     }
   }
   // Group h's still triangles are unsettled by g's moves when g turns one of
@@ -195,7 +200,8 @@ double PoseRefiner::ViewCost(int cam, int group, Lane* lane) {
         still_mask(still).copyTo(into);
       }
     }
-    w.moving = w.rasterizer.Draw(lane->mesh, groups_[group].moving, camera, &w.mask);
+    const MoveGroup& g = groups_[group];
+    w.moving = w.rasterizer.Draw(lane->mesh, g.moving, camera, &w.mask, &g.moving_vertices);
     w.content = still | w.moving;
     w.drawn_group = group;
     w.drawn_version = still_version_[cam][group];

@@ -4,6 +4,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <random>
 
 #include "handpose/features/feature_extractor.h"
@@ -101,7 +102,13 @@ TEST_F(RendererTest, TheCoreRasterizerDrawsAMeshInPartsAsAWhole) {
       const cv::Rect first = rasterizer.Draw(mesh, part[0], camera, &parts);
       EXPECT_EQ(first, cv::boundingRect(parts));
       EXPECT_LT(cv::countNonZero(parts), cv::countNonZero(whole));
-      const cv::Rect second = rasterizer.Draw(mesh, part[1], camera, &parts);
+      // The second part projecting its own vertices alone, by a rasterizer
+      // that has projected none before.
+      std::vector<uint32_t> vertices(part[1]);
+      std::sort(vertices.begin(), vertices.end());
+      vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+      SilhouetteRasterizer fresh;
+      const cv::Rect second = fresh.Draw(mesh, part[1], camera, &parts, &vertices);
       EXPECT_EQ(first | second, drawn);
       EXPECT_EQ(cv::countNonZero(whole != parts), 0) << "pose " << i << ", camera " << cam;
     }

@@ -119,22 +119,44 @@ void RowSpans(int n, int width, const int* __restrict y, const float* __restrict
   }
 }
 
-// The mesh's vertices in the camera's pixels (x, y and depth; (0, 0, -1)
-// nearer than the near plane).
+// A camera's projection of the mesh's vertices into its pixels (x, y and
+// depth; (0, 0, -1) nearer than the near plane).
+struct Projection {
+  explicit Projection(const PinholeCamera& camera)
+      : r(camera.camera_from_hand.linear().cast<float>()),
+        t(camera.camera_from_hand.translation().cast<float>()),
+        fx(static_cast<float>(camera.fx)),
+        fy(static_cast<float>(camera.fy)),
+        cx(static_cast<float>(camera.cx)),
+        cy(static_cast<float>(camera.cy)) {}
+  Eigen::Vector3f operator()(const Eigen::Vector3f& position) const {
+    const Eigen::Vector3f p = r * position + t;
+    return p.z() > kNear ? Eigen::Vector3f(fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy, p.z())
+                         : Eigen::Vector3f(0, 0, -1);
+  }
+  Eigen::Matrix3f r;
+  Eigen::Vector3f t;
+  float fx, fy, cx, cy;
+};
+
+// Every vertex of the mesh projected, into `projected`.
 HANDPOSE_VECTOR_CLONES
 void Project(const std::vector<Eigen::Vector3f>& positions, const PinholeCamera& camera,
              std::vector<Eigen::Vector3f>* projected) {
-  const Eigen::Matrix3f r = camera.camera_from_hand.linear().cast<float>();
-  const Eigen::Vector3f t = camera.camera_from_hand.translation().cast<float>();
-  const float fx = static_cast<float>(camera.fx), fy = static_cast<float>(camera.fy),
-              cx = static_cast<float>(camera.cx), cy = static_cast<float>(camera.cy);
+  const Projection projection(camera);
   projected->resize(positions.size());
-  for (size_t i = 0; i < positions.size(); ++i) {
-    const Eigen::Vector3f p = r * positions[i] + t;
-    (*projected)[i] = p.z() > kNear
-                          ? Eigen::Vector3f(fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy, p.z())
-                          : Eigen::Vector3f(0, 0, -1);
-  }
+  for (size_t i = 0; i < positions.size(); ++i) (*projected)[i] = projection(positions[i]);
+}
+
+// The vertices listed projected, into their places of `projected` (the
+// others left as they are).
+HANDPOSE_VECTOR_CLONES
+void ProjectSome(const std::vector<Eigen::Vector3f>& positions,
+                 const std::vector<uint32_t>& vertices, const PinholeCamera& camera,
+                 std::vector<Eigen::Vector3f>* projected) {
+  const Projection projection(camera);
+  projected->resize(positions.size());
+  for (const uint32_t v : vertices) (*projected)[v] = projection(positions[v]);
 }
 
 // The front faces among `triangles` that cover a row of a mask of `height`
@@ -177,10 +199,15 @@ cv::Rect SilhouetteRasterizer::Render(const PosedMesh& mesh, const PinholeCamera
 }
 
 cv::Rect SilhouetteRasterizer::Draw(const PosedMesh& mesh, const std::vector<uint32_t>& triangles,
-                                    const PinholeCamera& camera, cv::Mat* mask) {
+                                    const PinholeCamera& camera, cv::Mat* mask,
+                                    const std::vector<uint32_t>* vertices) {
   HANDPOSE_CHECK(mask->type() == CV_8UC1 && mask->rows == camera.height &&
                  mask->cols == camera.width);
-  Project(mesh.positions, camera, &projected_);
+  if (vertices != nullptr) {
+    ProjectSome(mesh.positions, *vertices, camera, &projected_);
+  } else {
+    Project(mesh.positions, camera, &projected_);
+  }
   const size_t n = ListFrontFaces(triangles, projected_, mask->rows, &faces_);
   rows_.Resize(n);
   ListRows(faces_, triangles, projected_, n, rows_.y.data(), rows_.values.data());

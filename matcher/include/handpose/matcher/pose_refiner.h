@@ -116,6 +116,7 @@ class PoseRefiner {
   struct MoveGroup {
     std::vector<uint32_t> vertices;
     std::vector<uint32_t> moving, still;
+    std::vector<uint32_t> moving_vertices;  // every vertex of the moving triangles
     std::vector<int> unsettles;
     std::vector<int> carried_by;
     // A finger's: its trials are featured in the frame of the pose they move

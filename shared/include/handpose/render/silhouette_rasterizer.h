@@ -25,9 +25,12 @@ class SilhouetteRasterizer {
   // indices into the mesh, three a triangle) cover, over what `mask` holds
   // (CV_8UC1 of the camera's size): drawing the mesh's triangles in parts
   // onto one mask gives Render()'s mask, bit for bit. Returns the box of the
-  // pixels these triangles set (empty: none).
+  // pixels these triangles set (empty: none). `vertices`, when given, holds
+  // every vertex the triangles use (and maybe more): only those are
+  // projected, where a fit draws a finger of a mesh of thousands.
   cv::Rect Draw(const PosedMesh& mesh, const std::vector<uint32_t>& triangles,
-                const PinholeCamera& camera, cv::Mat* mask);
+                const PinholeCamera& camera, cv::Mat* mask,
+                const std::vector<uint32_t>* vertices = nullptr);
 
   // Draw's working storage, reused between calls: per pixel row of a front
   // face, its row; the triangle's x range and edges, as planes of n floats
