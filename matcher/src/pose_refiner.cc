@@ -417,9 +417,8 @@ void PoseRefiner::SearchFingers(const HandPose& start, bool parallel, HandPose* 
     }
     // Two at a time on two threads, each in its own lane: the costs do not
     // depend on the lane, so the one chosen (the first of the lowest) does
-    // not either.
-    // A trial alone (one thread, or the last of an odd number) has its
-    // cameras on the two threads when there are two.
+    // not either. A trial alone (the last of an odd number) has its cameras
+    // on the two threads.
     costs.assign(trials.size(), 0);
     const auto cost = [&](size_t i, Lane* lane, bool cameras_apart) {
       costs[i] = Cost(trials[i], start, finger.group, lane, cameras_apart);

@@ -36,7 +36,6 @@
 #include <array>
 #include <cmath>
 #include <functional>
-#include <limits>
 #include <numeric>
 #include <span>
 #include <vector>
@@ -54,8 +53,8 @@ cv::Rect Grown(const cv::Rect& r, int by) {
 }
 
 // How far each side (left, top, right, bottom) of box `from` moved outwards
-// to box `to` (negative: inwards); large when either is empty (nothing to
-// go by, `none`).
+// to box `to` (negative: inwards); `none` for each when either box is empty
+// (nothing to go by).
 std::array<int, 4> OutwardMoves(const cv::Rect& from, const cv::Rect& to, int none) {
   if (from.empty() || to.empty()) return {none, none, none, none};
   return {from.x - to.x, from.y - to.y, to.br().x - from.br().x, to.br().y - from.br().y};
@@ -503,7 +502,7 @@ std::array<bool, 4> StatisticalExtractor::ReachedSides() const {
   const int top = region_.y > 0 ? region_.y + kEdgeClearance : 0;
   const int right = region_.br().x - (region_.br().x < size_.width ? kEdgeClearance : 0);
   const int bottom = region_.br().y - (region_.br().y < size_.height ? kEdgeClearance : 0);
-  return {box.x<left, box.y<top, box.br().x> right, box.br().y> bottom};
+  return {(box.x < left), (box.y < top), (box.br().x > right), (box.br().y > bottom)};
 }
 
 cv::Rect StatisticalExtractor::Tracked() const {

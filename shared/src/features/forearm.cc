@@ -224,14 +224,12 @@ HandRegion CutAtWrist(const ForearmInclination& forearm, const HandRegion& regio
     hand.area += count;
     if (top < 0) top = y;
     bottom = y;
-    left =
-        std::min(left, static_cast<int>(std::find_if(row + from, row + to, std::identity()) - row));
-    for (int x = to - 1; x > right; --x) {
-      if (row[x] != 0) {
-        right = x;
-        break;
-      }
-    }
+    // The row's first and last set pixels (it has some).
+    int first = from, last = to - 1;
+    while (row[first] == 0) ++first;
+    while (row[last] == 0) --last;
+    left = std::min(left, first);
+    right = std::max(right, last);
   }
   if (hand.area == 0) return hand;
   // The hand side cropped to its pixels with a border of background, inside the region's mask.
@@ -241,9 +239,10 @@ HandRegion CutAtWrist(const ForearmInclination& forearm, const HandRegion& regio
   for (int y = padded.y; y < padded.br().y; ++y) {
     const int from = std::max(hand_side[y][0], padded.x),
               to = std::min(hand_side[y][1], padded.br().x);
-    if (to > from)
+    if (to > from) {
       std::copy(mask.ptr<uint8_t>(y) + from, mask.ptr<uint8_t>(y) + to,
                 hand.mask.ptr<uint8_t>(y - padded.y) + (from - padded.x));
+    }
   }
   hand.offset = region.offset + padded.tl();
   hand.box = kept + region.offset;
