@@ -104,6 +104,13 @@ namespace {
   return all == 255;
 }
 
+// Whether any of the n floats from p is at least `bound`.
+[[gnu::always_inline]] inline bool AnyAtLeast(const float* __restrict p, int n, float bound) {
+  int any = 0;
+  for (int i = 0; i < n; ++i) any |= p[i] >= bound;
+  return any != 0;
+}
+
 // TextureHiddenRow's pixels from `at` to at + n.
 [[gnu::always_inline]] inline void TextureHiddenPixels(int at, int n,
                                                        const WindowSums::Columns& columns,
@@ -134,9 +141,10 @@ HANDPOSE_VECTOR_CLONES
 void TextureHiddenRow(int n, const WindowSums::Columns& columns, const float* mb, const float* vb,
                       float per_pixel, float min_var, float max_ncc2, uint8_t* weak) {
   InOverlappingBlocks(n, [&](int at, int count) {
-    // Inside the hand most pixels are weak already, and the test could only
-    // set them: a block of those is skipped.
-    if (!AllSet(weak + at, count)) {
+    // The test could only set pixels, and only over a textured background: a
+    // block inside the hand (most pixels weak already) or over a plain
+    // background (most of a smooth one, whose texture is a few edges) is skipped.
+    if (!AllSet(weak + at, count) && AnyAtLeast(vb + at, count, min_var)) {
       TextureHiddenPixels(at, count, columns, mb, vb, per_pixel, min_var, max_ncc2, weak);
     }
   });
