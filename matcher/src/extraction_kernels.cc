@@ -381,28 +381,9 @@ WindowSums::Columns WindowSums::NextColumns() {
 
 namespace {
 
-// The passes of WindowMax7x7 and CoreWindowSums, each over n elements of rows
-// laid end to end `stride` apart: along the rows (over a padded copy), then
-// down the columns (`in` at the window's first row).
-HANDPOSE_VECTOR_CLONES
-void AlongRowsMax7(int n, const float* __restrict padded, float* __restrict out) {
-  // The taps written out: as a loop over them GCC vectorises none of this.
-  for (int i = 0; i < n; ++i) {
-    const float* p = padded + i;
-    out[i] = std::max(std::max(std::max(p[0], p[1]), std::max(p[2], p[3])),
-                      std::max(std::max(p[4], p[5]), p[6]));
-  }
-}
-
-HANDPOSE_VECTOR_CLONES
-void DownColumnsMax7(int n, const float* __restrict in, int stride, float* __restrict out) {
-  for (int i = 0; i < n; ++i) {
-    float m = in[i];
-    for (int d = 1; d < 7; ++d) m = std::max(m, in[i + d * stride]);
-    out[i] = m;
-  }
-}
-
+// The passes of CoreWindowSums, each over n elements of rows laid end to end
+// `stride` apart: along the rows (over a padded copy), then down the columns
+// (`in` at the window's first row).
 HANDPOSE_VECTOR_CLONES
 void AlongRowsMin5(int n, const uint8_t* __restrict padded, uint8_t* __restrict out) {
   for (int i = 0; i < n; ++i) {
@@ -464,38 +445,34 @@ void ByRows(int h, int radius, const Inner& inner, const Edge& edge) {
 
 }  // namespace
 
-void WindowMax7x7::Reserve(cv::Size most) {
-  const size_t n = static_cast<size_t>(most.height) * (most.width + 2 * kRadius);
-  for (auto* v : {&padded_, &rows_, &out_}) v->resize(n);
-}
-
-void WindowMax7x7::Compute(const cv::Mat& src, const cv::Rect& area) {
-  area_ = area;
-  const int w = area.width, h = area.height, r = kRadius;
-  stride_ = w + 2 * r;
-  const size_t n = static_cast<size_t>(h) * stride_;
-  padded_.assign(n, -std::numeric_limits<float>::infinity());
-  rows_.resize(n);
-  out_.resize(n);
-  for (int y = 0; y < h; ++y) {
-    std::copy_n(src.ptr<float>(area.y + y) + area.x, w, &padded_[y * stride_ + r]);
+HANDPOSE_VECTOR_CLONES
+void WindowMaxima7x7(const cv::Mat& src, const cv::Rect& area, std::span<const cv::Point> points,
+                     float* out) {
+  typedef float Floats8 __attribute__((vector_size(32)));
+  constexpr float kNone = -std::numeric_limits<float>::infinity();
+  for (size_t i = 0; i < points.size(); ++i) {
+    const cv::Point p = points[i];
+    const int x0 = std::max(p.x - 3, area.x), x1 = std::min(p.x + 4, area.br().x);
+    const int y0 = std::max(p.y - 3, area.y), y1 = std::min(p.y + 4, area.br().y);
+    float m = kNone;
+    if (x1 - x0 == 7 && x0 + 8 <= src.cols) {
+      // The window's 7 columns and the one past them, a row a load; that
+      // lane is dropped at the end.
+      Floats8 rows = Floats8{} + kNone;
+      for (int y = y0; y < y1; ++y) {
+        Floats8 v;
+        __builtin_memcpy(&v, src.ptr<float>(y) + x0, sizeof v);
+        rows = rows < v ? v : rows;
+      }
+      for (int k = 0; k < 7; ++k) m = std::max(m, rows[k]);
+    } else {
+      for (int y = y0; y < y1; ++y) {
+        const float* row = src.ptr<float>(y);
+        for (int x = x0; x < x1; ++x) m = std::max(m, row[x]);
+      }
+    }
+    out[i] = m;
   }
-  // A row's last 2r elements are its padding: their maxima are never read.
-  AlongRowsMax7(static_cast<int>(n) - 2 * r, padded_.data(), rows_.data());
-  ByRows(
-      h, r,
-      [&](int y, int rows) {
-        DownColumnsMax7(rows * stride_, &rows_[(y - r) * stride_], stride_, &out_[y * stride_]);
-      },
-      [&](int y) {
-        float* o = &out_[y * stride_];
-        const int from = std::max(y - r, 0), to = std::min(y + r + 1, h);
-        std::copy_n(&rows_[from * stride_], w, o);
-        for (int k = from + 1; k < to; ++k) {
-          const float* row = &rows_[k * stride_];
-          for (int x = 0; x < w; ++x) o[x] = std::max(o[x], row[x]);
-        }
-      });
 }
 
 void CoreWindowSums::Reserve(cv::Size most) {

@@ -139,35 +139,20 @@ class WindowSums {
 void TextureHiddenRow(int n, const WindowSums::Columns& columns, const float* mb, const float* vb,
                       float per_pixel, float min_var, float max_ncc2, uint8_t* weak);
 
+// The largest value of a float image (no NaN) in the 7x7 window round each
+// of `points`, the window cut to `area` (which holds them): what cv::dilate of
+// src(area) by a 7x7 rectangle with BORDER_CONSTANT | BORDER_ISOLATED gives
+// there, bit for bit. Into out[i] for points[i]. TrimRim asks this at about a
+// thousand outline pixels a frame: a window each costs less than filtering
+// the area they lie in.
+void WindowMaxima7x7(const cv::Mat& src, const cv::Rect& area, std::span<const cv::Point> points,
+                     float* out);
+
 // The filters below run their passes over the rows of their area laid end to
 // end in one array, each pass one long loop: the areas are a hundred pixels
 // wide, and a loop that short spends most of its time on its tail (nor
 // OpenCV's filter engine, which costs more to set up than such an area takes
 // to filter).
-
-// The largest value of a float image in the 7x7 window round each pixel of an
-// area, the window cut to the area: cv::dilate of src(area) by a 7x7
-// rectangle with BORDER_CONSTANT | BORDER_ISOLATED, bit for bit.
-class WindowMax7x7 {
- public:
-  // Makes room for areas up to `most` (a frame) and touches it: Compute then
-  // allocates nothing and faults in no page (a frame-sized array is larger
-  // than the allocator keeps, and a new one costs a page fault every 4 KiB).
-  void Reserve(cv::Size most);
-  void Compute(const cv::Mat& src, const cv::Rect& area);
-  // At p (frame coordinates, inside the area).
-  float At(cv::Point p) const {
-    return out_[static_cast<size_t>(p.y - area_.y) * stride_ + (p.x - area_.x)];
-  }
-
- private:
-  static constexpr int kRadius = 3;
-  cv::Rect area_;
-  int stride_ = 0;  // a row of the arrays: the area's width and the window's padding
-  // The area's rows padded with -inf; their maxima along the rows; then down
-  // the columns.
-  std::vector<float> padded_, rows_, out_;
-};
 
 // The hand's core and, round pixels of a box, its pixels and their colours.
 // The core is the mask's pixels whose 5x5 window is all set: cv::erode of
@@ -184,7 +169,9 @@ class CoreWindowSums {
   static constexpr int kRadius = 2;  // the window's half side
   static constexpr int kLanes = 4;   // a pixel's sums: the core's pixels, blue, green, red
 
-  // Room for boxes up to `most` (a frame), as WindowMax7x7::Reserve.
+  // Makes room for boxes up to `most` (a frame) and touches it: Compute then
+  // allocates nothing and faults in no page (a frame-sized array is larger
+  // than the allocator keeps, and a new one costs a page fault every 4 KiB).
   void Reserve(cv::Size most);
   // `mask` is the frame's (0 or 255), `bgr` the frame.
   void Compute(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& box);

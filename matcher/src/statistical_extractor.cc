@@ -131,9 +131,9 @@ class StatisticalExtractor : public HandExtractor {
   // (whose background differs from the hand) stay.
   static constexpr double kHoleColourMatch = 12.0;
   static constexpr int kTrimPasses = 3;  // TrimRim's
-  // TrimRim's windows are computed band by band of kTrimBandRows rows, each
-  // over the columns the mask spans in it; a power of two, as TrimBand is
-  // asked twice a candidate.
+  // TrimRim's core sums are computed band by band of kTrimBandRows rows,
+  // each over the columns the mask spans in it; a power of two, as TrimBand
+  // is asked for each faint candidate.
   static constexpr int kTrimBandShift = 5;
   static constexpr int kTrimBandRows = 1 << kTrimBandShift;
   // Bands are used when their work is at most this share of the box's: each
@@ -178,13 +178,13 @@ class StatisticalExtractor : public HandExtractor {
   // background, the frame's brightness.
   cv::Mat strong_, weak_, distance_, brightness_, majority_;
   // TrimRim's, per band of kTrimBandRows rows of the kept box (TrimBand()):
-  // the largest distance_ of each pixel's 7x7 window; the mask two pixels in
-  // from its outline (the core) and its sums round each pixel.
-  std::vector<WindowMax7x7> nearby_;
+  // the mask two pixels in from its outline (the core) and its sums round
+  // each pixel.
   std::vector<CoreWindowSums> core_sums_;
   std::vector<cv::Rect> trim_bands_;  // TrimBands's: per band, the mask's columns (or empty)
   int band_shift_ = kTrimBandShift;   // and log2 of their rows (16 when one band: the box)
   std::vector<cv::Point> candidates_, band_outline_, faint_, trimmed_;  // TrimRim's, reused
+  std::vector<float> nearby_;  // TrimRim's: the largest distance_ round each candidate
   // The background's brightness, its window mean and variance; where it is textured.
   cv::Mat bg_lum_, bg_lum_mean_, bg_lum_var_;
   cv::Rect textured_box_;
@@ -214,16 +214,10 @@ StatisticalExtractor::StatisticalExtractor(const ExtractorOptions& options,
   // At their largest once here: grown as the hand's box grows, they would
   // fault their pages in again each time.
   const int bands = (size_.height + kTrimBandRows - 1) / kTrimBandRows;
-  nearby_.resize(bands);
   core_sums_.resize(bands);
-  // A band's windows reach 3 rows past it (WindowMax7x7), its sums 2; the
-  // first may be the whole box.
-  nearby_[0].Reserve(size_);
+  // A band's sums reach 2 rows past it; the first may be the whole box.
   core_sums_[0].Reserve(size_);
-  for (int i = 1; i < bands; ++i) {
-    nearby_[i].Reserve({size_.width, kTrimBandRows + 6});
-    core_sums_[i].Reserve({size_.width, kTrimBandRows + 4});
-  }
+  for (int i = 1; i < bands; ++i) core_sums_[i].Reserve({size_.width, kTrimBandRows + 4});
 }
 
 void StatisticalExtractor::Precompute(const cv::Mat& mean, const cv::Mat& spread) {
@@ -544,8 +538,9 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   // pass trimmed.
   const cv::Rect& box = kept_box_;
   if (box.empty()) return;
-  // The outline and the windows band by band of rows (TrimBands).
-  const cv::Rect near = Grown(box, 2) & work_;  // distance_ is this frame's there only
+  // The outline and the core's sums band by band of rows (TrimBands); the
+  // distances' windows are cut to where distance_ is this frame's.
+  const cv::Rect near = Grown(box, 2) & work_;
   TrimBands();
   candidates_.clear();
   for (size_t i = 0; i < trim_bands_.size(); ++i) {
@@ -554,8 +549,6 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
     // The frame's edge does not make an outline: past it counts as set.
     OutlinePixels(*mask, band, &band_outline_);
     candidates_.insert(candidates_.end(), band_outline_.begin(), band_outline_.end());
-    // "Nearby" once for all passes: the window's maximum filter.
-    nearby_[i].Compute(distance_, Grown(band, 3) & near);
     core_sums_[i].Compute(bgr, *mask, Grown(band, CoreWindowSums::kRadius) & box);
   }
   // The passes without a branch on a pixel's tests: about half the
@@ -573,12 +566,14 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
     if (pass > 0) unmark();
     faint_.resize(candidates_.size());
+    nearby_.resize(candidates_.size());
+    WindowMaxima7x7(distance_, near, candidates_, nearby_.data());
     size_t faint = 0;
-    for (const cv::Point& p : candidates_) {
+    for (size_t i = 0; i < candidates_.size(); ++i) {
       // d < share^2 x the window's maximum (squared distances, so the share squared).
+      const cv::Point p = candidates_[i];
       faint_[faint] = p;
-      faint += OnOutline(*mask, p) &
-               (nearby_[TrimBand(p.y)].At(p) > distance_.at<float>(p) * faint_factor);
+      faint += OnOutline(*mask, p) & (nearby_[i] > distance_.at<float>(p) * faint_factor);
     }
     trimmed_.resize(faint);
     size_t trimmed = 0;

@@ -204,22 +204,27 @@ TEST(WindowSums, AreTheBoxFiltersOfAAaAndAb) {
   }
 }
 
-TEST(WindowMax7x7, IsTheIsolatedDilation) {
+TEST(WindowMaxima7x7, AreTheIsolatedDilation) {
+  // Every pixel of each area, as points: those whose window the area cuts
+  // and those near the image's right edge (the vector path reads a column
+  // past the window) included.
   const cv::Size size(70, 50);
   cv::Mat src(size, CV_32FC1);
   cv::RNG(5).fill(src, cv::RNG::UNIFORM, 0, 1000);
-  WindowMax7x7 window;
   for (const cv::Rect& area : {cv::Rect({}, size), cv::Rect(0, 0, 9, 50), cv::Rect(13, 4, 40, 30),
                                cv::Rect(60, 45, 10, 5), cv::Rect(20, 20, 1, 1)}) {
     cv::Mat want;
     cv::dilate(src(area), want, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}), {-1, -1}, 1,
                cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
-    window.Compute(src, area);
+    std::vector<cv::Point> points;
     for (int y = 0; y < area.height; ++y) {
-      for (int x = 0; x < area.width; ++x) {
-        ASSERT_EQ(window.At(area.tl() + cv::Point(x, y)), want.at<float>(y, x))
-            << "area " << area << " at " << cv::Point(x, y);
-      }
+      for (int x = 0; x < area.width; ++x) points.push_back(area.tl() + cv::Point(x, y));
+    }
+    std::vector<float> got(points.size());
+    WindowMaxima7x7(src, area, points, got.data());
+    for (size_t i = 0; i < points.size(); ++i) {
+      const cv::Point at = points[i] - area.tl();
+      ASSERT_EQ(got[i], want.at<float>(at)) << "area " << area << " at " << at;
     }
   }
 }
