@@ -137,7 +137,7 @@ class StatisticalExtractor : public HandExtractor {
   static constexpr int kTrimBandShift = 5;
   static constexpr int kTrimBandRows = 1 << kTrimBandShift;
   // Bands are used when their work is at most this share of the box's: each
-  // costs a call of every kernel and its windows' overlap.
+  // costs a call of every kernel and its sums' overlap.
   static constexpr double kMaxBandShare = 0.7;
   static constexpr uint8_t kQueued = 254;    // TrimRim's mark of a queued candidate (set)
   static constexpr int kAdaptRowStride = 8;  // Adapt updates every 8th row a frame
@@ -606,9 +606,9 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
 }
 
 void StatisticalExtractor::TrimBands() {
-  // The outline and the windows band by band of rows, over the columns the
-  // mask spans in each, when that is less work than the box: a forearm
-  // entering from a corner leaves most of the box empty, and the windows are
+  // The outline and the core's sums band by band of rows, over the columns
+  // the mask spans in each, when that is less work than the box: a forearm
+  // entering from a corner leaves most of the box empty, and the sums are
   // read at the mask's pixels only. A window round a pixel of a band is
   // inside the band's area but where the box's own would cut it, so it holds
   // what the box's would.
@@ -624,7 +624,8 @@ void StatisticalExtractor::TrimBands() {
       to = std::max(to, kept_runs_[run].to);
     }
     trim_bands_.push_back(to > from ? cv::Rect(from, y, to - from, band_end - y) : cv::Rect());
-    // The windows' rows and columns past a band are work too.
+    // The rows and columns past a band are work too (the sums reach 2, and
+    // a band costs a call of each kernel: 3 a side timed best).
     if (to > from) band_area += (to - from + 6) * (band_end - y + 6);
   }
   band_shift_ = kTrimBandShift;
