@@ -5,12 +5,15 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "handpose/core/union_find.h"
 
 namespace handpose {
 namespace {
 
-constexpr uint64_t kOnes = 0x0101010101010101ull;
 constexpr uint64_t kHighs = 0x8080808080808080ull;
 constexpr uint64_t kLows = 0x7f7f7f7f7f7f7f7full;
 
@@ -20,31 +23,21 @@ uint64_t Load8(const uint8_t* p) {
   return v;
 }
 
-// The high bit of each byte of v that is zero, up to and including the first
-// such byte (above it, the classic test may mark more): its lowest set bit
-// finds the first zero byte (little-endian).
-uint64_t ZeroBytes(uint64_t v) { return (v - kOnes) & ~v & kHighs; }
-
 // The high bit of each byte of v that is not zero, exactly.
 uint64_t NonZeroBytes(uint64_t v) { return (((v & kLows) + kLows) | v) & kHighs; }
 
-// The first byte at or after x (before `width`) that is set (kSet) or unset;
-// `width` if none. Eight bytes a step, the step's first match by its bit
-// position; a search for a set byte first skips 32 unset bytes a step, since
-// most of a frame's mask is background.
-template <bool kSet>
-int FindByte(const uint8_t* p, int x, int width) {
-  if constexpr (kSet) {
-    for (; x + 32 <= width; x += 32) {
-      if ((Load8(p + x) | Load8(p + x + 8) | Load8(p + x + 16) | Load8(p + x + 24)) != 0) break;
-    }
+// The first set byte at or after x (before `width`); `width` if none. 32
+// unset bytes a step first, since most of a frame's mask is background, then
+// eight, the step's first match by its bit position.
+int FindSetByte(const uint8_t* p, int x, int width) {
+  for (; x + 32 <= width; x += 32) {
+    if ((Load8(p + x) | Load8(p + x + 8) | Load8(p + x + 16) | Load8(p + x + 24)) != 0) break;
   }
   for (; x + 8 <= width; x += 8) {
-    const uint64_t v = Load8(p + x);
-    const uint64_t hits = kSet ? NonZeroBytes(v) : ZeroBytes(v);
+    const uint64_t hits = NonZeroBytes(Load8(p + x));
     if (hits != 0) return x + std::countr_zero(hits) / 8;
   }
-  while (x < width && (p[x] != 0) != kSet) ++x;
+  while (x < width && p[x] == 0) ++x;
   return x;
 }
 
@@ -59,14 +52,54 @@ int FindLastSetByte(const uint8_t* p, int x) {
   return x - 1;
 }
 
-// Appends row y's runs; eight pixels a step through stretches of one value,
-// which is most of a mask.
-void AppendRowRuns(const uint8_t* p, int width, int y, std::vector<PixelRun>* runs) {
-  for (int x = FindByte<true>(p, 0, width); x < width; x = FindByte<true>(p, x, width)) {
-    const int from = x;
-    x = FindByte<false>(p, x, width);
-    runs->push_back({y, from, x, 0});
+// Bit i: whether byte i of the 64 from p is set (non-zero).
+uint64_t SetBits64(const uint8_t* p) {
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  uint64_t unset = 0;
+  for (int k = 0; k < 4; ++k) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * k));
+    const int bits = _mm_movemask_epi8(_mm_cmpeq_epi8(v, zero));
+    unset |= static_cast<uint64_t>(static_cast<uint16_t>(bits)) << (16 * k);
   }
+  return ~unset;
+#else
+  // Each byte's flag (its lowest bit) gathered into the top byte by a multiply.
+  uint64_t set = 0;
+  for (int k = 0; k < 8; ++k) {
+    const uint64_t flags = NonZeroBytes(Load8(p + 8 * k)) >> 7;
+    set |= ((flags * 0x0102040810204080ull) >> 56) << (8 * k);
+  }
+  return set;
+#endif
+}
+
+// Appends row y's runs. The row as bits, 64 pixels a step; a run starts or
+// ends where a pixel differs from the one before it, and those are found a
+// bit at a time: the cost goes with the runs, not with their lengths.
+void AppendRowRuns(const uint8_t* p, int width, int y, std::vector<PixelRun>* runs) {
+  int from = -1;  // the open run's first column (-1: none)
+  for (int x = 0; x < width; x += 64) {
+    const int n = std::min(64, width - x);
+    uint64_t set;
+    if (n == 64) {
+      set = SetBits64(p + x);
+    } else {  // the row's last pixels, unset past its end: a run open there ends at it
+      uint8_t tail[64] = {};
+      std::memcpy(tail, p + x, static_cast<size_t>(n));
+      set = SetBits64(tail);
+    }
+    for (uint64_t edges = set ^ ((set << 1) | (from >= 0)); edges != 0; edges &= edges - 1) {
+      const int at = x + std::countr_zero(edges);
+      if (from < 0) {
+        from = at;
+      } else {
+        runs->push_back({y, from, at, 0});
+        from = -1;
+      }
+    }
+  }
+  if (from >= 0) runs->push_back({y, from, width, 0});  // set up to the row's end
 }
 
 }  // namespace
@@ -84,7 +117,7 @@ cv::Rect SetPixelsBox(const cv::Mat& binary) {
   int top = -1, bottom = -1, left = binary.cols, right = -1;
   for (int y = 0; y < binary.rows; ++y) {
     const uint8_t* p = binary.ptr<uint8_t>(y);
-    const int first = FindByte<true>(p, 0, binary.cols);
+    const int first = FindSetByte(p, 0, binary.cols);
     if (first == binary.cols) continue;
     if (top < 0) top = y;
     bottom = y;

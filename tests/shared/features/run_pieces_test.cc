@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <array>
 #include <map>
 #include <random>
 
@@ -36,8 +37,11 @@ TEST(RunPieces, SamePiecesAsPixelLabelling) {
   std::mt19937 rng(7);
   RunPieces pieces;  // reused across images, as the callers do
   for (int trial = 0; trial < 60; ++trial) {
-    // Wide and sparse ones too: the search skips 32 unset pixels a step.
-    const cv::Size size(1 + static_cast<int>(rng() % 200), 1 + static_cast<int>(rng() % 40));
+    // Wide and sparse ones too; widths at and round the 64-pixel steps of
+    // a row first.
+    const std::array<int, 5> steps{63, 64, 65, 128, 129};
+    const int width = trial < 5 ? steps[trial] : 1 + static_cast<int>(rng() % 200);
+    const cv::Size size(width, 1 + static_cast<int>(rng() % 40));
     const double density = trial % 5 == 0 ? 0.005 : 0.1 + 0.8 * (trial % 10) / 9.0;
     const cv::Mat mask = RandomMask(&rng, size, density);
     cv::Mat labels;
