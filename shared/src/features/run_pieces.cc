@@ -74,17 +74,21 @@ uint64_t SetBits64(const uint8_t* p) {
 #endif
 }
 
-// Appends row y's runs. The row as bits, 64 pixels a step; a run starts or
-// ends where a pixel differs from the one before it, and those are found a
-// bit at a time: the cost goes with the runs, not with their lengths.
-void AppendRowRuns(const uint8_t* p, int width, int y, std::vector<PixelRun>* runs) {
+// Appends row y's runs; `end` is the end of the image's memory (the bytes
+// past a row up to it may be read). The row as bits, 64 pixels a step; a run
+// starts or ends where a pixel differs from the one before it, and those are
+// found a bit at a time: the cost goes with the runs, not with their lengths.
+void AppendRowRuns(const uint8_t* p, int width, const uint8_t* end, int y,
+                   std::vector<PixelRun>* runs) {
   int from = -1;  // the open run's first column (-1: none)
   for (int x = 0; x < width; x += 64) {
     const int n = std::min(64, width - x);
     uint64_t set;
-    if (n == 64) {
-      set = SetBits64(p + x);
-    } else {  // the row's last pixels, unset past its end: a run open there ends at it
+    if (end - (p + x) >= 64) {
+      // The row's last pixels with what follows them, which does not count:
+      // unset past the row's end, a run open there ends at it.
+      set = SetBits64(p + x) & (n == 64 ? ~uint64_t{0} : (uint64_t{1} << n) - 1);
+    } else {  // the image's last bytes
       uint8_t tail[64] = {};
       std::memcpy(tail, p + x, static_cast<size_t>(n));
       set = SetBits64(tail);
@@ -131,7 +135,9 @@ cv::Rect SetPixelsBox(const cv::Mat& binary) {
 void FindRuns(const cv::Mat& binary, std::vector<PixelRun>* runs) {
   CV_Assert(binary.type() == CV_8UC1);
   runs->clear();
-  for (int y = 0; y < binary.rows; ++y) AppendRowRuns(binary.ptr<uint8_t>(y), binary.cols, y, runs);
+  for (int y = 0; y < binary.rows; ++y) {
+    AppendRowRuns(binary.ptr<uint8_t>(y), binary.cols, binary.dataend, y, runs);
+  }
 }
 
 void FindRunPieces(const cv::Mat& binary, RunPieces* out) {
@@ -142,7 +148,7 @@ void FindRunPieces(const cv::Mat& binary, RunPieces* out) {
   size_t previous = 0;  // the first run of the row above
   for (int y = 0; y < binary.rows; ++y) {
     const size_t current = runs.size();
-    AppendRowRuns(binary.ptr<uint8_t>(y), binary.cols, y, &runs);
+    AppendRowRuns(binary.ptr<uint8_t>(y), binary.cols, binary.dataend, y, &runs);
     parent.resize(runs.size());
     for (size_t i = current; i < runs.size(); ++i) parent[i] = static_cast<int>(i);
     // A run above touches this one when they overlap or meet at a corner.
