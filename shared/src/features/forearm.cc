@@ -8,6 +8,7 @@
 #include <ranges>
 #include <vector>
 
+#include "byte_scan.h"
 #include "handpose/core/error.h"
 #include "handpose/features/outer_border.h"
 
@@ -225,11 +226,8 @@ HandRegion CutAtWrist(const ForearmInclination& forearm, const HandRegion& regio
     if (top < 0) top = y;
     bottom = y;
     // The row's first and last set pixels (it has some).
-    int first = from, last = to - 1;
-    while (row[first] == 0) ++first;
-    while (row[last] == 0) --last;
-    left = std::min(left, first);
-    right = std::max(right, last);
+    left = std::min(left, FindSetByte(row, from, to));
+    right = std::max(right, FindLastSetByte(row, to));
   }
   if (hand.area == 0) return hand;
   // The hand side cropped to its pixels with a border of background, inside the region's mask.
