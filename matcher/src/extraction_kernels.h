@@ -148,12 +148,6 @@ void TextureHiddenRow(int n, const WindowSums::Columns& columns, const float* mb
 void WindowMaxima7x7(const cv::Mat& src, const cv::Rect& area, std::span<const cv::Point> points,
                      float* out);
 
-// The filters below run their passes over the rows of their area laid end to
-// end in one array, each pass one long loop: the areas are a hundred pixels
-// wide, and a loop that short spends most of its time on its tail (nor
-// OpenCV's filter engine, which costs more to set up than such an area takes
-// to filter).
-
 // The hand's core and, round pixels of a box, its pixels and their colours.
 // The core is the mask's pixels whose 5x5 window is all set: cv::erode of
 // mask(box) by a 5x5 rectangle, which reads the pixels round the box (past
@@ -164,6 +158,10 @@ void WindowMaxima7x7(const cv::Mat& src, const cv::Rect& area, std::span<const c
 // pixel are four 16-bit lanes side by side (a window holds at most 25 x 255,
 // so no lane carries into the next), read as one 64-bit word, and a window
 // is 5 words added. Integer sums: the same as pixel by pixel, bit for bit.
+// The filters run their passes over the box's rows laid end to end in one
+// array, each pass one long loop: the boxes are a hundred pixels wide, and a
+// loop that short spends most of its time on its tail (nor OpenCV's filter
+// engine, which costs more to set up than such a box takes to filter).
 class CoreWindowSums {
  public:
   static constexpr int kRadius = 2;  // the window's half side
