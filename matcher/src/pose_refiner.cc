@@ -120,7 +120,7 @@ void PoseRefiner::BuildMoves() {
       const bool moves = moved[tri[0]] || moved[tri[1]] || moved[tri[2]];
       std::vector<uint32_t>& part = moves ? groups_[g].moving : groups_[g].still;
       part.insert(part.end(), tri, tri + 3);
-      for (int k = 0; k < 3 && moves; ++k) drawn[tri[k]] = true;
+      if (moves) drawn[tri[0]] = drawn[tri[1]] = drawn[tri[2]] = true;
     }
     for (size_t v = 0; v < drawn.size(); ++v) {
       if (drawn[v]) groups_[g].moving_vertices.push_back(static_cast<uint32_t>(v));
