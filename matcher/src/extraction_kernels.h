@@ -79,9 +79,8 @@ struct Holes {
 void FindHoles(const std::vector<PixelRun>& runs, const cv::Rect& area, Holes* holes);
 
 // Whether p is on the outline of the binary image `mask`: set, with a
-// 4-neighbour not set; past the image's edge counts as set. Without a branch
-// (TrimRim asks it of pixels about half of which are): a neighbour past the
-// edge is clamped to p itself.
+// 4-neighbour not set; past the image's edge counts as set: a neighbour past
+// the edge is clamped to p itself.
 inline bool OnOutline(const cv::Mat& mask, cv::Point p) {
   const int left = std::max(p.x - 1, 0), right = std::min(p.x + 1, mask.cols - 1);
   const int up = std::max(p.y - 1, 0), down = std::min(p.y + 1, mask.rows - 1);

@@ -568,12 +568,14 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
     faint_.resize(candidates_.size());
     nearby_.resize(candidates_.size());
     WindowMaxima7x7(distance_, near, candidates_, nearby_.data());
+    // Every candidate is on the outline: the first pass's are the outline, a
+    // later pass's are set and beside a pixel the pass before trimmed.
     size_t faint = 0;
     for (size_t i = 0; i < candidates_.size(); ++i) {
       // d < share^2 x the window's maximum (squared distances, so the share squared).
       const cv::Point p = candidates_[i];
       faint_[faint] = p;
-      faint += OnOutline(*mask, p) & (nearby_[i] > distance_.at<float>(p) * faint_factor);
+      faint += nearby_[i] > distance_.at<float>(p) * faint_factor;
     }
     trimmed_.resize(faint);
     size_t trimmed = 0;
