@@ -560,8 +560,13 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   // The next pass's candidates are marked in the mask as they are queued
   // (kQueued, set for every test), so that a pixel beside two trimmed ones is
   // tested once; set again before their pass.
+  // The mask's pixels through a pointer and step held here: a byte's store
+  // may alias anything, so that the compiler would read them again after each.
+  uint8_t* const mask_data = mask->data;
+  const size_t mask_step = mask->step;
+  const auto pixel = [&](cv::Point p) -> uint8_t& { return mask_data[p.y * mask_step + p.x]; };
   const auto unmark = [&] {
-    for (const cv::Point& p : candidates_) mask->at<uint8_t>(p) = 255;
+    for (const cv::Point& p : candidates_) pixel(p) = 255;
   };
   for (int pass = 0; pass < kTrimPasses && !candidates_.empty(); ++pass) {
     if (pass > 0) unmark();
@@ -585,20 +590,21 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
       trimmed += !(HandShare(bgr, ig, faint_[i]) >= kMinHandShare);
     }
     trimmed_.resize(trimmed);
-    for (const cv::Point& p : trimmed_) mask->at<uint8_t>(p) = 0;
+    for (const cv::Point& p : trimmed_) pixel(p) = 0;
     candidates_.resize(4 * trimmed_.size());
+    cv::Point* const queued = candidates_.data();
+    const int left = box.x, right = box.br().x - 1, top = box.y, bottom = box.br().y - 1;
     size_t next = 0;
     for (const cv::Point& p : trimmed_) {
       for (const cv::Point& q :
            {p + cv::Point(1, 0), p - cv::Point(1, 0), p + cv::Point(0, 1), p - cv::Point(0, 1)}) {
         // Read inside the box whatever q is; kept when q is in it, set and
         // not queued yet.
-        const cv::Point in(std::clamp(q.x, box.x, box.br().x - 1),
-                           std::clamp(q.y, box.y, box.br().y - 1));
-        uint8_t& m = mask->at<uint8_t>(in);
+        const cv::Point in(std::clamp(q.x, left, right), std::clamp(q.y, top, bottom));
+        uint8_t& m = pixel(in);
         const bool queue = (q == in) & (m == 255);
         m -= queue * (255 - kQueued);
-        candidates_[next] = q;
+        queued[next] = q;
         next += queue;
       }
     }
