@@ -10,6 +10,11 @@
 #include "handpose/core/error.h"
 #include "handpose/core/vector_clones.h"
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define HANDPOSE_MASKED_SPANS
+#endif
+
 namespace handpose {
 namespace {
 
@@ -28,7 +33,7 @@ inline float Cross(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eig
 // and many rows of a thin triangle hold no pixel centre: where 16 bytes from
 // p are inside the row, they are ORed with n set bytes, without a branch on
 // n (which is random from one row to the next); otherwise memset.
-inline void SetSpan(uint8_t* p, int n, const uint8_t* end) {
+[[gnu::always_inline]] inline void SetSpan(uint8_t* p, int n, const uint8_t* end) {
   if (n > 16 || end - p < 16) {
     if (n > 0) std::memset(p, 255, static_cast<size_t>(n));
     return;
@@ -42,6 +47,63 @@ inline void SetSpan(uint8_t* p, int n, const uint8_t* end) {
   word[1] |= high;
   std::memcpy(p, word, sizeof word);
 }
+
+// The box of spans set, grown by each row's span without a branch on
+// whether it is empty (x1 < x0).
+struct SpansBox {
+  explicit SpansBox(cv::Size size) : left(size.width), top(size.height) {}
+  [[gnu::always_inline]] void Add(int y, int x0, int x1) {
+    const bool set = x0 <= x1;
+    left = std::min(left, set ? x0 : left);
+    right = std::max(right, set ? x1 : right);
+    top = std::min(top, set ? y : top);
+    bottom = std::max(bottom, set ? y : bottom);
+  }
+  cv::Rect Rect() const {
+    return right < left ? cv::Rect() : cv::Rect(left, top, right - left + 1, bottom - top + 1);
+  }
+  int left, right = -1, top, bottom = -1;
+};
+
+// Each of the n listed rows' span set in `mask` (SetSpan); returns their box.
+cv::Rect SetSpans(size_t n, const int* y, const int* x0, const int* x1, cv::Mat* mask) {
+  uint8_t* const data = mask->data;
+  const size_t step = mask->step;
+  const int width = mask->cols;
+  SpansBox box(mask->size());
+  for (size_t i = 0; i < n; ++i) {
+    uint8_t* row = data + y[i] * step;
+    SetSpan(row + x0[i], x1[i] - x0[i] + 1, row + width);
+    box.Add(y[i], x0[i], x1[i]);
+  }
+  return box.Rect();
+}
+
+#ifdef HANDPOSE_MASKED_SPANS
+// The same with AVX-512's byte-masked stores: a span of up to 32 pixels in
+// one store of exactly its bytes, not a load and a store of 16. Neighbouring
+// triangles' spans meet in a row, and a load of bytes that the last store
+// wrote in part waits for that store to reach the cache.
+[[gnu::target("avx512bw,avx512vl,bmi2")]] cv::Rect SetSpansMasked(size_t n, const int* y,
+                                                                  const int* x0, const int* x1,
+                                                                  cv::Mat* mask) {
+  uint8_t* const data = mask->data;
+  const size_t step = mask->step;
+  SpansBox box(mask->size());
+  for (size_t i = 0; i < n; ++i) {
+    uint8_t* p = data + y[i] * step + x0[i];
+    const int count = x1[i] - x0[i] + 1;
+    if (count > 32) {
+      std::memset(p, 255, static_cast<size_t>(count));
+    } else {
+      const __mmask32 bytes = _bzhi_u32(~0u, static_cast<unsigned>(std::max(count, 0)));
+      _mm256_mask_storeu_epi8(p, bytes, _mm256_set1_epi8(-1));
+    }
+    box.Add(y[i], x0[i], x1[i]);
+  }
+  return box.Rect();
+}
+#endif
 
 // A triangle's rows are filled in three passes over all the triangles drawn:
 // the rows each front face covers, with its edges, are listed; the span of
@@ -213,19 +275,14 @@ cv::Rect SilhouetteRasterizer::Draw(const PosedMesh& mesh, const std::vector<uin
   ListRows(faces_, triangles, projected_, n, rows_.y.data(), rows_.values.data());
   RowSpans(static_cast<int>(n), mask->cols, rows_.y.data(), rows_.values.data(), n, rows_.x0.data(),
            rows_.x1.data());
-  // The box of the spans set, without a branch on whether a row's is empty.
-  int left = mask->cols, right = -1, top = mask->rows, bottom = -1;
-  for (size_t i = 0; i < n; ++i) {
-    uint8_t* row = mask->ptr<uint8_t>(rows_.y[i]);
-    const int x0 = rows_.x0[i], x1 = rows_.x1[i];
-    SetSpan(row + x0, x1 - x0 + 1, row + mask->cols);
-    const bool set = x0 <= x1;
-    left = std::min(left, set ? x0 : left);
-    right = std::max(right, set ? x1 : right);
-    top = std::min(top, set ? rows_.y[i] : top);
-    bottom = std::max(bottom, set ? rows_.y[i] : bottom);
+#ifdef HANDPOSE_MASKED_SPANS
+  static const bool masked_stores =
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+  if (masked_stores) {
+    return SetSpansMasked(n, rows_.y.data(), rows_.x0.data(), rows_.x1.data(), mask);
   }
-  return right < left ? cv::Rect() : cv::Rect(left, top, right - left + 1, bottom - top + 1);
+#endif
+  return SetSpans(n, rows_.y.data(), rows_.x0.data(), rows_.x1.data(), mask);
 }
 
 }  // namespace handpose
