@@ -53,11 +53,14 @@ inline float Cross(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eig
 struct SpansBox {
   explicit SpansBox(cv::Size size) : left(size.width), top(size.height) {}
   [[gnu::always_inline]] void Add(int y, int x0, int x1) {
-    const bool set = x0 <= x1;
-    left = std::min(left, set ? x0 : left);
-    right = std::max(right, set ? x1 : right);
-    top = std::min(top, set ? y : top);
-    bottom = std::max(bottom, set ? y : bottom);
+    // An empty row's ends replaced by ones that move nothing, by masks: the
+    // compiler turns a choice by ?: into a branch, mispredicted at random.
+    const int set = -static_cast<int>(x0 <= x1), unset = ~set;
+    constexpr int kLeast = std::numeric_limits<int>::min(), kMost = std::numeric_limits<int>::max();
+    left = std::min(left, (x0 & set) | (kMost & unset));
+    right = std::max(right, (x1 & set) | (kLeast & unset));
+    top = std::min(top, (y & set) | (kMost & unset));
+    bottom = std::max(bottom, (y & set) | (kLeast & unset));
   }
   cv::Rect Rect() const {
     return right < left ? cv::Rect() : cv::Rect(left, top, right - left + 1, bottom - top + 1);
