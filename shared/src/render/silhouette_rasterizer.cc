@@ -118,9 +118,10 @@ cv::Rect SetSpans(size_t n, const int* y, const int* x0, const int* x1, cv::Mat*
 // operations on the same floats.
 
 // The planes of SilhouetteRasterizer::Rows::values, each `stride` floats: the
-// triangle's x range, then per edge (from p, by dx and dy) p's x and y, dx, dy.
-enum Plane { kXMin, kXMax, kEdges };
-constexpr int kPerEdge = 4, kPlanes = kEdges + 3 * kPerEdge;
+// triangle's vertices' x and y. What RowSpans derives from them (the x range,
+// the edges' steps) it computes as one triangle's rows would, to the bit; a
+// listed row is then six stores, not fourteen.
+constexpr int kPlanes = 6;
 
 // The rows of `faces` (their triangles' vertices in `projected`) into `y` and
 // the planes of `values`.
@@ -129,19 +130,11 @@ void ListRows(const std::vector<SilhouetteRasterizer::Face>& faces,
               size_t stride, int* __restrict y, float* __restrict values) {
   size_t at = 0;
   for (const SilhouetteRasterizer::Face& f : faces) {
-    const Eigen::Vector3f* v[3] = {&projected[triangles[f.first]],
-                                   &projected[triangles[f.first + 1]],
-                                   &projected[triangles[f.first + 2]]};
     float face[kPlanes];
-    face[kXMin] = std::min({v[0]->x(), v[1]->x(), v[2]->x()});
-    face[kXMax] = std::max({v[0]->x(), v[1]->x(), v[2]->x()});
-    for (int e = 0; e < 3; ++e) {
-      const Eigen::Vector3f &p = *v[e], &q = *v[(e + 1) % 3];
-      float* edge = face + kEdges + kPerEdge * e;
-      edge[0] = p.x();
-      edge[1] = p.y();
-      edge[2] = q.x() - p.x();
-      edge[3] = q.y() - p.y();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3f& v = projected[triangles[f.first + k]];
+      face[2 * k] = v.x();
+      face[2 * k + 1] = v.y();
     }
     for (int row = f.y0; row <= f.y1; ++row, ++at) {
       y[at] = row;
@@ -150,33 +143,40 @@ void ListRows(const std::vector<SilhouetteRasterizer::Face>& faces,
   }
 }
 
+// A row's span [lo, hi] cut by the edge p -> q of its triangle (the row at
+// y): inside, (q - p) x (X - p) <= 0, that is dy (x - px) >= dx (y - py).
+// Without a branch, so that RowSpans vectorises; the choices as selects of a
+// minimum or maximum, not as & of two tests (which GCC 12 does not vectorise
+// once several edges share their vertices).
+[[gnu::always_inline]] inline void CutByEdge(float px, float py, float qx, float qy, float y,
+                                             float* lo, float* hi) {
+  const float d = qy - py, bound = (qx - px) * (y - py);
+  const float at = px + bound / d;
+  const float raised = std::max(*lo, at), lowered = std::min(*hi, at);
+  *lo = d > 0 ? raised : *lo;
+  *hi = d < 0 ? lowered : *hi;
+  // A horizontal edge with the row on its outer side: empty.
+  *hi = (d == 0) & (bound > 0) ? -std::numeric_limits<float>::infinity() : *hi;
+}
+
 // Every listed row's span of pixel centres inside its triangle, [x0, x1]
 // (empty when x1 < x0), clipped to [0, width).
 HANDPOSE_VECTOR_CLONES
 void RowSpans(int n, int width, const int* __restrict y, const float* __restrict values,
               size_t stride, int* __restrict x0, int* __restrict x1) {
-  const float* xmin = values + kXMin * stride;
-  const float* xmax = values + kXMax * stride;
-  const auto plane = [&](int e, int k) { return values + (kEdges + kPerEdge * e + k) * stride; };
-  const std::array<const float*, 3> px{plane(0, 0), plane(1, 0), plane(2, 0)},
-      py{plane(0, 1), plane(1, 1), plane(2, 1)}, dx{plane(0, 2), plane(1, 2), plane(2, 2)},
-      dy{plane(0, 3), plane(1, 3), plane(2, 3)};
+  const float *plane_ax = values, *plane_ay = values + stride, *plane_bx = values + 2 * stride,
+              *plane_by = values + 3 * stride, *plane_cx = values + 4 * stride,
+              *plane_cy = values + 5 * stride;
   const float right = static_cast<float>(width - 1);
   for (int i = 0; i < n; ++i) {
     const float fy = static_cast<float>(y[i]);
-    float lo = xmin[i], hi = xmax[i];
-    // Inside: (q - p) x (X - p) <= 0 for each edge p -> q, that is
-    // dy (x - px) >= dx (y - py).
-#pragma GCC unroll 3
-    for (int e = 0; e < 3; ++e) {
-      const float d = dy[e][i], bound = dx[e][i] * (fy - py[e][i]);
-      const float at = px[e][i] + bound / d;
-      // Without a branch (& and |, not && and ||), so that the loop vectorises.
-      lo = (d > 0) & (lo < at) ? at : lo;
-      hi = (d < 0) & (at < hi) ? at : hi;
-      // A horizontal edge with the row on its outer side: empty.
-      hi = (d == 0) & (bound > 0) ? -std::numeric_limits<float>::infinity() : hi;
-    }
+    const float ax = plane_ax[i], ay = plane_ay[i], bx = plane_bx[i], by = plane_by[i],
+                cx = plane_cx[i], cy = plane_cy[i];
+    // The triangle's x range, as std::min and std::max of an initializer list.
+    float lo = std::min(std::min(ax, bx), cx), hi = std::max(std::max(ax, bx), cx);
+    CutByEdge(ax, ay, bx, by, fy, &lo, &hi);
+    CutByEdge(bx, by, cx, cy, fy, &lo, &hi);
+    CutByEdge(cx, cy, ax, ay, fy, &lo, &hi);
     // Clipped before the conversion, which then holds every value: the same
     // integers as clipping after it.
     x0[i] = static_cast<int>(std::ceil(std::min(std::max(lo, 0.0f), right + 1)));

@@ -33,7 +33,7 @@ class SilhouetteRasterizer {
                 const std::vector<uint32_t>* vertices = nullptr);
 
   // Draw's working storage, reused between calls: per pixel row of a front
-  // face, its row; the triangle's x range and edges, as planes of n floats
+  // face, its row; its triangle's vertices' x and y, as planes of n floats
   // (silhouette_rasterizer.cc); the row's span of pixels, x0 to x1.
   struct Rows {
     std::vector<int> y;
