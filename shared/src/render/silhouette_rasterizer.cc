@@ -48,38 +48,15 @@ inline float Cross(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eig
   std::memcpy(p, word, sizeof word);
 }
 
-// The box of spans set, grown by each row's span without a branch on
-// whether it is empty (x1 < x0).
-struct SpansBox {
-  explicit SpansBox(cv::Size size) : left(size.width), top(size.height) {}
-  [[gnu::always_inline]] void Add(int y, int x0, int x1) {
-    // An empty row's ends replaced by ones that move nothing, by masks: the
-    // compiler turns a choice by ?: into a branch, mispredicted at random.
-    const int set = -static_cast<int>(x0 <= x1), unset = ~set;
-    constexpr int kLeast = std::numeric_limits<int>::min(), kMost = std::numeric_limits<int>::max();
-    left = std::min(left, (x0 & set) | (kMost & unset));
-    right = std::max(right, (x1 & set) | (kLeast & unset));
-    top = std::min(top, (y & set) | (kMost & unset));
-    bottom = std::max(bottom, (y & set) | (kLeast & unset));
-  }
-  cv::Rect Rect() const {
-    return right < left ? cv::Rect() : cv::Rect(left, top, right - left + 1, bottom - top + 1);
-  }
-  int left, right = -1, top, bottom = -1;
-};
-
-// Each of the n listed rows' span set in `mask` (SetSpan); returns their box.
-cv::Rect SetSpans(size_t n, const int* y, const int* x0, const int* x1, cv::Mat* mask) {
+// Each of the n listed rows' span set in `mask` (SetSpan).
+void SetSpans(size_t n, const int* y, const int* x0, const int* x1, cv::Mat* mask) {
   uint8_t* const data = mask->data;
   const size_t step = mask->step;
   const int width = mask->cols;
-  SpansBox box(mask->size());
   for (size_t i = 0; i < n; ++i) {
     uint8_t* row = data + y[i] * step;
     SetSpan(row + x0[i], x1[i] - x0[i] + 1, row + width);
-    box.Add(y[i], x0[i], x1[i]);
   }
-  return box.Rect();
 }
 
 #ifdef HANDPOSE_MASKED_SPANS
@@ -87,12 +64,10 @@ cv::Rect SetSpans(size_t n, const int* y, const int* x0, const int* x1, cv::Mat*
 // one store of exactly its bytes, not a load and a store of 16. Neighbouring
 // triangles' spans meet in a row, and a load of bytes that the last store
 // wrote in part waits for that store to reach the cache.
-[[gnu::target("avx512bw,avx512vl,bmi2")]] cv::Rect SetSpansMasked(size_t n, const int* y,
-                                                                  const int* x0, const int* x1,
-                                                                  cv::Mat* mask) {
+[[gnu::target("avx512bw,avx512vl,bmi2")]] void SetSpansMasked(size_t n, const int* y, const int* x0,
+                                                              const int* x1, cv::Mat* mask) {
   uint8_t* const data = mask->data;
   const size_t step = mask->step;
-  SpansBox box(mask->size());
   for (size_t i = 0; i < n; ++i) {
     uint8_t* p = data + y[i] * step + x0[i];
     const int count = x1[i] - x0[i] + 1;
@@ -102,9 +77,7 @@ cv::Rect SetSpans(size_t n, const int* y, const int* x0, const int* x1, cv::Mat*
       const __mmask32 bytes = _bzhi_u32(~0u, static_cast<unsigned>(std::max(count, 0)));
       _mm256_mask_storeu_epi8(p, bytes, _mm256_set1_epi8(-1));
     }
-    box.Add(y[i], x0[i], x1[i]);
   }
-  return box.Rect();
 }
 #endif
 
@@ -159,15 +132,36 @@ void ListRows(const std::vector<SilhouetteRasterizer::Face>& faces,
   *hi = (d == 0) & (bound > 0) ? -std::numeric_limits<float>::infinity() : *hi;
 }
 
+// The box of spans set, grown by each row's span without a branch on
+// whether it is empty (x1 < x0).
+struct SpansBox {
+  explicit SpansBox(cv::Size size) : left(size.width), top(size.height) {}
+  [[gnu::always_inline]] void Add(int y, int x0, int x1) {
+    // An empty row's ends replaced by ones that move nothing, by masks: the
+    // compiler turns a choice by ?: into a branch, mispredicted at random.
+    const int set = -static_cast<int>(x0 <= x1), unset = ~set;
+    constexpr int kLeast = std::numeric_limits<int>::min(), kMost = std::numeric_limits<int>::max();
+    left = std::min(left, (x0 & set) | (kMost & unset));
+    right = std::max(right, (x1 & set) | (kLeast & unset));
+    top = std::min(top, (y & set) | (kMost & unset));
+    bottom = std::max(bottom, (y & set) | (kLeast & unset));
+  }
+  cv::Rect Rect() const {
+    return right < left ? cv::Rect() : cv::Rect(left, top, right - left + 1, bottom - top + 1);
+  }
+  int left, right = -1, top, bottom = -1;
+};
+
 // Every listed row's span of pixel centres inside its triangle, [x0, x1]
-// (empty when x1 < x0), clipped to [0, width).
+// (empty when x1 < x0), clipped to the image (`size`); returns their box.
 HANDPOSE_VECTOR_CLONES
-void RowSpans(int n, int width, const int* __restrict y, const float* __restrict values,
-              size_t stride, int* __restrict x0, int* __restrict x1) {
+cv::Rect RowSpans(int n, cv::Size size, const int* __restrict y, const float* __restrict values,
+                  size_t stride, int* __restrict x0, int* __restrict x1) {
   const float *plane_ax = values, *plane_ay = values + stride, *plane_bx = values + 2 * stride,
               *plane_by = values + 3 * stride, *plane_cx = values + 4 * stride,
               *plane_cy = values + 5 * stride;
-  const float right = static_cast<float>(width - 1);
+  const float right = static_cast<float>(size.width - 1);
+  SpansBox box(size);
   for (int i = 0; i < n; ++i) {
     const float fy = static_cast<float>(y[i]);
     const float ax = plane_ax[i], ay = plane_ay[i], bx = plane_bx[i], by = plane_by[i],
@@ -181,7 +175,9 @@ void RowSpans(int n, int width, const int* __restrict y, const float* __restrict
     // integers as clipping after it.
     x0[i] = static_cast<int>(std::ceil(std::min(std::max(lo, 0.0f), right + 1)));
     x1[i] = static_cast<int>(std::floor(std::max(std::min(hi, right), -1.0f)));
+    box.Add(y[i], x0[i], x1[i]);
   }
+  return box.Rect();
 }
 
 // A camera's projection of the mesh's vertices into its pixels (x, y and
@@ -276,16 +272,18 @@ cv::Rect SilhouetteRasterizer::Draw(const PosedMesh& mesh, const std::vector<uin
   const size_t n = ListFrontFaces(triangles, projected_, mask->rows, &faces_);
   rows_.Resize(n);
   ListRows(faces_, triangles, projected_, n, rows_.y.data(), rows_.values.data());
-  RowSpans(static_cast<int>(n), mask->cols, rows_.y.data(), rows_.values.data(), n, rows_.x0.data(),
-           rows_.x1.data());
+  const cv::Rect box = RowSpans(static_cast<int>(n), mask->size(), rows_.y.data(),
+                                rows_.values.data(), n, rows_.x0.data(), rows_.x1.data());
 #ifdef HANDPOSE_MASKED_SPANS
   static const bool masked_stores =
       __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
   if (masked_stores) {
-    return SetSpansMasked(n, rows_.y.data(), rows_.x0.data(), rows_.x1.data(), mask);
+    SetSpansMasked(n, rows_.y.data(), rows_.x0.data(), rows_.x1.data(), mask);
+    return box;
   }
 #endif
-  return SetSpans(n, rows_.y.data(), rows_.x0.data(), rows_.x1.data(), mask);
+  SetSpans(n, rows_.y.data(), rows_.x0.data(), rows_.x1.data(), mask);
+  return box;
 }
 
 }  // namespace handpose
