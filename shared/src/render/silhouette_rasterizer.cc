@@ -91,27 +91,19 @@ void SetSpans(size_t n, const int* y, const int* x0, const int* x1, cv::Mat* mas
 // operations on the same floats.
 
 // The planes of SilhouetteRasterizer::Rows::values, each `stride` floats: the
-// triangle's vertices' x and y. What RowSpans derives from them (the x range,
-// the edges' steps) it computes as one triangle's rows would, to the bit; a
-// listed row is then six stores, not fourteen.
+// triangle's vertices' x and y (Face::vertices). What RowSpans derives from
+// them (the x range, the edges' steps) it computes in its vector loop, as one
+// triangle's rows would, to the bit, rather than listing it with every row.
 constexpr int kPlanes = 6;
 
-// The rows of `faces` (their triangles' vertices in `projected`) into `y` and
-// the planes of `values`.
-void ListRows(const std::vector<SilhouetteRasterizer::Face>& faces,
-              const std::vector<uint32_t>& triangles, const std::vector<Eigen::Vector3f>& projected,
-              size_t stride, int* __restrict y, float* __restrict values) {
+// The rows of `faces` into `y` and the planes of `values`.
+void ListRows(const std::vector<SilhouetteRasterizer::Face>& faces, size_t stride,
+              int* __restrict y, float* __restrict values) {
   size_t at = 0;
   for (const SilhouetteRasterizer::Face& f : faces) {
-    float face[kPlanes];
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3f& v = projected[triangles[f.first + k]];
-      face[2 * k] = v.x();
-      face[2 * k + 1] = v.y();
-    }
     for (int row = f.y0; row <= f.y1; ++row, ++at) {
       y[at] = row;
-      for (int k = 0; k < kPlanes; ++k) values[k * stride + at] = face[k];
+      for (int k = 0; k < kPlanes; ++k) values[k * stride + at] = f.vertices[k];
     }
   }
 }
@@ -239,7 +231,7 @@ size_t ListFrontFaces(const std::vector<uint32_t>& triangles,
     const int y1 =
         std::min(height - 1, static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}))));
     if (y1 < y0) continue;
-    faces->push_back({static_cast<uint32_t>(i), y0, y1});
+    faces->push_back({{a.x(), a.y(), b.x(), b.y(), c.x(), c.y()}, y0, y1});
     rows += static_cast<size_t>(y1 - y0 + 1);
   }
   return rows;
@@ -271,7 +263,7 @@ cv::Rect SilhouetteRasterizer::Draw(const PosedMesh& mesh, const std::vector<uin
   }
   const size_t n = ListFrontFaces(triangles, projected_, mask->rows, &faces_);
   rows_.Resize(n);
-  ListRows(faces_, triangles, projected_, n, rows_.y.data(), rows_.values.data());
+  ListRows(faces_, n, rows_.y.data(), rows_.values.data());
   const cv::Rect box = RowSpans(static_cast<int>(n), mask->size(), rows_.y.data(),
                                 rows_.values.data(), n, rows_.x0.data(), rows_.x1.data());
 #ifdef HANDPOSE_MASKED_SPANS

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -41,10 +42,10 @@ class SilhouetteRasterizer {
     std::vector<int> x0, x1;
     void Resize(size_t n);
   };
-  // A front face to draw: its first vertex index in the triangle list, and
-  // its first and last pixel rows.
+  // A front face to draw: its vertices' pixel x and y (as Rows::values holds
+  // them), and its first and last pixel rows.
   struct Face {
-    uint32_t first;
+    std::array<float, 6> vertices;
     int y0, y1;
   };
 
