@@ -557,14 +557,14 @@ void StatisticalExtractor::TrimRim(const cv::Mat& bgr, const cv::Vec3f& ig, cv::
   // whose colour is not half hand's (HandShare, the costlier test): each list
   // takes a slot for every pixel tested and keeps it when it passes.
   const float faint_factor = 1 / (kRimShare * kRimShare);
-  // The next pass's candidates are marked in the mask as they are queued
-  // (kQueued, set for every test), so that a pixel beside two trimmed ones is
-  // tested once; set again before their pass.
   // The mask's pixels through a pointer and step held here: a byte's store
   // may alias anything, so that the compiler would read them again after each.
   uint8_t* const mask_data = mask->data;
   const size_t mask_step = mask->step;
   const auto pixel = [&](cv::Point p) -> uint8_t& { return mask_data[p.y * mask_step + p.x]; };
+  // The next pass's candidates are marked in the mask as they are queued
+  // (kQueued, set for every test), so that a pixel beside two trimmed ones is
+  // tested once; set again before their pass.
   const auto unmark = [&] {
     for (const cv::Point& p : candidates_) pixel(p) = 255;
   };

@@ -33,7 +33,7 @@ inline float Cross(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eig
 // and many rows of a thin triangle hold no pixel centre: where 16 bytes from
 // p are inside the row, they are ORed with n set bytes, without a branch on
 // n (which is random from one row to the next); otherwise memset.
-[[gnu::always_inline]] inline void SetSpan(uint8_t* p, int n, const uint8_t* end) {
+inline void SetSpan(uint8_t* p, int n, const uint8_t* end) {
   if (n > 16 || end - p < 16) {
     if (n > 0) std::memset(p, 255, static_cast<size_t>(n));
     return;
@@ -82,10 +82,10 @@ void SetSpans(size_t n, const int* y, const int* x0, const int* x1, cv::Mat* mas
 #endif
 
 // A triangle's rows are filled in three passes over all the triangles drawn:
-// the rows each front face covers, with its edges, are listed; the span of
-// every listed row is computed in one loop that vectorises (three divisions a
-// row, which a triangle at a time leaves to the scalar divider); the spans are
-// set. Most triangles of a hand mesh cover a pixel row or two, so that a
+// the rows each front face covers, with its vertices, are listed; the span
+// of every listed row, and their box, is computed in one loop that vectorises
+// (three divisions a row, which a triangle at a time leaves to the scalar
+// divider); the spans are set. Most triangles of a hand mesh cover a pixel row or two, so that a
 // triangle at a time spends its time on the divisions' latency. The spans are
 // the same to the bit as one triangle's rows computed in turn: the same
 // operations on the same floats.
@@ -129,8 +129,8 @@ void ListRows(const std::vector<SilhouetteRasterizer::Face>& faces, size_t strid
 struct SpansBox {
   explicit SpansBox(cv::Size size) : left(size.width), top(size.height) {}
   [[gnu::always_inline]] void Add(int y, int x0, int x1) {
-    // An empty row's ends replaced by ones that move nothing, by masks: the
-    // compiler turns a choice by ?: into a branch, mispredicted at random.
+    // An empty row's ends replaced by ones that move nothing, by masks rather
+    // than ?:, which the compiler may make a branch, mispredicted at random.
     const int set = -static_cast<int>(x0 <= x1), unset = ~set;
     constexpr int kLeast = std::numeric_limits<int>::min(), kMost = std::numeric_limits<int>::max();
     left = std::min(left, (x0 & set) | (kMost & unset));
